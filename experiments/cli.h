@@ -1,0 +1,16 @@
+#pragma once
+// Entry point of the `tessera` command line. Each subcommand registers itself in its own file
+// (cli_eval.cpp, ...); runCli parses, runs, and turns core::Error into one message + exit 1.
+#include <CLI/CLI.hpp>
+
+namespace tessera::experiments {
+
+int runCli(int argc, char** argv);
+
+/// Registration functions of the subcommands (one per file).
+void registerEvalCommands(CLI::App& app);
+/// `eval seg` and `eval objects` (cli_eval_seg.cpp, cli_eval_objects.cpp).
+void registerEvalSegCommand(CLI::App& eval);
+void registerEvalObjectsCommand(CLI::App& eval);
+
+}  // namespace tessera::experiments

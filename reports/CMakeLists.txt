@@ -1,0 +1,1 @@
+# Tables, plots and report assembly (later issues).

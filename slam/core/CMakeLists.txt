@@ -1,0 +1,1 @@
+tessera_add_library(tessera_core DEPS Eigen3::Eigen yaml-cpp fmt::fmt)

@@ -1,0 +1,1 @@
+tessera_add_test(test_core DEPS tessera_core)

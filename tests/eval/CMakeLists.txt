@@ -1,0 +1,1 @@
+tessera_add_test(test_eval DEPS tessera_eval tessera_datasets)
