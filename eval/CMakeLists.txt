@@ -1,2 +1,3 @@
 # eval depends on slam/core only: a metric must be usable on any TUM file from any SLAM system.
-tessera_add_library(tessera_eval DEPS tessera_core)
+# OpenCV core/imgcodecs only for reading label PNGs (segmentation IoU); never engine code.
+tessera_add_library(tessera_eval DEPS tessera_core opencv_core opencv_imgcodecs)
