@@ -1,7 +1,9 @@
 #include "datasets/tum_trajectory.h"
 
 #include <cerrno>
+#include <charconv>
 #include <cmath>
+#include <cstring>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -10,36 +12,81 @@
 #include <vector>
 
 #include "slam/core/atomic_file.h"
-#include "slam/core/error.h"
 #include "datasets/text_table.h"
+#include "slam/core/error.h"
 
 namespace tessera::datasets {
 
 using core::InputError;
 
+namespace {
+
+std::string slurpFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "cannot open file (missing or unreadable)");
+  std::ostringstream s;
+  s << in.rdbuf();
+  if (in.bad()) throw InputError(path, "read error");
+  return s.str();
+}
+
+bool isSeparator(char c) { return c == ' ' || c == '\t' || c == ',' || c == '\r'; }
+
+}  // namespace
+
 core::Trajectory readTumTrajectory(const std::string& path, const TrajectoryReadOptions& opt) {
-  const std::vector<TextRow> rows = readTextTable(path);
+  // A direct tokeniser over the whole buffer (same rules as readTextTable): ground-truth files
+  // have 20k+ lines and per-field string allocation dominated the evaluation time.
+  const std::string data = slurpFile(path);
   std::vector<core::StampedPose> poses;
-  poses.reserve(rows.size());
-  for (const TextRow& row : rows) {
-    const std::string where = path + ":" + std::to_string(row.line);
-    if (row.fields.size() != 8) {
-      throw InputError(where, "expected 8 columns (timestamp tx ty tz qx qy qz qw), found " +
-                                  std::to_string(row.fields.size()));
-    }
-    double v[8];
-    for (int i = 0; i < 8; ++i) v[i] = parseDouble(row.fields[i], where, i + 1);
-    bool has_nan = false;
-    for (double x : v) has_nan = has_nan || std::isnan(x) || std::isinf(x);
-    const bool zero_q = v[4] == 0.0 && v[5] == 0.0 && v[6] == 0.0 && v[7] == 0.0;
-    if (has_nan || zero_q) {
-      const std::string what = has_nan ? "non-finite value in pose" : "quaternion is all zero";
-      if (!opt.skip_invalid_rows) throw InputError(where, what);
-      std::cerr << "warning: " << where << ": " << what << ", skipping line\n";
+  poses.reserve(data.size() / 64);
+  const char* p = data.c_str();
+  const char* const end = p + data.size();
+  int line = 0;
+  while (p < end) {
+    ++line;
+    const char* eol = static_cast<const char*>(std::memchr(p, '\n', end - p));
+    if (!eol) eol = end;
+    const char* q = p;
+    while (q < eol && isSeparator(*q)) ++q;
+    if (q == eol || *q == '#') {
+      p = eol + 1;
       continue;
     }
-    const Eigen::Quaterniond q(v[7], v[4], v[5], v[6]);  // Eigen order: w, x, y, z
-    poses.push_back({v[0], core::SE3(q, core::Vec3(v[1], v[2], v[3]))});
+    // Built lazily: only error paths need it.
+    const auto where = [&] { return path + ":" + std::to_string(line); };
+    double v[8];
+    int n = 0;
+    while (q < eol) {
+      const char* tok = q;
+      while (q < eol && !isSeparator(*q)) ++q;
+      if (n < 8) {
+        // from_chars is exact (round-to-nearest like strtod) and several times faster; what it
+        // rejects (a leading '+', junk) goes through parseDouble for strtod's verdict.
+        const auto res = std::from_chars(tok, q, v[n]);
+        if (res.ec != std::errc() || res.ptr != q) {
+          v[n] = parseDouble(std::string(tok, static_cast<std::size_t>(q - tok)), where(), n + 1);
+        }
+      }
+      ++n;
+      while (q < eol && isSeparator(*q)) ++q;
+    }
+    if (n != 8) {
+      throw InputError(where(), "expected 8 columns (timestamp tx ty tz qx qy qz qw), found " +
+                                  std::to_string(n));
+    }
+    bool finite = true;
+    for (double x : v) finite = finite && std::isfinite(x);
+    const bool zero_q = v[4] == 0.0 && v[5] == 0.0 && v[6] == 0.0 && v[7] == 0.0;
+    if (!finite || zero_q) {
+      const std::string what = !finite ? "non-finite value in pose" : "quaternion is all zero";
+      if (!opt.skip_invalid_rows) throw InputError(where(), what);
+      std::cerr << "warning: " << where() << ": " << what << ", skipping line\n";
+    } else {
+      const Eigen::Quaterniond quat(v[7], v[4], v[5], v[6]);  // Eigen order: w, x, y, z
+      poses.push_back({v[0], core::SE3(quat, core::Vec3(v[1], v[2], v[3]))});
+    }
+    p = eol + 1;
   }
   if (poses.empty()) throw InputError(path, "no poses in trajectory file");
   return core::Trajectory::fromUnsorted(std::move(poses));

@@ -9,8 +9,10 @@ namespace tessera::core {
 
 Trajectory Trajectory::fromUnsorted(std::vector<StampedPose> poses) {
   // Stable sort keeps file order among equal stamps, so the last of a run is the later line.
-  std::stable_sort(poses.begin(), poses.end(),
-                   [](const StampedPose& a, const StampedPose& b) { return a.stamp < b.stamp; });
+  const auto by_stamp = [](const StampedPose& a, const StampedPose& b) { return a.stamp < b.stamp; };
+  if (!std::is_sorted(poses.begin(), poses.end(), by_stamp)) {
+    std::stable_sort(poses.begin(), poses.end(), by_stamp);
+  }
   Trajectory t;
   t.poses_.reserve(poses.size());
   for (const auto& p : poses) {

@@ -1,10 +1,10 @@
-#include "eval/association.h"
+#include "slam/core/stamp_association.h"
 
 #include <algorithm>
 #include <cmath>
 #include <tuple>
 
-namespace tessera::eval {
+namespace tessera::core {
 
 IndexPairs associateTum(const std::vector<double>& first, const std::vector<double>& second,
                         double offset, double max_difference) {
@@ -75,4 +75,4 @@ IndexPairs associateEvo(const std::vector<double>& first, const std::vector<doub
   return pairs;
 }
 
-}  // namespace tessera::eval
+}  // namespace tessera::core
