@@ -1,25 +1,13 @@
 #pragma once
-// Matching two lists of stamps, with the rules of the TUM tools and of evo
-// (see docs/EVALUATION.md).
-#include <cstddef>
-#include <utility>
-#include <vector>
+// Stamp association for the metrics. The implementation moved to slam/core/stamp_association.h
+// so that datasets/ can pair rgb and depth stamps without depending on eval/; these names keep
+// every eval caller (and its numbers) unchanged.
+#include "slam/core/stamp_association.h"
 
 namespace tessera::eval {
 
-using IndexPairs = std::vector<std::pair<std::size_t, std::size_t>>;
-
-/// TUM associate.py: candidates with |a - (b + offset)| < max_difference (strict), accepted
-/// greedily by increasing |dt| (ties by a, then b), one-to-one, returned sorted by a.
-/// `first` and `second` must be sorted ascending. O((N + M + K) log K) for K candidates.
-IndexPairs associateTum(const std::vector<double>& first, const std::vector<double>& second,
-                        double offset = 0.0, double max_difference = 0.02);
-
-/// evo's associate_trajectories: for every stamp of the SHORTER list (the second list when both
-/// have equal length), the nearest stamp of the other (first on ties) if |dt| <= max_difference;
-/// not one-to-one. `offset` is added to the second list's stamps. Pairs are (first, second)
-/// indices in the order of the shorter list. Inputs sorted ascending.
-IndexPairs associateEvo(const std::vector<double>& first, const std::vector<double>& second,
-                        double offset = 0.0, double max_difference = 0.01);
+using core::associateEvo;
+using core::associateTum;
+using core::IndexPairs;
 
 }  // namespace tessera::eval
