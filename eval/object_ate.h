@@ -8,15 +8,10 @@
 #include <vector>
 
 #include "eval/ate.h"
+#include "eval/frame_visibility.h"
 #include "slam/core/trajectory.h"
 
 namespace tessera::eval {
-
-/// The ground-truth ids visible in one frame (for example the nonzero ids of its GT mask).
-struct FrameVisibility {
-  double stamp = 0.0;
-  std::vector<int> ids;  ///< ascending
-};
 
 struct ObjectAteInput {
   core::Trajectory gt_camera;   ///< camera-to-world, ground-truth world
