@@ -12,6 +12,7 @@ int runCli(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", "tessera 0.1.0");
   registerEvalCommands(app);
+  registerPriorCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -9,6 +9,7 @@ int runCli(int argc, char** argv);
 
 /// Registration functions of the subcommands (one per file).
 void registerEvalCommands(CLI::App& app);
+void registerPriorCommand(CLI::App& app);
 /// `eval seg` and `eval objects` (cli_eval_seg.cpp, cli_eval_objects.cpp).
 void registerEvalSegCommand(CLI::App& eval);
 void registerEvalObjectsCommand(CLI::App& eval);
