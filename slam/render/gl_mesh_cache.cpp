@@ -143,8 +143,8 @@ GpuMesh GlMeshCache::upload(const std::shared_ptr<const Mesh>& mesh_ptr) const {
     gl_.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
     // Rows go up in memory order, so texture t = 0 is the image's first row: v runs down the
     // image, as Mesh::uvs documents. GL_BGR makes the sampled .rgb true RGB.
-    gl_.TexImage2D(GL_TEXTURE_2D, 0, GL_RGB8, texels.cols, texels.rows, 0, GL_BGR,
-                   GL_UNSIGNED_BYTE, texels.data);
+    gl_.TexImage2D(GL_TEXTURE_2D, 0, GL_RGB8, texels.cols, texels.rows, 0, GL_BGR, GL_UNSIGNED_BYTE,
+                   texels.data);
     // Bilinear without mipmaps: the level-0 image must be complete on its own.
     gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
     gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);

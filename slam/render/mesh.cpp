@@ -24,8 +24,7 @@ void Mesh::validate() const {
   }
   for (std::size_t i = 0; i < normals.size(); ++i) {
     if (!normals[i].allFinite() || normals[i].squaredNorm() == 0.0f) {
-      throw ParameterError("render::Mesh: normal " + std::to_string(i) +
-                           " is zero or not finite");
+      throw ParameterError("render::Mesh: normal " + std::to_string(i) + " is zero or not finite");
     }
   }
   if (!uvs.empty() && uvs.size() != n) {

@@ -97,8 +97,7 @@ Mesh makeQuad(double size_x, double size_y, std::uint16_t surface_id, double tex
   return mesh;
 }
 
-Mesh makeBox(const Vec3& size, std::uint16_t first_surface_id, double texture_size_m,
-             bool inward) {
+Mesh makeBox(const Vec3& size, std::uint16_t first_surface_id, double texture_size_m, bool inward) {
   requirePositive(size.x(), "box size x");
   requirePositive(size.y(), "box size y");
   requirePositive(size.z(), "box size z");
@@ -115,12 +114,12 @@ Mesh makeBox(const Vec3& size, std::uint16_t first_surface_id, double texture_si
   };
   // axis_u x axis_v is the outward normal; on the side faces the texture's up is +z.
   const Face faces[6] = {
-      {h.x() * X, Y, Z, h.y(), h.z()},     // +x
-      {-h.x() * X, -Y, Z, h.y(), h.z()},   // -x
-      {h.y() * Y, -X, Z, h.x(), h.z()},    // +y
-      {-h.y() * Y, X, Z, h.x(), h.z()},    // -y
-      {h.z() * Z, X, Y, h.x(), h.y()},     // +z
-      {-h.z() * Z, -X, Y, h.x(), h.y()},   // -z
+      {h.x() * X, Y, Z, h.y(), h.z()},    // +x
+      {-h.x() * X, -Y, Z, h.y(), h.z()},  // -x
+      {h.y() * Y, -X, Z, h.x(), h.z()},   // +y
+      {-h.y() * Y, X, Z, h.x(), h.z()},   // -y
+      {h.z() * Z, X, Y, h.x(), h.y()},    // +z
+      {-h.z() * Z, -X, Y, h.x(), h.y()},  // -z
   };
   Mesh mesh;
   for (int k = 0; k < 6; ++k) {
@@ -139,8 +138,7 @@ Mesh makeCapsule(double radius, double total_length, int segments, int rings,
   requirePositive(texture_size_m, "texture_size_m");
   if (!std::isfinite(total_length) || total_length < 2.0 * radius) {
     throw ParameterError("render::makeCapsule: total_length must be >= 2 radius (" +
-                         std::to_string(2.0 * radius) + "), got " +
-                         std::to_string(total_length));
+                         std::to_string(2.0 * radius) + "), got " + std::to_string(total_length));
   }
   if (segments < 3 || rings < 1) {
     throw ParameterError("render::makeCapsule: need segments >= 3 and rings >= 1");
@@ -159,8 +157,8 @@ Mesh makeCapsule(double radius, double total_length, int segments, int rings,
     const Vec3 n(std::sin(phi) * std::cos(theta), std::sin(phi) * std::sin(theta), std::cos(phi));
     const double z_centre = i <= rings ? half_cylinder : -half_cylinder;
     // Arc length from the top pole down the surface, for v.
-    const double s = i <= rings ? radius * phi
-                                : quarter_arc + 2 * half_cylinder + radius * (phi - kPi / 2);
+    const double s =
+        i <= rings ? radius * phi : quarter_arc + 2 * half_cylinder + radius * (phi - kPi / 2);
     GridPoint p;
     p.position = radius * n + Vec3(0, 0, z_centre);
     p.normal = n;

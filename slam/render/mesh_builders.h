@@ -17,8 +17,7 @@ namespace tessera::render {
 /// Rectangle of size_x by size_y metres in the object x-y plane, normal +z, one surface id.
 /// Seen from +z with +y up, the texture appears upright and unmirrored, its top-left corner at
 /// (-size_x / 2, +size_y / 2). Throws core::ParameterError for non-positive sizes.
-Mesh makeQuad(double size_x, double size_y, std::uint16_t surface_id,
-              double texture_size_m = 1.0);
+Mesh makeQuad(double size_x, double size_y, std::uint16_t surface_id, double texture_size_m = 1.0);
 
 /// Axis-aligned box of the given edge lengths (metres). Its six faces get surface ids
 /// first_surface_id + k in the order +x, -x, +y, -y, +z, -z (k = 0..5); on the side faces +z is

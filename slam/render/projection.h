@@ -19,7 +19,6 @@ namespace tessera::render {
 ///   renderer does not cull, so that is harmless.)
 /// - clip w = z, and the depth range maps z = near_m to NDC -1 and z = far_m to +1.
 /// Exact principal point and fx != fy are supported; there is no skew or distortion.
-Eigen::Matrix4d projectionMatrix(const core::Intrinsics& intrinsics, double near_m,
-                                 double far_m);
+Eigen::Matrix4d projectionMatrix(const core::Intrinsics& intrinsics, double near_m, double far_m);
 
 }  // namespace tessera::render

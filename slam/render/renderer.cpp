@@ -73,7 +73,7 @@ void Renderer::renderInto(const std::vector<MeshInstance>& instances,
                           const core::SE3& T_world_camera, const core::Intrinsics& intrinsics,
                           const RenderOptions& options, RenderOutput& output) {
   validateInputs(instances, T_world_camera, intrinsics, options);
-  Impl& s = *impl_;
+  Impl& s = impl();
   s.context.makeCurrent();
   const detail::GlApi& gl = s.context.gl();
   s.meshes.evictExpired();
@@ -89,10 +89,10 @@ void Renderer::renderInto(const std::vector<MeshInstance>& instances,
   s.framebuffer.clear();
 
   const core::SE3 T_camera_world = T_world_camera.inverse();
-  const core::Vec3 light = (options.light_in_camera_frame
-                                ? options.light_direction
-                                : T_camera_world.rotation() * options.light_direction)
-                               .normalized();
+  const core::Vec3 light =
+      (options.light_in_camera_frame ? options.light_direction
+                                     : T_camera_world.rotation() * options.light_direction)
+          .normalized();
   const auto& u = s.program.uniforms();
   s.program.use();
   setMatrix(gl, u.projection, projectionMatrix(intrinsics, options.near_m, options.far_m));
@@ -121,13 +121,18 @@ void Renderer::renderInto(const std::vector<MeshInstance>& instances,
   s.framebuffer.read(output);
 }
 
-std::string Renderer::description() const { return impl_->context.description(); }
+std::string Renderer::description() const { return impl().context.description(); }
 
-std::size_t Renderer::cachedMeshCount() const { return impl_->meshes.size(); }
+std::size_t Renderer::cachedMeshCount() const { return impl().meshes.size(); }
 
 void Renderer::clearCache() {
-  impl_->context.makeCurrent();
-  impl_->meshes.clear();
+  impl().context.makeCurrent();
+  impl().meshes.clear();
+}
+
+Renderer::Impl& Renderer::impl() const {
+  if (!impl_) throw core::ComputeError("render: use of a moved-from Renderer");
+  return *impl_;
 }
 
 }  // namespace tessera::render

@@ -40,7 +40,9 @@ struct RenderOutput {
 /// re-uploaded, and entries of destroyed meshes are freed on the next render().
 class Renderer {
  public:
-  /// Creates the context. Throws core::ComputeError if OSMesa or the shaders are unavailable.
+  /// Creates the context (~15 ms: context plus shader compilation, so create one per
+  /// generator, not per frame). Throws core::ComputeError if OSMesa or the shaders are
+  /// unavailable. A moved-from Renderer may only be assigned to or destroyed.
   Renderer();
   ~Renderer();
   Renderer(Renderer&&) noexcept;
@@ -71,6 +73,9 @@ class Renderer {
 
  private:
   struct Impl;
+  /// The state; throws core::ComputeError on a moved-from Renderer instead of crashing.
+  Impl& impl() const;
+
   std::unique_ptr<Impl> impl_;
 };
 

@@ -49,9 +49,9 @@ TEST(MakeBox, SixFacesWithTheirOwnIdsAndOutwardWinding) {
   EXPECT_NO_THROW(m.validate());
   ASSERT_EQ(m.vertices.size(), 24u);
   ASSERT_EQ(m.triangles.size(), 12u);
-  const Eigen::Vector3f expected_normal[6] = {
-      Eigen::Vector3f::UnitX(), -Eigen::Vector3f::UnitX(), Eigen::Vector3f::UnitY(),
-      -Eigen::Vector3f::UnitY(), Eigen::Vector3f::UnitZ(), -Eigen::Vector3f::UnitZ()};
+  const Eigen::Vector3f expected_normal[6] = {Eigen::Vector3f::UnitX(), -Eigen::Vector3f::UnitX(),
+                                              Eigen::Vector3f::UnitY(), -Eigen::Vector3f::UnitY(),
+                                              Eigen::Vector3f::UnitZ(), -Eigen::Vector3f::UnitZ()};
   for (std::size_t t = 0; t < 12; ++t) {
     const int face = static_cast<int>(t / 2);
     EXPECT_EQ(m.surface_ids[t], 10 + face);

@@ -122,9 +122,10 @@ TEST(RendererGeometry, FrontoParallelPlaneDepthIsExactAndCoverageMatches) {
     EXPECT_GT(c.covered, 1000);
     EXPECT_EQ(c.interior_mismatched, 0);
     EXPECT_LT(c.max_depth_error, 1e-4) << "at " << distance << " m";
-    std::printf("[ metric   ] fronto-parallel plane at %.1f m: max |depth error| %.3g m, "
-                "%d boundary pixels differ of %d\n",
-                distance, c.max_depth_error, c.mismatched, c.covered);
+    std::printf(
+        "[ metric   ] fronto-parallel plane at %.1f m: max |depth error| %.3g m, "
+        "%d boundary pixels differ of %d\n",
+        distance, c.max_depth_error, c.mismatched, c.covered);
   }
 }
 
@@ -134,8 +135,8 @@ TEST(RendererGeometry, TiltedPlaneDepthIsExact) {
   // A 6 m x 6 m floor-like plane seen obliquely, spanning about 1 m to 5+ m of depth.
   const double s = 6.0;
   const SE3 T_camera_quad(rotation(Vec3(1, 0.15, 0), -1.1), Vec3(0.2, 0.9, 3.4));
-  const RenderOutput out = renderer.render(
-      {instanceOf(makeQuad(s, s, 9), T_camera_quad, 2)}, SE3::identity(), K);
+  const RenderOutput out =
+      renderer.render({instanceOf(makeQuad(s, s, 9), T_camera_quad, 2)}, SE3::identity(), K);
   const PlaneTruth truth = analyticQuad(K, T_camera_quad, s, s);
   const PlaneCheck c = checkQuad(out, truth, 2, 9);
   EXPECT_GT(c.covered, 50000);
@@ -249,9 +250,9 @@ TEST(RendererGeometry, NearerObjectWinsInEveryBuffer) {
   const RenderOutput ab = renderer.render({a, b}, SE3::identity(), K, options);
   const RenderOutput ba = renderer.render({b, a}, SE3::identity(), K, options);
   // Draw order does not matter when depths differ.
-  for (const auto& [x, y] : {std::pair(ab.rgb, ba.rgb), std::pair(ab.depth, ba.depth),
-                             std::pair(ab.instance, ba.instance),
-                             std::pair(ab.surface, ba.surface)}) {
+  for (const auto& [x, y] :
+       {std::pair(ab.rgb, ba.rgb), std::pair(ab.depth, ba.depth),
+        std::pair(ab.instance, ba.instance), std::pair(ab.surface, ba.surface)}) {
     EXPECT_EQ(cv::norm(x, y, cv::NORM_INF), 0.0);
   }
   // Centre: near quad (0.6 m at 2 m = 150 px wide). Between: far quad. Corner: nothing.
@@ -274,8 +275,8 @@ TEST(RendererGeometry, ClippingPlanesCutGeometry) {
   options.far_m = 4.0;
   const auto quad = std::make_shared<const Mesh>(makeQuad(1, 1, 1));
   const auto at = [&](double z) {
-    return renderer.render({{quad, SE3(core::Mat3::Identity(), Vec3(0, 0, z)), 1}},
-                           SE3::identity(), K, options);
+    return renderer.render({{quad, SE3(core::Mat3::Identity(), Vec3(0, 0, z)), 1}}, SE3::identity(),
+                           K, options);
   };
   EXPECT_EQ(cv::countNonZero(at(0.3).instance), 0);
   EXPECT_GT(cv::countNonZero(at(1.0).instance), 0);

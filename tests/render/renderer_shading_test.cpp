@@ -83,10 +83,10 @@ TEST(RendererShading, LightCanBeCarriedByTheCameraAndFrontOrBackFacesShadeAlike)
   options.light_in_camera_frame = true;
   options.light_direction = Vec3(0, 0, -1);  // towards the camera: head-on light
   const SE3 front_facing(Eigen::AngleAxisd(M_PI, Vec3::UnitY()).matrix(), Vec3(0, 0, 2));
-  const RenderOutput front = renderer.render({{mesh, front_facing, 1}}, SE3::identity(), kSmall,
-                                             options);
-  const RenderOutput back = renderer.render({{mesh, ahead(2), 1}}, SE3::identity(), kSmall,
-                                            options);
+  const RenderOutput front =
+      renderer.render({{mesh, front_facing, 1}}, SE3::identity(), kSmall, options);
+  const RenderOutput back =
+      renderer.render({{mesh, ahead(2), 1}}, SE3::identity(), kSmall, options);
   // ambient + diffuse = 1 by default: head-on light shows the albedo itself.
   EXPECT_EQ(front.rgb.at<cv::Vec3b>(60, 80), quad.base_color_bgr);
   EXPECT_EQ(back.rgb.at<cv::Vec3b>(60, 80), quad.base_color_bgr);
@@ -129,9 +129,9 @@ TEST(RendererShading, TextureIsSampledBilinearlyWithRepeatInBgrOrder) {
   const int v = 59;
   for (int u = 0; u < K.width; ++u) {
     if (out.instance.at<std::uint16_t>(v, u) == 0) continue;
-    const double x = (u - K.cx) * 2.0 / K.fx;   // world x of the pixel-centre ray on the quad
-    const double tex_u = (x + 1.0) / 1.0;        // metres from the left edge / texture size
-    const double s = tex_u * 2.0 - 0.5;          // texel space, centres at integers
+    const double x = (u - K.cx) * 2.0 / K.fx;  // world x of the pixel-centre ray on the quad
+    const double tex_u = (x + 1.0) / 1.0;      // metres from the left edge / texture size
+    const double s = tex_u * 2.0 - 0.5;        // texel space, centres at integers
     const double f = s - std::floor(s);
     const bool even = static_cast<long>(std::floor(s)) % 2 == 0;
     const double red_weight = even ? f : 1.0 - f;  // texel 1 is red
@@ -149,8 +149,8 @@ std::vector<MeshInstance> busyScene() {
   cv::Mat checker(64, 64, CV_8UC3);
   for (int y = 0; y < 64; ++y) {
     for (int x = 0; x < 64; ++x) {
-      checker.at<cv::Vec3b>(y, x) = ((x / 8 + y / 8) % 2) ? cv::Vec3b(30, 90, 200)
-                                                          : cv::Vec3b(220, 210, 40 + 2 * x);
+      checker.at<cv::Vec3b>(y, x) =
+          ((x / 8 + y / 8) % 2) ? cv::Vec3b(30, 90, 200) : cv::Vec3b(220, 210, 40 + 2 * x);
     }
   }
   Mesh room = makeBox(Vec3(6, 5, 3), 1, 0.5, true);
