@@ -14,8 +14,8 @@ cv::Mat readLabelImage(const std::string& path, const std::string& kind) {
   if (m.empty()) throw core::InputError(path, "cannot decode " + kind + " (not a PNG?)");
   if (m.depth() != CV_16U) {
     const std::string bits = m.depth() == CV_8U ? "8-bit" : "non-16-bit";
-    throw core::InputError(path, bits + " image; a " + kind +
-                                     " must be a single-channel 16-bit PNG (docs/labels.md)");
+    throw core::InputError(
+        path, bits + " image; a " + kind + " must be a single-channel 16-bit PNG (docs/labels.md)");
   }
   if (m.channels() != 1) {
     throw core::InputError(path, std::to_string(m.channels()) + "-channel image; a " + kind +

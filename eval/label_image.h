@@ -10,7 +10,7 @@ namespace tessera::eval {
 
 /// Prediction values (docs/labels.md). Ground-truth masks use 0 = static and k > 0 = instance k.
 inline constexpr std::uint16_t kLabelStatic = 0;
-inline constexpr std::uint16_t kLabelLastTrack = 65533;          ///< tracks are 1..65533
+inline constexpr std::uint16_t kLabelLastTrack = 65533;         ///< tracks are 1..65533
 inline constexpr std::uint16_t kLabelDynamicNonPlanar = 65534;  ///< person, unassigned motion
 inline constexpr std::uint16_t kLabelUnknown = 65535;           ///< no valid depth / unlabelled
 

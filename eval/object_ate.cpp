@@ -61,8 +61,10 @@ ObjectAtePart evaluatePart(const core::Trajectory& part, const ObjectAteInput& i
     if (ec && gc && go) ref = k;
   }
   if (!ref) {
-    out.note = "no frame of the part has an estimated camera pose and ground-truth camera and "
-               "object poses within " + std::to_string(opt.max_difference) + " s";
+    out.note =
+        "no frame of the part has an estimated camera pose and ground-truth camera and "
+        "object poses within " +
+        std::to_string(opt.max_difference) + " s";
     return out;
   }
   out.reference_stamp = part[*ref].stamp;
@@ -130,8 +132,9 @@ ObjectAteResult computeObjectAte(const ObjectAteInput& in, const ObjectAteOption
     throw core::ParameterError("object ATE: the estimated camera trajectory is empty");
   }
   if (!(opt.max_difference > 0.0) || !(opt.same_frame_tolerance >= 0.0)) {
-    throw core::ParameterError("object ATE: max_difference must be > 0 and "
-                               "same_frame_tolerance >= 0");
+    throw core::ParameterError(
+        "object ATE: max_difference must be > 0 and "
+        "same_frame_tolerance >= 0");
   }
   for (const auto& [est_id, gt_id] : in.est_to_gt) {
     if (!in.est_objects.count(est_id)) {
@@ -155,8 +158,8 @@ ObjectAteResult computeObjectAte(const ObjectAteInput& in, const ObjectAteOption
     e.est_id = est_id;
     e.gt_id = gt_id;
     double max_rmse = -1.0;
-    for (const core::Trajectory& part : splitTrackedParts(est, in.est_camera,
-                                                          opt.same_frame_tolerance)) {
+    for (const core::Trajectory& part :
+         splitTrackedParts(est, in.est_camera, opt.same_frame_tolerance)) {
       e.parts.push_back(evaluatePart(part, in, gt, opt));
       if (e.parts.back().evaluated) {
         ++e.evaluated_parts;
@@ -177,10 +180,10 @@ ObjectAteResult computeObjectAte(const ObjectAteInput& in, const ObjectAteOption
       ++e.visible_moving_frames;
       if (est.closestIndexWithin(t, opt.same_frame_tolerance)) ++e.tracked_frames;
     }
-    e.tracked_fraction = e.visible_moving_frames == 0
-                             ? kNaN
-                             : static_cast<double>(e.tracked_frames) /
-                                   static_cast<double>(e.visible_moving_frames);
+    e.tracked_fraction =
+        e.visible_moving_frames == 0
+            ? kNaN
+            : static_cast<double>(e.tracked_frames) / static_cast<double>(e.visible_moving_frames);
     result.objects.push_back(std::move(e));
   }
   std::sort(result.objects.begin(), result.objects.end(),

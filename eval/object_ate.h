@@ -14,8 +14,9 @@
 namespace tessera::eval {
 
 struct ObjectAteInput {
-  core::Trajectory gt_camera;   ///< camera-to-world, ground-truth world
-  core::Trajectory est_camera;  ///< camera-to-world, the estimate's world; its stamps are the frames
+  core::Trajectory gt_camera;  ///< camera-to-world, ground-truth world
+  /// Camera-to-world in the estimate's world; its stamps are the frames of the run.
+  core::Trajectory est_camera;
   std::map<int, core::Trajectory> gt_objects;   ///< object-to-world, ground-truth world
   std::map<int, core::Trajectory> est_objects;  ///< object-to-world, the estimate's world
   std::map<int, int> est_to_gt;  ///< which ground-truth object each estimated object is
@@ -53,14 +54,14 @@ struct ObjectAteOptions {
 struct ObjectAtePart {
   double first_stamp = 0.0;
   double last_stamp = 0.0;
-  std::size_t poses = 0;        ///< estimated poses in the part
-  bool evaluated = false;       ///< false when no reference frame or no GT pair was found
-  std::string note;             ///< why it was not evaluated
-  double reference_stamp = 0.0; ///< frame f of the anchoring
-  core::SE3 anchor;             ///< C = EstObj(f)^-1 EstCam(f) GTCam(f)^-1 GTObj(f)
+  std::size_t poses = 0;         ///< estimated poses in the part
+  bool evaluated = false;        ///< false when no reference frame or no GT pair was found
+  std::string note;              ///< why it was not evaluated
+  double reference_stamp = 0.0;  ///< frame f of the anchoring
+  core::SE3 anchor;              ///< C = EstObj(f)^-1 EstCam(f) GTCam(f)^-1 GTObj(f)
   /// "se3", "none", or "camera" (fewer than min_alignment_poses pairs, see ObjectAteOptions).
   std::string alignment;
-  AteResult ate;                ///< against the ground-truth object trajectory, TUM rules
+  AteResult ate;  ///< against the ground-truth object trajectory, TUM rules
 };
 
 /// The result for one matched estimated object.
@@ -69,7 +70,7 @@ struct ObjectAteEntry {
   int gt_id = 0;
   std::vector<ObjectAtePart> parts;
   std::size_t evaluated_parts = 0;
-  double max_rmse = 0.0;  ///< max ATE RMSE over evaluated parts (m), NaN when none
+  double max_rmse = 0.0;                  ///< max ATE RMSE over evaluated parts (m), NaN when none
   std::size_t tracked_frames = 0;         ///< visible-and-moving frames with an estimated pose
   std::size_t visible_moving_frames = 0;  ///< frames where the GT object is visible and moving
   double tracked_fraction = 0.0;          ///< the ratio of the two, NaN when the denominator is 0

@@ -22,16 +22,16 @@ struct SegmentationOptions {
 
 /// One frame: images of the same size. Only the CV_16UC1 label images are required.
 struct SegmentationFrame {
-  std::string name;   ///< frame name for per-frame output (the stamp as in the file name)
-  cv::Mat pred;       ///< CV_16UC1 prediction (0 static, 1..65534 dynamic, 65535 unknown)
-  cv::Mat gt;         ///< CV_16UC1 ground truth (0 static, k > 0 instance k)
-  cv::Mat valid;      ///< optional CV_8UC1 or CV_16UC1 (raw depth): nonzero = valid depth
-  std::string pred_source;   ///< file names for error messages (name is used when empty)
+  std::string name;         ///< frame name for per-frame output (the stamp as in the file name)
+  cv::Mat pred;             ///< CV_16UC1 prediction (0 static, 1..65534 dynamic, 65535 unknown)
+  cv::Mat gt;               ///< CV_16UC1 ground truth (0 static, k > 0 instance k)
+  cv::Mat valid;            ///< optional CV_8UC1 or CV_16UC1 (raw depth): nonzero = valid depth
+  std::string pred_source;  ///< file names for error messages (name is used when empty)
   std::string gt_source;
   std::string valid_source;
 };
 
-/// Intersection and union of one label pair (or of the binary "dynamic" label) over frames.
+/// Intersection and union of the binary label "dynamic" in one frame.
 struct FrameIou {
   std::string name;
   std::uint64_t pixels = 0;        ///< pixels counted in this frame

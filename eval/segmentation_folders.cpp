@@ -75,10 +75,10 @@ SegmentationFolderResult evaluateSegmentationFolders(const std::string& pred_dir
     acc.add(f);
   }
   if (acc.frames() == 0) {
-    throw core::InputError(out.pred_folder,
-                           "no label image matches a mask of " + out.gt_folder +
-                               " (numeric names within " + seconds(opt.max_difference) +
-                               " s, other names equal)");
+    throw core::InputError(out.pred_folder, "no label image matches a mask of " + out.gt_folder +
+                                                " (numeric names within " +
+                                                seconds(opt.max_difference) +
+                                                " s, other names equal)");
   }
   out.segmentation = acc.result();
   return out;

@@ -21,7 +21,7 @@ struct SegmentationFolderOptions {
 
 struct SegmentationFolderResult {
   SegmentationResult segmentation;
-  std::string pred_folder;   ///< the folders actually read (after resolving subfolders)
+  std::string pred_folder;  ///< the folders actually read (after resolving subfolders)
   std::string gt_folder;
   std::string depth_folder;  ///< empty without a valid-depth source
   /// Which pixels were counted: "all", "valid-depth" or "labelled" (prediction != 65535).

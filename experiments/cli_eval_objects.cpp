@@ -62,13 +62,16 @@ std::map<int, int> parseMatches(const std::vector<std::string>& specs) {
   std::set<int> gts;
   for (const std::string& s : specs) {
     const std::size_t eq = s.find('=');
-    const std::optional<int> est = eq == std::string::npos ? std::nullopt : parseId(s.substr(0, eq));
-    const std::optional<int> gt = eq == std::string::npos ? std::nullopt : parseId(s.substr(eq + 1));
+    const std::optional<int> est =
+        eq == std::string::npos ? std::nullopt : parseId(s.substr(0, eq));
+    const std::optional<int> gt =
+        eq == std::string::npos ? std::nullopt : parseId(s.substr(eq + 1));
     if (!est || !gt) {
       throw core::ParameterError("--match '" + s + "': expected EST=GT with positive integer ids");
     }
     if (m.count(*est) || !gts.insert(*gt).second) {
-      throw core::ParameterError("--match '" + s + "': each estimate and each ground-truth "
+      throw core::ParameterError("--match '" + s +
+                                 "': each estimate and each ground-truth "
                                  "object may appear once");
     }
     m[*est] = *gt;
@@ -130,7 +133,8 @@ void runObjects(const ObjectsArgs& a) {
   in.gt_objects = readObjectTrajectories((fs::path(a.gt) / "objects").string());
   in.est_objects = readObjectTrajectories((fs::path(a.run) / "objects").string());
   if (in.gt_objects.empty()) {
-    throw core::InputError((fs::path(a.gt) / "objects").string(), "no <id>.txt object trajectories");
+    throw core::InputError((fs::path(a.gt) / "objects").string(),
+                           "no <id>.txt object trajectories");
   }
 
   nlohmann::ordered_json matching;
@@ -160,10 +164,10 @@ void runObjects(const ObjectsArgs& a) {
       if (has_est && has_gt) {
         in.est_to_gt[m.pred_id] = m.gt_id;
       } else {
-        skipped.push_back({{"est", m.pred_id},
-                           {"gt", m.gt_id},
-                           {"reason", has_est ? "no ground-truth trajectory"
-                                              : "no estimated trajectory"}});
+        skipped.push_back(
+            {{"est", m.pred_id},
+             {"gt", m.gt_id},
+             {"reason", has_est ? "no ground-truth trajectory" : "no estimated trajectory"}});
       }
     }
     for (const eval::EstimateChoice& c : r.greedy_per_estimate) {

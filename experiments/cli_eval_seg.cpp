@@ -39,9 +39,7 @@ void printMatches(const char* rule, const std::vector<eval::ObjectMatch>& matche
 nlohmann::ordered_json matchesToJson(const std::vector<eval::ObjectMatch>& matches) {
   nlohmann::ordered_json a = nlohmann::ordered_json::array();
   for (const eval::ObjectMatch& m : matches) {
-    a.push_back({{"gt", m.gt_id},
-                 {"pred", idOrNull(m.pred_id)},
-                 {"iou", m.iou}});
+    a.push_back({{"gt", m.gt_id}, {"pred", idOrNull(m.pred_id)}, {"iou", m.iou}});
   }
   return a;
 }
@@ -67,9 +65,7 @@ nlohmann::ordered_json segToJson(const eval::SegmentationFolderResult& f) {
   }
   nlohmann::ordered_json per_estimate = nlohmann::ordered_json::array();
   for (const eval::EstimateChoice& c : r.greedy_per_estimate) {
-    per_estimate.push_back({{"pred", c.pred_id},
-                            {"gt", idOrNull(c.gt_id)},
-                            {"iou", c.iou}});
+    per_estimate.push_back({{"pred", c.pred_id}, {"gt", idOrNull(c.gt_id)}, {"iou", c.iou}});
   }
   j["objects"] = {
       {"pred_ids", r.pred_ids},
@@ -120,8 +116,7 @@ void registerEvalSegCommand(CLI::App& eval) {
   c->add_option("PRED_DIR", args->pred,
                 "run folder with labels/, or the labels folder (16-bit PNG <stamp>.png)")
       ->required();
-  c->add_option("GT_DIR", args->gt, "sequence folder with masks/, or the masks folder")
-      ->required();
+  c->add_option("GT_DIR", args->gt, "sequence folder with masks/, or the masks folder")->required();
   c->add_option("--valid-depth", args->valid_depth,
                 "depth PNGs (folder or sequence with depth/): count only pixels with depth > 0");
   c->add_flag("--all-pixels", args->all_pixels,

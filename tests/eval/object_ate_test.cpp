@@ -145,8 +145,8 @@ TEST(ObjectAte, ConstantOffsetAfterTheReferenceFrame) {
 
 TEST(ObjectAte, GapsSplitIntoParts) {
   const Trajectory frames = gtCameraTrajectory();
-  const std::vector<Trajectory> parts = splitTrackedParts(estObjectTrajectory(SE3(), SE3()),
-                                                          frames);
+  const std::vector<Trajectory> parts =
+      splitTrackedParts(estObjectTrajectory(SE3(), SE3()), frames);
   ASSERT_EQ(parts.size(), 3u);
   EXPECT_EQ(parts[0].back().stamp, frameStamp(19));
   EXPECT_EQ(parts[1].front().stamp, frameStamp(25));

@@ -35,14 +35,16 @@ cv::Mat labels(int rows, int cols, std::initializer_list<int> values) {
 SegmentationFrame frameA() {
   SegmentationFrame f;
   f.name = "A";
-  f.gt = labels(4, 4, {0, 0, 1, 1,  //
-                       0, 0, 1, 1,  //
-                       2, 2, 0, 0,  //
-                       2, 2, 0, 0});
-  f.pred = labels(4, 4, {0, 5, 5, 5,  //
-                         0, 0, 5, 5,  //
-                         7, 7, 7, 0,  //
-                         U, U, 0, 0});
+  f.gt = labels(4, 4,
+                {0, 0, 1, 1,  //
+                 0, 0, 1, 1,  //
+                 2, 2, 0, 0,  //
+                 2, 2, 0, 0});
+  f.pred = labels(4, 4,
+                  {0, 5, 5, 5,  //
+                   0, 0, 5, 5,  //
+                   7, 7, 7, 0,  //
+                   U, U, 0, 0});
   return f;
 }
 
@@ -115,10 +117,11 @@ TEST(Segmentation, ValidDepthMaskSelectsPixels) {
   // Depth is missing in column 0; the unlabelled pixel at (3, 1) has depth, so it counts (as a
   // static prediction, a miss of object 2).
   SegmentationFrame f = frameA();
-  f.valid = labels(4, 4, {0, 900, 900, 900,  //
-                          0, 900, 900, 900,  //
-                          0, 900, 900, 900,  //
-                          0, 900, 900, 900});
+  f.valid = labels(4, 4,
+                   {0, 900, 900, 900,  //
+                    0, 900, 900, 900,  //
+                    0, 900, 900, 900,  //
+                    0, 900, 900, 900});
   SegmentationResult r = computeSegmentation({f});
   EXPECT_EQ(r.counted_pixels, 12u);
   EXPECT_EQ(r.dynamic_intersection, 5u);
@@ -226,14 +229,13 @@ TEST(SegmentationErrors, EightBitLabels) {
   const std::string path = dir + "/1.5.png";
   ASSERT_TRUE(cv::imwrite(path, cv::Mat::zeros(3, 3, CV_8UC1)));
   EXPECT_EQ(errorOf([&] { readLabelImage(path); }),
-            path + ": 8-bit image; a label image must be a single-channel 16-bit PNG "
-                   "(docs/labels.md)");
+            path +
+                ": 8-bit image; a label image must be a single-channel 16-bit PNG "
+                "(docs/labels.md)");
   fs::remove_all(dir);
 }
 
-TEST(SegmentationErrors, NoFrames) {
-  EXPECT_THROW(computeSegmentation({}), core::ComputeError);
-}
+TEST(SegmentationErrors, NoFrames) { EXPECT_THROW(computeSegmentation({}), core::ComputeError); }
 
 // --- folders -------------------------------------------------------------------------------
 
@@ -258,9 +260,8 @@ TEST_F(SegmentationFolders, MatchesByStampAndAcceptsEitherFolder) {
   put("run/labels/100.005.png", frameA().pred);
   put("run/labels/100.038.png", frameB().pred);
   put("run/labels/200.0.png", frameB().pred);  // matches nothing: ignored
-  for (const auto& [pred_dir, gt_dir] :
-       {std::pair{root_ + "/run", root_ + "/seq"},
-        std::pair{root_ + "/run/labels", root_ + "/seq/masks"}}) {
+  for (const auto& [pred_dir, gt_dir] : {std::pair{root_ + "/run", root_ + "/seq"},
+                                         std::pair{root_ + "/run/labels", root_ + "/seq/masks"}}) {
     const SegmentationFolderResult r = evaluateSegmentationFolders(pred_dir, gt_dir, "");
     EXPECT_EQ(r.pixel_rule, "labelled");
     EXPECT_EQ(r.pred_files, 3u);
@@ -319,8 +320,9 @@ TEST_F(SegmentationFolders, Errors) {
                 "/seq/masks/1.0.png (4x4)");
   ASSERT_TRUE(cv::imwrite(root_ + "/run/labels/1.0.png", cv::Mat::zeros(4, 4, CV_8UC1)));
   EXPECT_EQ(errorOf([&] { evaluateSegmentationFolders(root_ + "/run", root_ + "/seq", ""); }),
-            root_ + "/run/labels/1.0.png: 8-bit image; a predicted label image must be a "
-                    "single-channel 16-bit PNG (docs/labels.md)");
+            root_ +
+                "/run/labels/1.0.png: 8-bit image; a predicted label image must be a "
+                "single-channel 16-bit PNG (docs/labels.md)");
   put("run/labels/1.00.png", frameA().pred);
   EXPECT_EQ(errorOf([&] { evaluateSegmentationFolders(root_ + "/run", root_ + "/seq", ""); }),
             root_ + "/run/labels/1.00.png: same stamp as " + root_ + "/run/labels/1.0.png");
