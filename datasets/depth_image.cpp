@@ -62,12 +62,12 @@ const char* depthName(int depth) {
 cv::Mat readRawDepth(const std::string& path, const std::string& where) {
   const cv::Mat raw = decode(readBytes(path, where), cv::IMREAD_UNCHANGED, where);
   if (raw.depth() != CV_16U) {
-    throw core::InputError(where, std::string("depth image must be 16-bit unsigned, found ") +
-                                      depthName(raw.depth()));
+    throw core::InputError(
+        where, std::string("depth image must be 16-bit unsigned, found ") + depthName(raw.depth()));
   }
   if (raw.channels() != 1) {
-    throw core::InputError(where, "depth image must have 1 channel, found " +
-                                      std::to_string(raw.channels()));
+    throw core::InputError(
+        where, "depth image must have 1 channel, found " + std::to_string(raw.channels()));
   }
   return raw;
 }

@@ -7,10 +7,10 @@
 namespace tessera::datasets {
 
 /// Reads a depth image file as raw CV_16UC1. `where` prefixes error messages and should name the
-/// file (for example "seq/depth/1.png: frame 3"). Throws core::InputError when the file is missing or unreadable,
-/// cannot be decoded (corrupt or not an image), or is not 16-bit single-channel ("depth image
-/// must be 16-bit"): an 8-bit depth would be a quantised or visualisation image, and reading it
-/// as metres would give silently wrong geometry.
+/// file (for example "seq/depth/1.png: frame 3"). Throws core::InputError when the file is missing
+/// or unreadable, cannot be decoded (corrupt or not an image), or is not 16-bit single-channel
+/// ("depth image must be 16-bit"): an 8-bit depth would be a quantised or visualisation image, and
+/// reading it as metres would give silently wrong geometry.
 cv::Mat readRawDepth(const std::string& path, const std::string& where);
 
 /// Reads a colour image (PNG, JPEG, anything OpenCV decodes) as CV_8UC3 in OpenCV's BGR channel

@@ -22,11 +22,10 @@ double parseStamp(const std::string& field, const std::string& where, int column
 void requireIncreasing(double stamp, double previous, int previous_line, const std::string& where,
                        const char* what) {
   if (previous_line == 0 || stamp > previous) return;
-  throw core::InputError(
-      where, std::string(what) + " " + formatStamp(stamp) +
-                 (stamp == previous ? " repeats" : " is smaller than") + " the stamp of line " +
-                 std::to_string(previous_line) +
-                 " (stamps must be sorted and unique)");
+  throw core::InputError(where, std::string(what) + " " + formatStamp(stamp) +
+                                    (stamp == previous ? " repeats" : " is smaller than") +
+                                    " the stamp of line " + std::to_string(previous_line) +
+                                    " (stamps must be sorted and unique)");
 }
 
 }  // namespace

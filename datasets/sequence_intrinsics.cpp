@@ -60,7 +60,8 @@ core::Intrinsics readCameraMatrixFile(const std::string& path) {
     for (int c = 0; c < 3; ++c) m[r][c] = parseDouble(rows[r].fields[c], where, c + 1);
   }
   if (m[0][1] != 0.0 || m[1][0] != 0.0 || m[2][0] != 0.0 || m[2][1] != 0.0 || m[2][2] != 1.0) {
-    throw core::InputError(path, "not a pinhole camera matrix (expected fx 0 cx / 0 fy cy / 0 0 1)");
+    throw core::InputError(path,
+                           "not a pinhole camera matrix (expected fx 0 cx / 0 fy cy / 0 0 1)");
   }
   core::Intrinsics K;
   K.fx = m[0][0];

@@ -11,11 +11,11 @@ namespace tessera::datasets {
 
 /// Where a sequence's intrinsics came from.
 enum class IntrinsicsSource {
-  kOverride,            ///< given by the caller (numbers, a file or a preset name)
-  kIntrinsicsYaml,      ///< <folder>/intrinsics.yaml (Tessera's own form, see Intrinsics::fromYaml)
-  kCameraIntrinsicsTxt, ///< <folder>/camera-intrinsics.txt, a 3x3 matrix (7-Scenes)
-  kCameraYaml,          ///< the first *.yaml in the folder (by name) with a Camera.fx key (ORB-SLAM)
-  kPreset,              ///< none found: the tum-ros-default preset (525 525 319.5 239.5)
+  kOverride,        ///< given by the caller (numbers, a file or a preset name)
+  kIntrinsicsYaml,  ///< <folder>/intrinsics.yaml (Tessera's own form, see Intrinsics::fromYaml)
+  kCameraIntrinsicsTxt,  ///< <folder>/camera-intrinsics.txt, a 3x3 matrix (7-Scenes)
+  kCameraYaml,  ///< the first *.yaml in the folder (by name) with a Camera.fx key (ORB-SLAM)
+  kPreset,      ///< none found: the tum-ros-default preset (525 525 319.5 239.5)
 };
 
 struct SequenceIntrinsics {

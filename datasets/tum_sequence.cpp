@@ -128,9 +128,10 @@ TumSequence::TumSequence(const std::string& folder, const TumSequenceOptions& op
   std::string assoc_file;
   const bool explicit_file = !options_.association_file.empty();
   if (options_.use_association_file) {
-    assoc_file = explicit_file ? resolve(folder_, options_.association_file)
-                               : firstExisting(folder_, {"associations.txt", "rgbd_assoc.txt",
-                                                         "associate.txt"});
+    assoc_file =
+        explicit_file
+            ? resolve(folder_, options_.association_file)
+            : firstExisting(folder_, {"associations.txt", "rgbd_assoc.txt", "associate.txt"});
   }
   std::vector<PendingFrame> from_file;
   if (!assoc_file.empty()) {
@@ -226,15 +227,15 @@ TumSequence::TumSequence(const std::string& folder, const TumSequenceOptions& op
     } else if (const std::string g = firstExisting(folder_, {"groundtruth.txt"}); !g.empty()) {
       gt_file = g;
       if (mode == GroundTruthMode::kAuto) mode = GroundTruthMode::kByStamp;
-    } else if (const std::string t = firstExisting(folder_, {"truth_cam_poses.txt"});
-               !t.empty()) {
+    } else if (const std::string t = firstExisting(folder_, {"truth_cam_poses.txt"}); !t.empty()) {
       gt_file = t;
       if (mode == GroundTruthMode::kAuto) mode = GroundTruthMode::kByOrder;
     } else if (mode == GroundTruthMode::kAuto) {
       mode = GroundTruthMode::kNone;
     } else {
-      throw core::InputError(folder_, "ground truth requested but neither groundtruth.txt nor "
-                                      "truth_cam_poses.txt exists");
+      throw core::InputError(folder_,
+                             "ground truth requested but neither groundtruth.txt nor "
+                             "truth_cam_poses.txt exists");
     }
   }
   groundtruth_info_.mode = mode;
@@ -244,8 +245,8 @@ TumSequence::TumSequence(const std::string& folder, const TumSequenceOptions& op
   groundtruth_info_.poses = groundtruth_.size();
   if (mode == GroundTruthMode::kByStamp) {
     for (TumFrameInfo& f : frames_) {
-      if (const auto j = groundtruth_.closestIndexWithin(f.stamp,
-                                                         options_.groundtruth_max_difference)) {
+      if (const auto j =
+              groundtruth_.closestIndexWithin(f.stamp, options_.groundtruth_max_difference)) {
         f.groundtruth = groundtruth_[*j].pose;
         f.groundtruth_stamp = groundtruth_[*j].stamp;
       }
@@ -262,8 +263,7 @@ TumSequence::TumSequence(const std::string& folder, const TumSequenceOptions& op
     if (rows.size() != rgb.size()) {
       throw core::InputError(gt_file, "ground truth by line order needs one pose per line of " +
                                           rgb_txt + ": " + std::to_string(rows.size()) +
-                                          " poses for " + std::to_string(rgb.size()) +
-                                          " images");
+                                          " poses for " + std::to_string(rgb.size()) + " images");
     }
     for (TumFrameInfo& f : frames_) {
       const TextRow& row = rows[f.rgb_list_index];

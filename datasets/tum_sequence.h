@@ -108,9 +108,9 @@ struct TumFrame {
 
 /// How rgb and depth were paired.
 struct AssociationInfo {
-  bool from_file = false;     ///< true: an association file; false: the TUM rule
-  std::string file;           ///< the association file when from_file
-  double max_difference = 0;  ///< the TUM rule's threshold when !from_file, s
+  bool from_file = false;       ///< true: an association file; false: the TUM rule
+  std::string file;             ///< the association file when from_file
+  double max_difference = 0;    ///< the TUM rule's threshold when !from_file, s
   std::size_t rgb_count = 0;    ///< lines in rgb.txt
   std::size_t depth_count = 0;  ///< lines in depth.txt
   std::size_t pairs = 0;        ///< frames of the sequence
@@ -125,9 +125,9 @@ struct AssociationInfo {
 /// How ground truth was attached.
 struct GroundTruthInfo {
   GroundTruthMode mode = GroundTruthMode::kNone;  ///< kByStamp, kByOrder or kNone after open
-  std::string file;            ///< empty when kNone
-  std::size_t poses = 0;       ///< poses in the file
-  std::size_t covered = 0;     ///< frames with a ground-truth pose
+  std::string file;                               ///< empty when kNone
+  std::size_t poses = 0;                          ///< poses in the file
+  std::size_t covered = 0;                        ///< frames with a ground-truth pose
   std::string describe() const;
 };
 

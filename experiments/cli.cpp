@@ -13,6 +13,7 @@ int runCli(int argc, char** argv) {
   app.set_version_flag("--version", "tessera 0.1.0");
   registerEvalCommands(app);
   registerPriorCommand(app);
+  registerInfoCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

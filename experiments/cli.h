@@ -10,6 +10,8 @@ int runCli(int argc, char** argv);
 /// Registration functions of the subcommands (one per file).
 void registerEvalCommands(CLI::App& app);
 void registerPriorCommand(CLI::App& app);
+/// `info SEQ_DIR` (cli_info.cpp).
+void registerInfoCommand(CLI::App& app);
 /// `eval seg` and `eval objects` (cli_eval_seg.cpp, cli_eval_objects.cpp).
 void registerEvalSegCommand(CLI::App& eval);
 void registerEvalObjectsCommand(CLI::App& eval);

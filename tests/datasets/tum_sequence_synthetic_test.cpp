@@ -227,12 +227,14 @@ TEST(TumSequenceSynthetic, AssociationFileErrors) {
   EXPECT_EQ(e.where(), dir + "/associate.txt:2");
   EXPECT_TRUE(contains(e.what(), "expected 4 columns")) << e.what();
 
-  writeFile(dir + "/associate.txt", "1 rgb/1.png 1.005 depth/1.png\n2 rgb/9.png 2.005 depth/2.png\n");
+  writeFile(dir + "/associate.txt",
+            "1 rgb/1.png 1.005 depth/1.png\n2 rgb/9.png 2.005 depth/2.png\n");
   e = openError(dir);
   EXPECT_EQ(e.where(), dir + "/associate.txt:2");
   EXPECT_TRUE(contains(e.what(), "rgb image 2.000000 rgb/9.png is not listed in")) << e.what();
 
-  writeFile(dir + "/associate.txt", "2 rgb/2.png 2.005 depth/2.png\n1 rgb/1.png 1.005 depth/1.png\n");
+  writeFile(dir + "/associate.txt",
+            "2 rgb/2.png 2.005 depth/2.png\n1 rgb/1.png 1.005 depth/1.png\n");
   e = openError(dir);
   EXPECT_EQ(e.where(), dir + "/associate.txt:2");
   EXPECT_TRUE(contains(e.what(), "sorted")) << e.what();
@@ -253,10 +255,12 @@ TEST(TumSequenceSynthetic, IntrinsicsDiscoveryOrderAndDepthScale) {
 
   // *.yaml with Camera.fx, first by name among those that have the key.
   writeFile(dir + "/a.yaml", "something: 1\n");
-  writeFile(dir + "/c.yaml", "%YAML:1.0\nCamera.fx: 300\nCamera.fy: 301\nCamera.cx: 2\n"
-                             "Camera.cy: 1\n");
-  writeFile(dir + "/b.yaml", "%YAML:1.0\nCamera.fx: 200\nCamera.fy: 201\nCamera.cx: 2\n"
-                             "Camera.cy: 1\n");
+  writeFile(dir + "/c.yaml",
+            "%YAML:1.0\nCamera.fx: 300\nCamera.fy: 301\nCamera.cx: 2\n"
+            "Camera.cy: 1\n");
+  writeFile(dir + "/b.yaml",
+            "%YAML:1.0\nCamera.fx: 200\nCamera.fy: 201\nCamera.cx: 2\n"
+            "Camera.cy: 1\n");
   const TumSequence orb(dir);
   EXPECT_EQ(orb.intrinsics().source, IntrinsicsSource::kCameraYaml);
   EXPECT_EQ(orb.intrinsics().origin, dir + "/b.yaml");

@@ -17,8 +17,7 @@
 namespace tessera::datasets {
 namespace {
 
-std::string writeFile(const std::string& dir, const std::string& name,
-                      const std::string& content) {
+std::string writeFile(const std::string& dir, const std::string& name, const std::string& content) {
   const std::string path = dir + "/" + name;
   std::ofstream(path, std::ios::binary) << content;
   return path;
@@ -187,8 +186,7 @@ TEST(WriteTumTrajectory, RoundTripIsBitExactInStampsAndNanometreInPoses) {
     const Eigen::Quaterniond a = r[i].pose.quaternion(), b = t[i].pose.quaternion();
     EXPECT_LE((a.coeffs() - b.coeffs()).cwiseAbs().maxCoeff(), 1.5e-9) << i;
     // Angle through the log (arccos near 1 cannot resolve angles below ~2e-8 rad).
-    EXPECT_LE(core::logSO3(r[i].pose.rotation().transpose() * t[i].pose.rotation()).norm(),
-              4e-9)
+    EXPECT_LE(core::logSO3(r[i].pose.rotation().transpose() * t[i].pose.rotation()).norm(), 4e-9)
         << i;
   }
 }
