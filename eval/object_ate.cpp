@@ -20,8 +20,9 @@ class VisibilityLookup {
   explicit VisibilityLookup(const std::vector<FrameVisibility>& v) : frames_(v) {
     std::sort(frames_.begin(), frames_.end(),
               [](const FrameVisibility& a, const FrameVisibility& b) { return a.stamp < b.stamp; });
+    // binary_search below needs ascending ids; callers may pass them in any order.
+    for (FrameVisibility& f : frames_) std::sort(f.ids.begin(), f.ids.end());
   }
-  bool known() const { return !frames_.empty(); }
   bool visible(double t, int id, double max_difference) const {
     if (frames_.empty()) return true;
     auto it = std::lower_bound(frames_.begin(), frames_.end(), t,

@@ -328,6 +328,30 @@ TEST_F(SegmentationFolders, Errors) {
             root_ + "/run/labels/1.00.png: same stamp as " + root_ + "/run/labels/1.0.png");
 }
 
+TEST_F(SegmentationFolders, RealTumDepthAsValidPixels) {
+  TESSERA_REQUIRE_DATA(seq, "tum-fr1-desk-9");
+  // Masks named by the rgb stamps (a few ms off the depth stamps), the sequence folder as the
+  // depth source: the counted pixels must be exactly the nonzero depth pixels.
+  std::uint64_t valid = 0;
+  int frames = 0;
+  for (const ImageFile& d : listPngFiles(seq + "/depth")) {
+    const cv::Mat depth = readLabelImage(d.path, "depth image");
+    valid += static_cast<std::uint64_t>(cv::countNonZero(depth));
+    const std::string name = std::to_string(*d.stamp + 0.004);
+    put("seq/masks/" + name + ".png", cv::Mat::zeros(depth.size(), CV_16UC1));
+    put("run/labels/" + name + ".png", cv::Mat(depth.size(), CV_16UC1, cv::Scalar(kLabelUnknown)));
+    ++frames;
+  }
+  ASSERT_GT(frames, 0);
+  const SegmentationFolderResult r =
+      evaluateSegmentationFolders(root_ + "/run", root_ + "/seq", seq);
+  EXPECT_EQ(r.pixel_rule, "valid-depth");
+  EXPECT_EQ(r.segmentation.frames, static_cast<std::size_t>(frames));
+  EXPECT_EQ(r.segmentation.counted_pixels, valid);
+  EXPECT_GT(valid, 0u);
+  EXPECT_TRUE(std::isnan(r.segmentation.dynamic_iou_pooled));  // nothing dynamic
+}
+
 TEST(LabelImage, RoundTripKeepsSixteenBitValues) {
   const std::string dir = testing::makeTempDir("labelrt");
   const cv::Mat m = labels(2, 3, {0, 1, 300, 65533, 65534, 65535});
