@@ -1,0 +1,2 @@
+# Synthetic dynamic planar sequences and augmentation of real ones (issue: synthetic data).
+tessera_add_library(tessera_synth DEPS tessera_datasets)
