@@ -1,5 +1,6 @@
 #include "slam/render/renderer.h"
 
+#include <cmath>
 #include <string>
 
 #include "slam/core/error.h"

@@ -143,8 +143,10 @@ TEST(RendererGeometry, TiltedPlaneDepthIsExact) {
   EXPECT_EQ(c.interior_mismatched, 0);
   EXPECT_GT(c.max_z, 5.0);
   EXPECT_LT(c.max_depth_error, 1e-4);
-  std::printf("[ metric   ] tilted plane (z up to %.2f m): max |depth error| %.3g m\n", c.max_z,
-              c.max_depth_error);
+  std::printf(
+      "[ metric   ] tilted plane (z up to %.2f m): max |depth error| %.3g m, "
+      "%d boundary pixels differ of %d\n",
+      c.max_z, c.max_depth_error, c.mismatched, c.covered);
 }
 
 // A quad smaller than a pixel, centred on a back-projected point, must light exactly the pixel
