@@ -40,7 +40,7 @@ struct RenderOutput {
 /// re-uploaded, and entries of destroyed meshes are freed on the next render().
 class Renderer {
  public:
-  /// Creates the context (~15 ms: context plus shader compilation, so create one per
+  /// Creates the context (6-15 ms: context plus shader compilation, so create one per
   /// generator, not per frame). Throws core::ComputeError if OSMesa or the shaders are
   /// unavailable. A moved-from Renderer may only be assigned to or destroyed.
   Renderer();
