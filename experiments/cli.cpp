@@ -14,6 +14,7 @@ int runCli(int argc, char** argv) {
   registerEvalCommands(app);
   registerPriorCommand(app);
   registerInfoCommand(app);
+  registerSynthCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -15,5 +15,7 @@ void registerInfoCommand(CLI::App& app);
 /// `eval seg` and `eval objects` (cli_eval_seg.cpp, cli_eval_objects.cpp).
 void registerEvalSegCommand(CLI::App& eval);
 void registerEvalObjectsCommand(CLI::App& eval);
+/// `synth`: synthetic sequences (cli_synth.cpp).
+void registerSynthCommand(CLI::App& app);
 
 }  // namespace tessera::experiments

@@ -1,0 +1,270 @@
+#include "datasets/synth/generator.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <memory>
+#include <opencv2/imgcodecs.hpp>
+#include <random>
+
+#include "datasets/drifting_prior.h"
+#include "datasets/synth/parallel_for.h"
+#include "datasets/synth/scene_json.h"
+#include "datasets/synth/scene_model.h"
+#include "datasets/synth/scene_yaml.h"
+#include "datasets/synth/seeds.h"
+#include "datasets/synth/work_queue.h"
+#include "datasets/tum_trajectory.h"
+#include "slam/core/atomic_file.h"
+#include "slam/core/error.h"
+#include "slam/render/renderer.h"
+
+namespace tessera::synth {
+
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+double secondsSince(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+/// Removes the outputs of an earlier generation (a folder with scene.json) so that no stale
+/// frame of a longer run survives next to the new lists.
+void removeStaleOutputs(const std::string& dir) {
+  if (!fs::exists(fs::path(dir) / "scene.json")) return;
+  for (const char* sub : {"rgb", "depth", "masks", "surfaces", "objects", "prior"}) {
+    const fs::path p = fs::path(dir) / sub;
+    if (!fs::is_directory(p)) continue;
+    for (const auto& e : fs::directory_iterator(p)) {
+      const std::string ext = e.path().extension().string();
+      if (e.is_regular_file() && (ext == ".png" || ext == ".txt")) fs::remove(e.path());
+    }
+  }
+}
+
+void writePng(const std::string& path, const cv::Mat& image, int level) {
+  std::vector<uchar> buf;
+  if (!cv::imencode(".png", image, buf, {cv::IMWRITE_PNG_COMPRESSION, level})) {
+    throw core::InputError(path, "PNG encoding failed");
+  }
+  core::writeFileAtomically(path, std::string(buf.begin(), buf.end()));
+}
+
+/// Camera-frame normals per pixel for the sensor's grazing-angle dropout: exact from the
+/// surface planes for planar faces, from back-projected neighbours elsewhere (people).
+cv::Mat cameraNormals(const cv::Mat& depth, const cv::Mat& surface,
+                      const std::vector<cv::Vec3f>& plane_normals, const core::Intrinsics& K) {
+  cv::Mat normals(depth.size(), CV_32FC3);
+  const int W = depth.cols, H = depth.rows;
+  for (int v = 0; v < H; ++v) {
+    const auto* s = surface.ptr<std::uint16_t>(v);
+    auto* n = normals.ptr<cv::Vec3f>(v);
+    for (int u = 0; u < W; ++u) {
+      if (s[u] != 0 && s[u] < plane_normals.size()) {
+        n[u] = plane_normals[s[u]];
+        continue;
+      }
+      n[u] = cv::Vec3f(0, 0, -1);
+      if (u == 0 || v == 0 || u == W - 1 || v == H - 1) continue;
+      const float zl = depth.at<float>(v, u - 1), zr = depth.at<float>(v, u + 1);
+      const float zu = depth.at<float>(v - 1, u), zd = depth.at<float>(v + 1, u);
+      if (zl <= 0 || zr <= 0 || zu <= 0 || zd <= 0) continue;
+      const core::Vec3 dx = K.backProject(u + 1, v, zr) - K.backProject(u - 1, v, zl);
+      const core::Vec3 dy = K.backProject(u, v + 1, zd) - K.backProject(u, v - 1, zu);
+      const core::Vec3 c = dx.cross(dy);
+      const double len = c.norm();
+      if (len > 0) n[u] = cv::Vec3f(static_cast<float>(c.x() / len), static_cast<float>(c.y() / len),
+                                    static_cast<float>(c.z() / len));
+    }
+  }
+  return normals;
+}
+
+/// The exposure gain of every frame: the sensor model's random walk, drawn once in frame order
+/// from its own stream so that frames can be processed in any order.
+std::vector<double> exposureGains(const SensorOptions& o, std::uint64_t seed, int n) {
+  std::vector<double> gains(static_cast<std::size_t>(n), 1.0);
+  if (!o.exposure_drift) return gains;
+  std::mt19937_64 rng(deriveSeed(seed, "exposure"));
+  std::normal_distribution<double> normal(0.0, 1.0);
+  double g = 1.0;
+  for (double& x : gains) {
+    g = std::clamp(g + o.exposure_step * normal(rng), 1.0 - o.exposure_range, 1.0 + o.exposure_range);
+    x = g;
+  }
+  return gains;
+}
+
+struct FrameJob {
+  int index = 0;
+  std::string name;  // "<stamp>.png"
+  render::RenderOutput out;
+  std::vector<cv::Vec3f> plane_normals;  // camera frame, by surface id
+};
+
+struct FrameContext {
+  const Scene* scene;
+  const core::Intrinsics* K;
+  std::string dir;
+  int png_level;
+  const std::vector<double>* gains;
+  std::vector<double>* dynamic_share;
+};
+
+void processFrame(const FrameContext& c, FrameJob& job) {
+  const Scene& scene = *c.scene;
+  cv::Mat& depth = job.out.depth;
+  cv::Mat& rgb = job.out.rgb;
+  if (scene.sensor_enabled) {
+    SensorOptions o = scene.sensor;
+    o.exposure_drift = false;  // applied below from the precomputed walk
+    SensorModel sensor(o);
+    std::mt19937_64 rng(deriveSeed(scene.seed, "frame", static_cast<std::uint64_t>(job.index)));
+    const cv::Mat normals = o.grazing_dropout
+                                ? cameraNormals(depth, job.out.surface, job.plane_normals, *c.K)
+                                : cv::Mat();
+    sensor.applyDepth(depth, normals, *c.K, rng);
+    const double gain = (*c.gains)[static_cast<std::size_t>(job.index)];
+    if (gain != 1.0) rgb.convertTo(rgb, -1, gain);
+    sensor.applyColour(rgb, rng);
+  }
+  cv::Mat depth16(depth.size(), CV_16U);
+  std::size_t valid = 0, dynamic = 0;
+  for (int v = 0; v < depth.rows; ++v) {
+    const float* z = depth.ptr<float>(v);
+    const auto* m = job.out.instance.ptr<std::uint16_t>(v);
+    auto* d = depth16.ptr<std::uint16_t>(v);
+    for (int u = 0; u < depth.cols; ++u) {
+      const double raw = std::round(static_cast<double>(z[u]) * kDepthScale);
+      d[u] = raw > 0 && raw <= 65535 ? static_cast<std::uint16_t>(raw) : 0;
+      if (d[u] != 0) {
+        ++valid;
+        dynamic += m[u] != 0;
+      }
+    }
+  }
+  (*c.dynamic_share)[static_cast<std::size_t>(job.index)] =
+      valid > 0 ? static_cast<double>(dynamic) / static_cast<double>(valid) : 0.0;
+  writePng(c.dir + "/rgb/" + job.name, rgb, c.png_level);
+  writePng(c.dir + "/depth/" + job.name, depth16, c.png_level);
+  writePng(c.dir + "/masks/" + job.name, job.out.instance, c.png_level);
+  writePng(c.dir + "/surfaces/" + job.name, job.out.surface, c.png_level);
+}
+
+std::string imageList(const std::vector<std::string>& names, const std::string& folder,
+                      const std::string& what) {
+  std::string s = "# " + what + "\n# written by tessera synth\n# timestamp filename\n";
+  for (const std::string& n : names) {
+    s += n.substr(0, n.size() - 4) + " " + folder + "/" + n + "\n";
+  }
+  return s;
+}
+
+}  // namespace
+
+std::string priorFileName(double drift) { return fmt::format("drift-{}.txt", drift); }
+
+GenerationResult generateSequence(const Scene& input, const GeneratorOptions& opt) {
+  const Clock::time_point t0 = Clock::now();
+  if (opt.out_dir.empty()) throw core::ParameterError("synth: no output folder");
+  if (opt.png_compression < 0 || opt.png_compression > 9) {
+    throw core::ParameterError("synth: png_compression must be in [0, 9]");
+  }
+  const int threads = resolveThreads(opt.threads);
+  const SceneModel model(input, threads);
+  const Scene& scene = model.scene();
+  const core::Intrinsics& K = model.intrinsics();
+  const int n = opt.frames > 0 ? std::min(opt.frames, model.frames()) : model.frames();
+
+  GenerationResult result;
+  result.out_dir = opt.out_dir;
+  result.frames = n;
+  result.dynamic_share.assign(static_cast<std::size_t>(n), 0.0);
+  core::ensureDirectory(opt.out_dir);
+  removeStaleOutputs(opt.out_dir);
+  for (const char* sub : {"rgb", "depth", "masks", "surfaces", "objects", "prior"}) {
+    core::ensureDirectory(opt.out_dir + "/" + sub);
+  }
+  const std::vector<double> gains = exposureGains(scene.sensor, scene.seed, n);
+  render::Renderer renderer;
+  result.setup_seconds = secondsSince(t0);
+
+  FrameContext ctx{&scene, &K, opt.out_dir, opt.png_compression, &gains, &result.dynamic_share};
+  core::Trajectory gt;
+  std::vector<core::Trajectory> objects(model.objectCount());
+  std::vector<std::string> names;
+  std::vector<render::MeshInstance> instances;
+  const std::size_t surface_count = model.surfaces().size();
+  {
+    WorkQueue queue(threads, static_cast<std::size_t>(2 * threads));
+    for (int i = 0; i < n; ++i) {
+      const double t = frameTime(scene, i);
+      const double stamp = kStampEpoch + t;
+      const core::SE3 T_wc = model.cameraPose(t);
+      gt.push_back(stamp, T_wc);
+      for (std::size_t k = 0; k < objects.size(); ++k) {
+        if (model.objectExists(k, t)) objects[k].push_back(stamp, model.objectPose(k, t));
+      }
+      auto job = std::make_shared<FrameJob>();
+      job->index = i;
+      job->name = datasets::formatStamp(stamp) + ".png";
+      names.push_back(job->name);
+      model.instancesAt(t, instances);
+      renderer.renderInto(instances, T_wc, K, render::RenderOptions{}, job->out);
+      job->plane_normals.assign(surface_count + 1, cv::Vec3f(0, 0, -1));
+      const core::Mat3 R_cw = T_wc.rotation().transpose();
+      for (const SurfaceInfo& s : model.surfaces()) {
+        const core::Vec3 nc = R_cw * model.worldPlane(s, t).first;
+        job->plane_normals[s.id] = cv::Vec3f(static_cast<float>(nc.x()), static_cast<float>(nc.y()),
+                                             static_cast<float>(nc.z()));
+      }
+      queue.submit([&ctx, job] { processFrame(ctx, *job); });
+      if (opt.progress) opt.progress(queue.finished(), static_cast<std::size_t>(n));
+    }
+    queue.wait();
+  }
+  if (opt.progress) opt.progress(static_cast<std::size_t>(n), static_cast<std::size_t>(n));
+
+  double sum = 0.0;
+  for (const double s : result.dynamic_share) {
+    sum += s;
+    result.dynamic_share_max = std::max(result.dynamic_share_max, s);
+  }
+  result.dynamic_share_mean = n > 0 ? sum / n : 0.0;
+
+  const std::string& dir = opt.out_dir;
+  core::writeFileAtomically(dir + "/rgb.txt", imageList(names, "rgb", "color images"));
+  core::writeFileAtomically(dir + "/depth.txt", imageList(names, "depth", "depth maps"));
+  datasets::writeTumTrajectory(dir + "/groundtruth.txt", gt,
+                               "camera-to-world ground truth (tessera synth, scene " + scene.name + ")");
+  for (std::size_t k = 0; k < objects.size(); ++k) {
+    const std::string path = dir + "/objects/" + std::to_string(model.objectInstanceId(k)) + ".txt";
+    const std::string header = "object-to-world pose of '" + scene.objects[k].name +
+                               "' (origin: centre of the stack's base), while it exists";
+    if (objects[k].empty()) {
+      core::writeFileAtomically(path, "# " + header + "\n");
+    } else {
+      datasets::writeTumTrajectory(path, objects[k], header);
+    }
+  }
+  datasets::DriftOptions drift;
+  drift.drift_trans = scene.prior_drift;
+  drift.seed = deriveSeed(scene.seed, "prior");
+  const datasets::DriftingPrior prior = datasets::makeDriftingPrior(gt, drift);
+  datasets::writeTumTrajectory(
+      dir + "/prior/" + priorFileName(scene.prior_drift), prior.prior,
+      fmt::format("odometry-like prior: ground truth + drift {} m/s (tessera synth)", scene.prior_drift));
+  K.toYaml(dir + "/intrinsics.yaml");
+  core::writeFileAtomically(dir + "/scene.yaml", sceneToYaml(scene));
+  SceneJsonInputs json_in{&model, &result, n, opt.png_compression, renderer.description()};
+  core::writeFileAtomically(dir + "/scene.json", formatSceneJson(json_in));
+  result.seconds = secondsSince(t0);
+  return result;
+}
+
+}  // namespace tessera::synth
