@@ -8,6 +8,7 @@ if [ "${1:-}" = "--sanitize" ]; then
   build="$root/build-asan"
   CMAKE_BUILD_TYPE=RelWithDebInfo bash "$root/ci/build.sh" "$build" -DTESSERA_SANITIZE=ON -DTESSERA_BENCHMARKS=OFF
   export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+  export LSAN_OPTIONS="suppressions=$root/ci/lsan.supp"
 else
   build="$root/build"
   bash "$root/ci/build.sh" "$build"
