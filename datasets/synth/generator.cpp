@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <condition_variable>
+#include <mutex>
 #include <cmath>
 #include <filesystem>
 #include <memory>
@@ -47,8 +49,7 @@ void removeStaleOutputs(const std::string& dir) {
   }
 }
 
-void writePng(const std::string& path, const cv::Mat& image, int level) {
-  std::vector<uchar> buf;
+void writePng(const std::string& path, const cv::Mat& image, int level, std::vector<uchar>& buf) {
   if (!cv::imencode(".png", image, buf, {cv::IMWRITE_PNG_COMPRESSION, level})) {
     throw core::InputError(path, "PNG encoding failed");
   }
@@ -100,11 +101,42 @@ std::vector<double> exposureGains(const SensorOptions& o, std::uint64_t seed, in
   return gains;
 }
 
+/// One frame in flight. Jobs are recycled (FreeJobs) so that the render buffers, the 16-bit
+/// depth and the PNG buffer are allocated once per worker, not once per frame.
 struct FrameJob {
   int index = 0;
   std::string name;  // "<stamp>.png"
   render::RenderOutput out;
   std::vector<cv::Vec3f> plane_normals;  // camera frame, by surface id
+  cv::Mat depth16;
+  std::vector<uchar> png;
+};
+
+/// A blocking free list of jobs shared by the rendering thread and the workers.
+class FreeJobs {
+ public:
+  explicit FreeJobs(std::size_t n) {
+    for (std::size_t i = 0; i < n; ++i) free_.push_back(std::make_shared<FrameJob>());
+  }
+  std::shared_ptr<FrameJob> take() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    available_.wait(lock, [this] { return !free_.empty(); });
+    std::shared_ptr<FrameJob> job = std::move(free_.back());
+    free_.pop_back();
+    return job;
+  }
+  void give(std::shared_ptr<FrameJob> job) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      free_.push_back(std::move(job));
+    }
+    available_.notify_one();
+  }
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable available_;
+  std::vector<std::shared_ptr<FrameJob>> free_;
 };
 
 struct FrameContext {
@@ -133,7 +165,8 @@ void processFrame(const FrameContext& c, FrameJob& job) {
     if (gain != 1.0) rgb.convertTo(rgb, -1, gain);
     sensor.applyColour(rgb, rng);
   }
-  cv::Mat depth16(depth.size(), CV_16U);
+  cv::Mat& depth16 = job.depth16;
+  depth16.create(depth.size(), CV_16U);
   std::size_t valid = 0, dynamic = 0;
   for (int v = 0; v < depth.rows; ++v) {
     const float* z = depth.ptr<float>(v);
@@ -150,10 +183,10 @@ void processFrame(const FrameContext& c, FrameJob& job) {
   }
   (*c.dynamic_share)[static_cast<std::size_t>(job.index)] =
       valid > 0 ? static_cast<double>(dynamic) / static_cast<double>(valid) : 0.0;
-  writePng(c.dir + "/rgb/" + job.name, rgb, c.png_level);
-  writePng(c.dir + "/depth/" + job.name, depth16, c.png_level);
-  writePng(c.dir + "/masks/" + job.name, job.out.instance, c.png_level);
-  writePng(c.dir + "/surfaces/" + job.name, job.out.surface, c.png_level);
+  writePng(c.dir + "/rgb/" + job.name, rgb, c.png_level, job.png);
+  writePng(c.dir + "/depth/" + job.name, depth16, c.png_level, job.png);
+  writePng(c.dir + "/masks/" + job.name, job.out.instance, c.png_level, job.png);
+  writePng(c.dir + "/surfaces/" + job.name, job.out.surface, c.png_level, job.png);
 }
 
 std::string imageList(const std::vector<std::string>& names, const std::string& folder,
@@ -201,7 +234,10 @@ GenerationResult generateSequence(const Scene& input, const GeneratorOptions& op
   std::vector<render::MeshInstance> instances;
   const std::size_t surface_count = model.surfaces().size();
   {
-    WorkQueue queue(threads, static_cast<std::size_t>(2 * threads));
+    const std::size_t capacity = static_cast<std::size_t>(threads);
+    // Jobs queued + jobs running + the one being rendered.
+    FreeJobs free_jobs(capacity + static_cast<std::size_t>(threads) + 1);
+    WorkQueue queue(threads, capacity);
     for (int i = 0; i < n; ++i) {
       const double t = frameTime(scene, i);
       const double stamp = kStampEpoch + t;
@@ -210,7 +246,7 @@ GenerationResult generateSequence(const Scene& input, const GeneratorOptions& op
       for (std::size_t k = 0; k < objects.size(); ++k) {
         if (model.objectExists(k, t)) objects[k].push_back(stamp, model.objectPose(k, t));
       }
-      auto job = std::make_shared<FrameJob>();
+      std::shared_ptr<FrameJob> job = free_jobs.take();
       job->index = i;
       job->name = datasets::formatStamp(stamp) + ".png";
       names.push_back(job->name);
@@ -223,7 +259,14 @@ GenerationResult generateSequence(const Scene& input, const GeneratorOptions& op
         job->plane_normals[s.id] = cv::Vec3f(static_cast<float>(nc.x()), static_cast<float>(nc.y()),
                                              static_cast<float>(nc.z()));
       }
-      queue.submit([&ctx, job] { processFrame(ctx, *job); });
+      queue.submit([&ctx, &free_jobs, job] {
+        struct Return {  // hand the job back even when processing throws
+          FreeJobs& jobs;
+          const std::shared_ptr<FrameJob>& job;
+          ~Return() { jobs.give(job); }
+        } give_back{free_jobs, job};
+        processFrame(ctx, *job);
+      });
       if (opt.progress) opt.progress(queue.finished(), static_cast<std::size_t>(n));
     }
     queue.wait();

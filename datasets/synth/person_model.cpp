@@ -97,6 +97,8 @@ PersonModel::PersonModel(const Person& person, std::uint64_t seed, double densit
 
 double PersonModel::shoulderHeight() const { return (kAnkle + kThigh + kShin + 0.03 + kShoulderAbovePivot) * H_; }
 double PersonModel::handLength() const { return 2.0 * kHandLen * H_; }
+std::size_t PersonModel::handMesh() { return kPartHand; }
+std::size_t PersonModel::footMesh() { return kPartFoot; }
 
 std::vector<BodyPart> PersonModel::pose(const BodyMotion& m) const {
   const double H = H_, G = person_.gesture;
@@ -107,17 +109,20 @@ std::vector<BodyPart> PersonModel::pose(const BodyMotion& m) const {
   double lean = 0.0, twist = 0.0, head_yaw = 0.0, head_pitch = 0.0, hip_z = 0.0;
   std::array<double, 2> hip{}, knee{}, shoulder{}, elbow{};
   if (sit) {
+    double lowest = 0.0;
     for (int i = 0; i < 2; ++i) {
-      hip[i] = (88.0 - 6.0 * G * g01(static_cast<std::size_t>(i))) * kDeg;
+      hip[i] = (88.0 - 4.0 * G * g01(static_cast<std::size_t>(i))) * kDeg;
       knee[i] = hip[i];  // shins stay vertical
+      lowest = std::max(lowest, L_th * std::cos(hip[i]) + L_sh);
     }
-    hip_z = kAnkle * H + L_sh;
+    hip_z = kAnkle * H + lowest;  // feet on the floor (seat top ~0.25 H: sittingSeatHeight)
     lean = (4.0 + 6.0 * G * g(0)) * kDeg;
     twist = 12.0 * G * g(1) * kDeg;
     head_yaw = 30.0 * G * g(2) * kDeg;
     head_pitch = 8.0 * G * g(3) * kDeg;
-    shoulder = {(30.0 + 30.0 * G * g01(4)) * kDeg, (25.0 + 30.0 * G * g01(5)) * kDeg};
-    elbow = {(60.0 + 40.0 * G * g01(5)) * kDeg, (65.0 + 40.0 * G * g01(0)) * kDeg};
+    // Forearms between resting forward (lap, armrest) and raised in a gesture.
+    shoulder = {(15.0 + 20.0 * G * g01(4)) * kDeg, (12.0 + 20.0 * G * g01(5)) * kDeg};
+    elbow = {(55.0 + 35.0 * G * g01(5)) * kDeg, (60.0 + 35.0 * G * g01(0)) * kDeg};
   } else {
     const double phase = 2.0 * M_PI * m.distance / (0.8 * H);
     const double a = smoothstep(m.speed / 0.6);
@@ -196,7 +201,8 @@ std::vector<BodyPart> PersonModel::pose(const BodyMotion& m) const {
     }
     add(kPartUpperArm, along(s, e));
     add(kPartForearm, along(e, w));
-    const Vec3 dir = (w - e).normalized();
+    // Pushing palms point straight ahead onto the face; otherwise hands follow the forearm.
+    const Vec3 dir = m.hands ? Vec3::UnitX() : Vec3((w - e).normalized());
     add(kPartHand, along(w, w + 2.0 * kHandLen * H * dir));
   }
   return parts;

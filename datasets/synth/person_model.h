@@ -49,6 +49,10 @@ class PersonModel {
   double shoulderHeight() const;
   /// Distance from the wrist to the hand's far end, metres (hand targets are wrists).
   double handLength() const;
+  /// BodyPart::mesh of the hands and of the feet (ellipsoids along their part z axis; a hand
+  /// reaches handLength() / 2 from its centre along +z).
+  static std::size_t handMesh();
+  static std::size_t footMesh();
 
  private:
   Person person_;

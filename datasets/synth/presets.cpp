@@ -186,8 +186,8 @@ Scene pushClear() {
   Scene s = warehouse("push-clear",
                       "seq1-like: a person pushes the taller stack out of the robot's way while "
                       "the other stack drives ahead; the robot waits, then passes",
-                      101, 22.0);
-  s.camera.path = robot({{0, -5.0, 0}, {5, -3.4, 0, 4}, {13.5, -1.4, 0}, {20, 1.0, 0}}, 0);
+                      101, 23.0);
+  s.camera.path = robot({{0, -5.0, 0}, {5, -3.4, 0, 4}, {14.5, -1.2, 0}, {22, 1.0, 0}}, 0);
   PlanarObject tall = tallStack("tall");
   tall.path = fixed({{0, -1.6, 0.0, 4.5}, {11, -1.6, 2.7}}, 90);
   PlanarObject low = shortStack("short");
@@ -203,7 +203,7 @@ Scene overtake() {
                       "direction, one pushed by a person, one by a hidden robot",
                       105, 24.0);
   std::vector<Stop> cam;
-  appendLine(cam, 2, 22, -5.0, 0, 4.2, 0, 5);
+  appendLine(cam, 2, 23, -5.0, 0, 3.4, 0, 6);
   s.camera.path = robot(cam, 0);
   std::vector<Stop> a, b;
   appendLine(a, 1, 22, -3.2, 1.25, 2.6, 1.25, 4);
@@ -222,11 +222,11 @@ Scene towardEachOther() {
                       "two stacks move toward each other across the view at different depths, "
                       "pass and continue, while the robot creeps forward",
                       103, 16.0);
-  s.camera.path = robot({{0, -3.2, 0, 1}, {15, -1.9, 0.2}}, 0);
+  s.camera.path = robot({{0, -3.3, 0, 1}, {15, -2.1, 0.2}}, 0);
   PlanarObject tall = tallStack("tall");
-  tall.path = fixed({{0, 0.0, 2.6, 1}, {13, 0.0, -2.4}}, -90);
+  tall.path = fixed({{0, -0.5, 2.6, 4}, {15.5, -0.5, -2.4}}, -90);
   PlanarObject low = shortStack("short");
-  low.path = fixed({{0, 1.5, -3.0, 1.5}, {13, 1.5, 3.0}}, 90);
+  low.path = fixed({{0, 1.3, -3.0, 1.5}, {13, 1.3, 3.0}}, 90);
   s.objects = {tall, low};
   s.people = {pusher("pusher", "tall", "#3e8e41")};
   return s;
@@ -239,7 +239,7 @@ Scene transfer() {
                       104, 16.0);
   s.camera.path = robot({{0, -3.6, -0.3, 1}, {15, -2.6, 0.3}}, 5);
   PlanarObject tall = tallStack("tall");
-  tall.path = fixed({{0, -1.2, 3.0, 1}, {12, -1.2, -2.8}}, -90);
+  tall.path = fixed({{0, -1.2, 2.6, 1}, {12, -1.2, -2.6}}, -90);
   PlanarObject low = shortStack("short");
   low.path = fixed({{0, 1.8, -3.0, 2.5}, {14, 1.8, 3.0}}, 90);
   s.objects = {tall, low};
@@ -253,10 +253,12 @@ Scene stopRestart() {
                       "while the other stack passes across",
                       106, 22.0);
   std::vector<Stop> cam;
-  appendLine(cam, 1, 21, -5.0, -0.2, 1.6, -0.2, 4);
+  appendLine(cam, 1, 10, -5.0, -0.2, -2.2, -0.2, 2);
+  cam.back().hold = 3.0;
+  appendLine(cam, 13, 21.5, -2.2, -0.2, 0.9, -0.2, 3);
   s.camera.path = robot(cam, 0);
   PlanarObject tall = tallStack("tall");
-  tall.path = facing({{0, -2.6, 0.2}, {7, -0.4, 0.2, 4}, {18, 3.6, 0.2}}, 0);
+  tall.path = facing({{0, -1.8, 0.2, 1}, {7, -0.4, 0.2, 4}, {18, 3.6, 0.2}}, 0);
   PlanarObject low = shortStack("short");
   low.path = fixed({{0, 4.0, 3.0, 4}, {13, 4.0, -3.0}}, -90);
   s.objects = {tall, low};
@@ -269,7 +271,7 @@ Scene passBehind() {
                       "the shorter stack passes behind the taller one, which a person pushes "
                       "slowly toward the robot's side; the robot moves sideways",
                       107, 18.0);
-  s.camera.path = robot({{0, -3.4, 1.0, 1}, {17, -3.0, -1.0}}, 0);
+  s.camera.path = robot({{0, -2.7, 1.0, 1}, {17, -2.4, -1.0}}, 0);
   PlanarObject tall = tallStack("tall");
   tall.path = fixed({{0, -0.8, 1.4, 2}, {16, -0.8, -0.8}}, -90);
   PlanarObject low = shortStack("short");
@@ -298,26 +300,42 @@ Scene robotTurn() {
 
 Scene longLoop() {
   Scene s = warehouse("long-loop",
-                      "60 s loop around the hall (back to the start for loop closure); the stacks "
-                      "move back and forth in the middle, a person walks across",
-                      109, 60.0);
-  // Rectangle, counter-clockwise, turning in place at the corners (~36 deg/s).
-  s.camera.path = {{0, -4.2, -2.6, 0, 1, false},    {13, 3.8, -2.6, 0, 0, true},
-                   {15.5, 3.8, -2.6, 90, 0, true},  {25, 3.8, 2.4, 90, 0, true},
-                   {27.5, 3.8, 2.4, 180, 0, true},  {40.5, -4.2, 2.4, 180, 0, true},
-                   {43, -4.2, 2.4, 270, 0, true},   {52.5, -4.2, -2.6, 270, 0, true},
-                   {55, -4.2, -2.6, 360, 0, true},  {59.5, -3.8, -2.6, 360, 0, false}};
+                      "80 s loop around the hall, back to the start (loop closure); a person "
+                      "pushes the taller stack to and fro and turns it, the other stack shuttles, "
+                      "a second person walks by",
+                      109, 80.0);
+  // Rectangle, counter-clockwise at ~0.4 m/s, turning in place at the corners (36 deg/s).
+  std::vector<Stop> loop;
+  const double xs[5] = {-4.0, 4.1, 4.1, -4.0, -4.0}, ys[5] = {-2.6, -2.6, 2.4, 2.4, -2.6};
+  const double yaws[4] = {0, 90, 180, 270};
+  double t = 1.0;
+  for (int side = 0; side < 4; ++side) {
+    const double len = std::hypot(xs[side + 1] - xs[side], ys[side + 1] - ys[side]);
+    const double t1 = t + len / 0.4;
+    std::vector<Stop> line;
+    appendLine(line, t, t1, xs[side], ys[side], xs[side + 1], ys[side + 1], 4);
+    for (std::size_t k = 0; k < line.size(); ++k) {
+      // Omnidirectional base: drive along the side, look 50 deg inwards at the middle.
+      s.camera.path.push_back({line[k].t, line[k].x, line[k].y, yaws[side] + 50.0, 0, k == 0 || k + 1 == line.size()});
+    }
+    t = t1 + 2.5;  // the turn
+  }
+  s.camera.path.push_back({t, xs[4], ys[4], 410, 0, true});
   PlanarObject tall = tallStack("tall");
-  tall.path = facing({{0, -2.4, 0.0, 2}, {14, 2.0, 0.0, 3}, {30, -2.4, 0.0, 3}, {46, 2.0, 0.0, 3},
-                      {59, -1.0, 0.0}},
-                     0);
+  tall.path = {{0, -2.2, 0, 0, 2, false},    {16, 1.2, 0, 0, 1, false},   {20, 1.2, 0, 180, 2, false},
+               {38, -2.2, 0, 180, 1, false}, {42, -2.2, 0, 360, 2, false}, {58, 1.2, 0, 360, 1, false},
+               {62, 1.2, 0, 540, 2, false},  {79, -1.0, 0, 540, 0, false}};
   PlanarObject low = shortStack("short");
-  low.path = fixed({{0, 0.6, -1.2, 5}, {20, 0.6, 1.3, 6}, {40, 0.6, -1.2, 5}, {58, 0.6, 1.3}}, 90);
+  low.path = fixed({{0, 3.1, -1.0, 5}, {16, 3.1, 1.0, 8}, {34, 3.1, -1.0, 8}, {52, 3.1, 1.0, 8}, {70, 3.1, -1.0}}, 90);
   s.objects = {tall, low};
   Person walker = person("walker", 1.7, "#d0d0c0", "#3a3a3a");
-  walker.path = facing({{0, 3.0, 3.3, 4}, {12, -3.0, 3.3, 6}, {26, 3.0, 3.3, 10}, {40, -3.0, 3.3, 6},
-                        {54, 3.0, 3.3}},
-                       180);
+  std::vector<Stop> w;
+  appendLine(w, 4, 11, 3.0, 3.3, -3.0, 3.3, 4);
+  w.back().hold = 8;
+  appendLine(w, 19, 26, -3.0, 3.3, 3.0, 3.3, 4);
+  w.back().hold = 20;
+  appendLine(w, 46, 53, 3.0, 3.3, -3.0, 3.3, 4);
+  walker.path = facing(w, 180);
   s.people = {pusher("pusher", "tall", "#b03a2e"), walker};
   return s;
 }
@@ -373,26 +391,27 @@ std::vector<Waypoint> xyzCamera(double duration) {
 
 Scene sitting() {
   Scene s = office("sitting",
-                   "TUM fr3 sitting_xyz-like: two people sit behind a desk gesturing and turning, "
+                   "TUM fr3 sitting_xyz-like: two people sit in front of a desk gesturing and turning, "
                    "the camera moves slowly along x, y and yaw in a static planar office",
-                   109 + 1, 24.0);
+                   110, 24.0);
   s.camera.path = xyzCamera(s.duration);
   for (int i = 0; i < 2; ++i) {
-    const double y = i == 0 ? 0.5 : -0.5;
+    const double y = i == 0 ? 0.55 : -0.55;
     Person p = person(i == 0 ? "left" : "right", i == 0 ? 1.78 : 1.66, i == 0 ? "#7a2e2e" : "#2e4a7a",
                       i == 0 ? "#303030" : "#45506a");
     p.posture = "sit";
     p.gesture = i == 0 ? 1.0 : 0.8;
-    const double base = 180.0;
-    p.path = {{0, 1.55, y, base + (i == 0 ? -8 : 8), 3, false},
-              {7, 1.55, y, base + (i == 0 ? 15 : -12), 2, false},
-              {14, 1.55, y, base + (i == 0 ? -20 : 25), 3, false},
-              {22, 1.55, y, base, 0, false}};
+    // Seated in front of the desk, turned towards the camera, swivelling now and then.
+    const double base = 180.0, x = -0.1;
+    p.path = {{0, x, y, base + (i == 0 ? -8 : 8), 3, false},
+              {7, x, y, base + (i == 0 ? 15 : -12), 2, false},
+              {14, x, y, base + (i == 0 ? -20 : 25), 3, false},
+              {22, x, y, base, 0, false}};
     s.people.push_back(p);
-    s.furniture.push_back(box(std::string("seat-") + (i == 0 ? "l" : "r"), {0.45, 0.45, 0.41},
-                              1.45, y, 0, tex("fabric", "#202428")));
-    s.furniture.push_back(box(std::string("back-") + (i == 0 ? "l" : "r"), {0.06, 0.45, 0.5}, 1.72,
-                              y, 0.41, tex("fabric", "#202428")));
+    const std::string side = i == 0 ? "l" : "r";
+    const double seat = 0.255 * p.height;  // where PersonModel's pelvis rests
+    s.furniture.push_back(box("seat-" + side, {0.45, 0.45, seat}, x - 0.12, y, 0, tex("fabric", "#202428")));
+    s.furniture.push_back(box("back-" + side, {0.06, 0.45, 0.5}, x + 0.2, y, seat, tex("fabric", "#202428")));
   }
   return s;
 }
@@ -404,13 +423,11 @@ Scene walking() {
                    111, 24.0);
   s.camera.path = xyzCamera(s.duration);
   Person a = person("walker-a", 1.8, "#8c2d19", "#1f2a44");
-  a.path = facing({{0, -0.2, 1.9, 1}, {5, -0.2, -1.9, 1.5}, {11, -0.2, 1.9, 1}, {17, -0.2, -1.9, 1.5},
-                   {23, -0.2, 1.2}},
-                  -90);
-  Person b = person("walker-b", 1.68, "#e0c040", "#404040");
-  b.path = facing({{0, 1.6, -1.6, 0.5}, {4, 1.6, 1.6}, {7, -0.9, 1.7}, {11, -0.9, -1.7}, {14, 1.6, -1.7, 1},
-                   {19, 1.6, 1.6}, {23, 0.6, 1.7}},
+  a.path = facing({{0, -0.45, -1.8, 1}, {5, -0.45, 1.8, 1.5}, {11.5, -0.45, -1.8, 1}, {17.5, -0.45, 1.8, 1},
+                   {23, -0.45, -0.6}},
                   90);
+  Person b = person("walker-b", 1.68, "#e0c040", "#404040");
+  b.path = facing({{0, 2.2, 1.3, 6}, {11, -0.7, 1.3, 1}, {15.5, 2.2, 1.3, 2}, {22, 0.9, 1.3}}, 180);
   s.people = {a, b};
   return s;
 }
@@ -420,8 +437,9 @@ Scene staticControl() {
                       "fully static control: the robot drives and turns through the warehouse, "
                       "nothing moves (dynamic share 0)",
                       112, 20.0);
-  s.camera.path = {{0, -4.8, -0.5, 0, 1, false},  {9, -0.6, -0.5, 10, 0, false},
-                   {14, 1.6, 0.6, 45, 0, false},  {19, 2.2, 1.8, 80, 0, false}};
+  s.duration = 24.0;
+  s.camera.path = {{0, -4.8, -0.5, 0, 1, false},  {11, -1.2, -0.5, 10, 0, false},
+                   {17, 1.0, 0.4, 45, 0, false},  {23, 1.7, 1.6, 80, 0, false}};
   return s;
 }
 

@@ -244,10 +244,10 @@ cv::Mat concreteDesign(Rng& rng, cv::Size sz, double ppm, const cv::Vec3f& base,
   cv::threshold(stains, stains, 0.72, 0.0, cv::THRESH_TOZERO);
   modulate(img, stains, -0.35);
   cv::Mat img8 = to8u(img);
-  const int dots = static_cast<int>(sz.area() / (ppm * ppm) * 300);
+  const int dots = static_cast<int>(sz.area() / (ppm * ppm) * 60);
   for (int k = 0; k < dots; ++k) {
     const cv::Point c(uniInt(rng, 0, sz.width - 1), uniInt(rng, 0, sz.height - 1));
-    const float g = static_cast<float>(chance(rng, 0.5) ? uni(rng, 0.45, 0.75) : uni(rng, 1.15, 1.3));
+    const float g = static_cast<float>(chance(rng, 0.5) ? uni(rng, 0.65, 0.85) : uni(rng, 1.1, 1.2));
     cv::circle(img8, c, std::max(1, px(uni(rng, 0.002, 0.006), ppm)), toScalar(base * g),
                cv::FILLED, cv::LINE_AA);
   }
@@ -391,6 +391,20 @@ cv::Mat plasterDesign(Rng& rng, cv::Size sz, double ppm, const cv::Vec3f& base, 
   const int rail = px(height_m - 0.9, ppm);
   cv::line(img8, {0, rail}, {sz.width, rail}, toScalar(base * 0.7f), std::max(1, px(0.03, ppm)));
   const double width_m = sz.width / ppm;
+  // Panel joints and the marks of use (scuffs, pin holes, tape residue): a painted office wall
+  // is never a flat colour, and these are what trackers lock onto between the posters.
+  const double panel = uni(rng, 1.1, 1.3) * ppm;
+  for (double x = uni(rng, 0.2, 1.0) * panel; x < sz.width; x += panel) {
+    cv::line(img8, {static_cast<int>(x), 0}, {static_cast<int>(x), sz.height - skirting},
+             toScalar(base * 0.82f), std::max(1, px(0.004, ppm)));
+  }
+  const int marks = static_cast<int>(sz.area() / (ppm * ppm) * 25);
+  for (int k = 0; k < marks; ++k) {
+    const cv::Point c(uniInt(rng, 0, sz.width - 1), uniInt(rng, 0, sz.height - 1));
+    const float g = static_cast<float>(chance(rng, 0.7) ? uni(rng, 0.6, 0.85) : uni(rng, 1.08, 1.15));
+    const cv::Size axes(px(uni(rng, 0.003, 0.02), ppm), px(uni(rng, 0.002, 0.008), ppm));
+    cv::ellipse(img8, c, axes, uni(rng, 0, 180), 0, 360, toScalar(base * g), cv::FILLED, cv::LINE_AA);
+  }
   const int windows = chance(rng, 0.5) ? uniInt(rng, 1, 2) : 0;
   for (int k = 0; k < windows && width_m > 3.0; ++k) {  // windows with blinds
     const cv::Rect w(px(uni(rng, 0.3, width_m - 1.6), ppm), px(0.6, ppm), px(1.2, ppm),
@@ -409,8 +423,8 @@ cv::Mat ceilingDesign(Rng& rng, cv::Size sz, double ppm, const cv::Vec3f& base) 
   cv::Mat img = fill(sz, base);
   modulate(img, fractal(rng, sz, 0.3 * ppm, 4), 0.04);
   cv::Mat speck = whiteNoise(rng, sz);
-  cv::threshold(speck, speck, 0.75, 0.0, cv::THRESH_TOZERO);
-  modulate(img, speck, -0.9);
+  cv::threshold(speck, speck, 0.93, 0.0, cv::THRESH_TOZERO);
+  modulate(img, speck, -0.4);
   cv::Mat img8 = to8u(img);
   const double tile = 0.6 * ppm;
   const cv::Scalar bar = toScalar(base * 0.8f);
@@ -456,13 +470,13 @@ cv::Mat carpetDesign(Rng& rng, cv::Size sz, double ppm, const cv::Vec3f& base) {
       const float g = along ? grain_u.at<float>(y, x) : grain_v.at<float>(y, x);
       const bool seam = std::fmod(y, tile) < 1.0 || std::fmod(x, tile) < 1.0;
       const double k = tint[static_cast<std::size_t>(r * cols + c)] *
-                       (0.8 + 0.35 * g + 0.12 * fine.at<float>(y, x) + 0.08 * blotch.at<float>(y, x));
+                       (0.8 + 0.3 * g + 0.06 * fine.at<float>(y, x) + 0.08 * blotch.at<float>(y, x));
       o[x] = base * static_cast<float>(seam ? 0.7 * k : k);
     }
   }
   cv::Mat img8 = to8u(img);
   const cv::Vec3f accent(uni(rng, 40, 220), uni(rng, 40, 220), uni(rng, 40, 220));
-  const int flecks = static_cast<int>(sz.area() / (ppm * ppm) * 800);
+  const int flecks = static_cast<int>(sz.area() / (ppm * ppm) * 120);
   for (int k = 0; k < flecks; ++k) {
     const cv::Point c(uniInt(rng, 0, sz.width - 1), uniInt(rng, 0, sz.height - 1));
     cv::circle(img8, c, std::max(1, px(0.002, ppm)), toScalar(accent), cv::FILLED);
@@ -636,14 +650,16 @@ cv::Mat fabricDesign(Rng& rng, cv::Size sz, const cv::Vec3f& base) {
   cv::Mat img = fill(sz, base);
   modulate(img, periodicNoise(rng, sz, 8, 8) - 0.5, 0.25);
   modulate(img, periodicNoise(rng, sz, sz.width / 2, sz.height / 2) - 0.5, 0.15);  // weave
-  const int pattern = uniInt(rng, 0, 3);
+  // Dark cloth (trousers, shoes) stays plain; shirts get stripes or checks now and then.
+  const int pattern = base[0] + base[1] + base[2] < 240.f ? 0 : uniInt(rng, 0, 4) % 3;
   const cv::Vec3f accent(uni(rng, 20, 235), uni(rng, 20, 235), uni(rng, 20, 235));
-  const int period = std::max(4, sz.height / uniInt(rng, 4, 10));
+  // A whole number of periods per tile keeps the pattern seamless.
+  const double period = static_cast<double>(sz.height) / uniInt(rng, 4, 10);
   for (int y = 0; y < sz.height; ++y) {
     auto* o = img.ptr<cv::Vec3f>(y);
     for (int x = 0; x < sz.width; ++x) {
-      const bool band_y = (y % period) < period / 3;
-      const bool band_x = (x % period) < period / 3;
+      const bool band_y = std::fmod(y, period) < period / 3;
+      const bool band_x = std::fmod(x, period) < period / 3;
       if ((pattern == 1 && band_y) || (pattern == 2 && (band_x != band_y))) {
         o[x] = o[x] * 0.4f + accent * 0.6f;
       }
