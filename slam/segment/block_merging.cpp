@@ -1,0 +1,155 @@
+#include "slam/segment/block_merging.h"
+
+#include <algorithm>
+#include <numeric>
+#include <queue>
+
+#include "slam/segment/plane_thresholds.h"
+
+namespace tessera::segment {
+
+namespace {
+
+// A candidate merge of the regions containing blocks a and b, keyed by the MSE of their union
+// when it was queued.
+struct Candidate {
+  float mse;
+  int a, b;
+};
+
+// Min-heap order with a total tie-break, so equal keys pop in the same order on every run.
+struct Later {
+  bool operator()(const Candidate& x, const Candidate& y) const {
+    if (x.mse != y.mse) return x.mse > y.mse;
+    if (x.a != y.a) return x.a > y.a;
+    return x.b > y.b;
+  }
+};
+
+// Greedy agglomeration with lazily updated keys. The heap holds one candidate per block-graph
+// edge; regions are union-find sets of blocks, so an edge always stands for the two regions its
+// blocks currently belong to and adjacency never has to be stored. When a candidate reaches the
+// top, the union of its two current regions is tested exactly; if its MSE grew above the next
+// key it goes back with the true key, else the regions merge. Keys mostly grow as regions grow,
+// so this pops in the order of the eager algorithm (re-key every neighbour after every merge)
+// at a fraction of its cost: the eager version spent 10x more time in heap operations.
+class Clusterer {
+ public:
+  Clusterer(const BlockGrid& grid, const SegmentOptions& o)
+      : grid_(grid), o_(o), merge_cos_(cosDeg(o.merge_max_angle_deg)) {}
+
+  BlockClustering run(int min_pixels) {
+    BlockClustering out;
+    const int nb = grid_.cols * grid_.rows;
+    m_.resize(nb);
+    normal_.resize(nb);
+    normal_stale_.assign(nb, 0);
+    parent_.resize(nb);
+    std::iota(parent_.begin(), parent_.end(), 0);
+    for (int b = 0; b < nb; ++b) {
+      if (grid_.status[b] != BlockStatus::kPlanar) continue;
+      m_[b] = grid_.moments[b];
+      normal_[b] = grid_.normal[b];
+      ++out.initial_nodes;
+    }
+    // Block graph: 4-neighbours whose normals agree within the depth-dependent init angle.
+    std::vector<Candidate> initial;
+    for (int by = 0; by < grid_.rows; ++by) {
+      for (int bx = 0; bx < grid_.cols; ++bx) {
+        const int a = grid_.index(bx, by);
+        if (grid_.status[a] != BlockStatus::kPlanar) continue;
+        const int right = bx + 1 < grid_.cols ? a + 1 : -1;
+        const int down = by + 1 < grid_.rows ? a + grid_.cols : -1;
+        for (int b : {right, down}) {
+          if (b < 0 || grid_.status[b] != BlockStatus::kPlanar) continue;
+          const double z = 0.5 * (m_[a].sz / m_[a].n + m_[b].sz / m_[b].n);
+          if (normal_[a].dot(normal_[b]) < initAngleCos(z, o_)) continue;
+          ++out.initial_edges;
+          double mse;
+          if (acceptable(a, b, mse)) initial.push_back({static_cast<float>(mse), a, b});
+        }
+      }
+    }
+    std::priority_queue<Candidate, std::vector<Candidate>, Later> heap(Later{}, std::move(initial));
+    while (!heap.empty()) {
+      const Candidate c = heap.top();
+      heap.pop();
+      int ra = find(c.a), rb = find(c.b);
+      if (ra == rb) continue;
+      if (ra > rb) std::swap(ra, rb);
+      double mse;
+      if (!acceptable(ra, rb, mse)) continue;
+      const float key = static_cast<float>(mse);
+      if (key > c.mse && !heap.empty() && key > heap.top().mse) {
+        heap.push({key, ra, rb});
+        continue;
+      }
+      // The smaller id survives, so numbering does not depend on the merge order's details.
+      m_[ra] += m_[rb];
+      normal_stale_[ra] = 1;
+      parent_[rb] = ra;
+      ++out.merges;
+    }
+    // Regions with enough support, numbered by size (ties: smallest block id first).
+    std::vector<int> roots;
+    for (int b = 0; b < nb; ++b) {
+      if (grid_.status[b] == BlockStatus::kPlanar && find(b) == b && m_[b].n >= min_pixels) {
+        roots.push_back(b);
+      }
+    }
+    std::stable_sort(roots.begin(), roots.end(),
+                     [&](int x, int y) { return m_[x].n > m_[y].n; });
+    std::vector<int> region_of_root(nb, -1);
+    for (std::size_t i = 0; i < roots.size(); ++i) {
+      region_of_root[roots[i]] = static_cast<int>(i);
+      out.regions.push_back(m_[roots[i]]);
+    }
+    out.block_region.assign(nb, -1);
+    for (int b = 0; b < nb; ++b) {
+      if (grid_.status[b] == BlockStatus::kPlanar) out.block_region[b] = region_of_root[find(b)];
+    }
+    return out;
+  }
+
+ private:
+  int find(int x) {
+    while (parent_[x] != x) {
+      parent_[x] = parent_[parent_[x]];
+      x = parent_[x];
+    }
+    return x;
+  }
+
+  // Normal of a region (a root), re-fitted only when asked after a merge changed it.
+  const core::Vec3& normal(int r) {
+    if (normal_stale_[r]) {
+      normal_[r] = m_[r].normal(m_[r].planeMse());
+      normal_stale_[r] = 0;
+    }
+    return normal_[r];
+  }
+
+  // The merge test on two roots: normals agree and the union's MSE is below T_mse at its depth.
+  bool acceptable(int a, int b, double& mse) {
+    if (normal(a).dot(normal(b)) < merge_cos_) return false;
+    const PlaneMoments m = m_[a] + m_[b];
+    mse = m.planeMse();
+    return mse <= mseThreshold(m.sz / m.n, o_.mse_sigma, o_.mse_eps_merge);
+  }
+
+  const BlockGrid& grid_;
+  const SegmentOptions& o_;
+  const double merge_cos_;
+  std::vector<PlaneMoments> m_;        // per root: moments of the region
+  std::vector<core::Vec3> normal_;     // per root: plane normal, toward the camera
+  std::vector<std::uint8_t> normal_stale_;
+  std::vector<int> parent_;            // union-find over blocks
+};
+
+}  // namespace
+
+BlockClustering clusterBlocks(const BlockGrid& grid, int min_pixels, const SegmentOptions& o) {
+  return Clusterer(grid, o).run(min_pixels);
+}
+
+}  // namespace tessera::segment

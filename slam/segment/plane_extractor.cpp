@@ -1,0 +1,66 @@
+#include "slam/segment/plane_extractor.h"
+
+#include <fmt/format.h>
+
+#include "slam/segment/block_grid.h"
+#include "slam/segment/block_merging.h"
+#include "slam/segment/plane_fragments.h"
+#include "slam/segment/plane_growing.h"
+#include "slam/segment/plane_refinement.h"
+#include "slam/segment/stopwatch.h"
+
+namespace tessera::segment {
+
+double PlaneExtraction::coverage() const {
+  return valid_pixels > 0 ? static_cast<double>(planar_pixels) / valid_pixels : 0.0;
+}
+
+std::string PlaneExtraction::summary() const {
+  return fmt::format(
+      "{} planes, {:.1f} % of valid pixels, {:.2f} ms (cloud {:.2f}, blocks {:.2f}, merge {:.2f}, "
+      "refine {:.2f}); {} of {} blocks accepted, {} merges",
+      planes.size(), 100.0 * coverage(), timings.total_ms, timings.cloud_ms, timings.blocks_ms,
+      timings.merge_ms, timings.refine_ms, accepted_blocks, blocks, merges);
+}
+
+PlaneExtraction extractPlanes(const cv::Mat& depth, const core::Intrinsics& K,
+                              const SegmentOptions& options) {
+  options.validate();
+  Stopwatch sw;
+  const OrganizedCloud cloud = backProjectDepth(depth, K, options.parallel);
+  const double cloud_ms = sw.lap();
+  PlaneExtraction r = extractPlanes(cloud, options);
+  r.timings.cloud_ms = cloud_ms;
+  r.timings.total_ms += cloud_ms;
+  return r;
+}
+
+PlaneExtraction extractPlanes(const OrganizedCloud& cloud, const SegmentOptions& o) {
+  o.validate();
+  PlaneExtraction r;
+  Stopwatch sw;
+  const int w = cloud.width(), h = cloud.height();
+  const int min_pixels = o.minPlanePixelsFor(w, h);
+  r.valid_pixels = cloud.valid_pixels;
+
+  const BlockGrid grid = initBlocks(cloud, o);
+  r.blocks = grid.cols * grid.rows;
+  r.timings.blocks_ms = sw.lap();
+
+  const BlockClustering clustering = clusterBlocks(grid, min_pixels, o);
+  r.accepted_blocks = clustering.initial_nodes;
+  r.merges = clustering.merges;
+  r.timings.merge_ms = sw.lap();
+
+  RefinedLabels refined = refinePlaneLabels(cloud, grid, clustering, o);
+  growPlanes(cloud, refined, o);
+  absorbPlaneFragments(cloud, grid, refined, o.planeFragmentMaxPixelsFor(w, h));
+  r.planes = finalizePlanes(refined, min_pixels, o.parallel);
+  r.labels = refined.labels;
+  for (const Plane& p : r.planes) r.planar_pixels += p.pixels;
+  r.timings.refine_ms = sw.lap();
+  r.timings.total_ms = r.timings.blocks_ms + r.timings.merge_ms + r.timings.refine_ms;
+  return r;
+}
+
+}  // namespace tessera::segment

@@ -1,0 +1,218 @@
+#include "slam/segment/plane_refinement.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include "slam/segment/plane_thresholds.h"
+#include "slam/segment/row_chunks.h"
+
+namespace tessera::segment {
+
+namespace {
+
+constexpr float kNone = -1.0f;  // a candidate that failed a test
+
+}  // namespace
+
+bool LocalTangents::compute(const OrganizedCloud& cloud, int u, int v, float px_per_metre,
+                            const SegmentOptions& o) {
+  const cv::Vec3f& c = cloud.at(u, v);
+  const int radius = std::clamp(static_cast<int>(px_per_metre * c[2] + 0.5f), 1, 16);
+  // Both stencil points must lie on the pixel's surface: valid and without a depth jump (the
+  // stencil spans `radius` neighbour steps, so the tolerance scales with it).
+  const float tol = static_cast<float>(discontinuityThreshold(c[2], o) * radius);
+  auto usable = [&](const cv::Vec3f& p) { return p[2] > 0.0f && std::abs(p[2] - c[2]) <= tol; };
+  has_u = has_v = false;
+  if (u >= radius && u + radius < cloud.width()) {
+    const cv::Vec3f& a = cloud.at(u + radius, v);
+    const cv::Vec3f& b = cloud.at(u - radius, v);
+    if (usable(a) && usable(b)) {
+      tu = a - b;
+      tu2 = tu.dot(tu);
+      has_u = tu2 > 0.0f;
+    }
+  }
+  if (v >= radius && v + radius < cloud.height()) {
+    const cv::Vec3f& a = cloud.at(u, v + radius);
+    const cv::Vec3f& b = cloud.at(u, v - radius);
+    if (usable(a) && usable(b)) {
+      tv = a - b;
+      tv2 = tv.dot(tv);
+      has_v = tv2 > 0.0f;
+    }
+  }
+  return has_u || has_v;
+}
+
+bool LocalTangents::consistentWith(float nx, float ny, float nz, float sin2_max) const {
+  if (has_u) {
+    const float d = nx * tu[0] + ny * tu[1] + nz * tu[2];
+    if (d * d > sin2_max * tu2) return false;
+  }
+  if (has_v) {
+    const float d = nx * tv[0] + ny * tv[1] + nz * tv[2];
+    if (d * d > sin2_max * tv2) return false;
+  }
+  return true;
+}
+
+RefinedLabels refinePlaneLabels(const OrganizedCloud& cloud, const BlockGrid& g,
+                                const BlockClustering& clustering, const SegmentOptions& o) {
+  const int w = cloud.width(), h = cloud.height();
+  const int count = static_cast<int>(clustering.regions.size());
+  RefinedLabels out;
+  out.labels.create(h, w, CV_32SC1);
+  out.planes.reserve(count);
+  for (const PlaneMoments& m : clustering.regions) {
+    const PlaneFit f = fitPlane(m);
+    out.planes.push_back({static_cast<float>(f.normal.x()), static_cast<float>(f.normal.y()),
+                          static_cast<float>(f.normal.z()), static_cast<float>(f.d)});
+  }
+  const std::vector<RegionPlane>& planes = out.planes;
+  const float sin_refine = static_cast<float>(std::sin(o.refine_max_angle_deg * M_PI / 180.0));
+  const float sin2_refine = sin_refine * sin_refine;
+  const float radius = static_cast<float>(o.refineTangentPxPerMetreFor(w));
+  auto regionAt = [&](int bx, int by) {
+    if (bx < 0 || by < 0 || bx >= g.cols || by >= g.rows) return -2;  // outside the image
+    return clustering.block_region[g.index(bx, by)];
+  };
+  out.near_plane.assign(static_cast<std::size_t>(g.cols) * g.rows, 0);
+  // Per block row: moments of what that row assigned, summed in row order afterwards.
+  std::vector<std::vector<PlaneMoments>> partial(g.rows, std::vector<PlaneMoments>(count));
+
+  forEachRowChunk(
+      g.rows, o.parallel,
+      [&](int, int by0, int by1) {
+        for (int by = by0; by < by1; ++by) {
+          std::vector<PlaneMoments>& acc = partial[by];
+          for (int bx = 0; bx < g.cols; ++bx) {
+            const int k = regionAt(bx, by);
+            int u0, u1, v0, v1;
+            g.pixelRange(bx, by, u0, u1, v0, v1, w, h);
+            // Interior blocks keep all their pixels; the image border does not make a block a
+            // boundary block (there is nothing to refine against there).
+            bool interior = k >= 0;
+            constexpr int kSteps[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
+            for (const auto& s : kSteps) {
+              const int r = regionAt(bx + s[0], by + s[1]);
+              if (r != k && r != -2) interior = false;
+            }
+            if (interior) {
+              for (int v = v0; v < v1; ++v) {
+                const cv::Vec3f* p = cloud.xyz.ptr<cv::Vec3f>(v);
+                int* l = out.labels.ptr<int>(v);
+                for (int u = u0; u < u1; ++u) l[u] = p[u][2] > 0.0f ? k : -1;
+              }
+              acc[k] += g.moments[g.index(bx, by)];
+              out.near_plane[g.index(bx, by)] = 1;
+              continue;
+            }
+            for (int v = v0; v < v1; ++v) std::fill_n(out.labels.ptr<int>(v) + u0, u1 - u0, -1);
+            // Candidate planes: those of the 3x3 block neighbourhood, in ascending order.
+            std::array<int, 9> cand;
+            int nc = 0;
+            for (int dy = -1; dy <= 1; ++dy) {
+              for (int dx = -1; dx <= 1; ++dx) {
+                const int r = regionAt(bx + dx, by + dy);
+                if (r >= 0 && std::find(cand.begin(), cand.begin() + nc, r) == cand.begin() + nc) {
+                  cand[nc++] = r;
+                }
+              }
+            }
+            if (nc == 0) continue;
+            out.near_plane[g.index(bx, by)] = 1;
+            std::sort(cand.begin(), cand.begin() + nc);
+            const float sigma = static_cast<float>(o.refine_sigma);
+            const float eps = static_cast<float>(o.refine_eps);
+            for (int v = v0; v < v1; ++v) {
+              const cv::Vec3f* p = cloud.xyz.ptr<cv::Vec3f>(v);
+              int* l = out.labels.ptr<int>(v);
+              for (int u = u0; u < u1; ++u) {
+                const float z = p[u][2];
+                if (z <= 0.0f) continue;
+                const float tol = sigma * z * z + eps;
+                // Distances to the candidates; those beyond the tolerance are out.
+                float dist[9];
+                int ncl = 0;
+                for (int i = 0; i < nc; ++i) {
+                  const RegionPlane& pl = planes[cand[i]];
+                  dist[i] = std::abs(pl.nx * p[u][0] + pl.ny * p[u][1] + pl.nz * z + pl.d);
+                  if (dist[i] < tol) {
+                    ++ncl;
+                  } else {
+                    dist[i] = kNone;
+                  }
+                }
+                if (ncl == 0) continue;
+                // The tangents only once per pixel, and only when a plane passes the distance
+                // test.
+                LocalTangents t;
+                t.compute(cloud, u, v, radius, o);
+                // The nearest plane that passes both tests.
+                for (int round = 0; round < ncl; ++round) {
+                  int best = -1;
+                  for (int i = 0; i < nc; ++i) {
+                    if (dist[i] != kNone && (best < 0 || dist[i] < dist[best])) best = i;
+                  }
+                  const RegionPlane& pl = planes[cand[best]];
+                  if (t.consistentWith(pl.nx, pl.ny, pl.nz, sin2_refine)) {
+                    l[u] = cand[best];
+                    acc[cand[best]].add(p[u][0], p[u][1], z);
+                    break;
+                  }
+                  dist[best] = kNone;
+                }
+              }
+            }
+          }
+        }
+      },
+      1);
+  out.moments.assign(count, PlaneMoments{});
+  for (const auto& row : partial) {
+    for (int k = 0; k < count; ++k) out.moments[k] += row[k];
+  }
+  return out;
+}
+
+std::vector<Plane> finalizePlanes(RefinedLabels& refined, int min_pixels, bool parallel) {
+  const int count = static_cast<int>(refined.moments.size());
+  const std::vector<PlaneMoments>& total = refined.moments;
+  std::vector<int> order;
+  for (int k = 0; k < count; ++k) {
+    if (total[k].n >= std::max(3, min_pixels)) order.push_back(k);
+  }
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int a, int b) { return total[a].n > total[b].n; });
+  std::vector<int> remap(count, -1);
+  std::vector<Plane> planes;
+  bool identity = static_cast<int>(order.size()) == count;
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    remap[order[i]] = static_cast<int>(i);
+    identity = identity && order[i] == static_cast<int>(i);
+    const PlaneMoments& m = total[order[i]];
+    const PlaneFit f = fitPlane(m, /*accurate=*/true);
+    Plane pl;
+    pl.normal = f.normal;
+    pl.d = f.d;
+    pl.pixels = static_cast<int>(m.n);
+    pl.mse = f.mse;
+    pl.centroid = f.centroid;
+    pl.covariance = f.covariance;
+    planes.push_back(pl);
+  }
+  if (identity) return planes;
+  cv::Mat& labels = refined.labels;
+  forEachRowChunk(labels.rows, parallel, [&](int, int v0, int v1) {
+    for (int v = v0; v < v1; ++v) {
+      int* l = labels.ptr<int>(v);
+      for (int u = 0; u < labels.cols; ++u) {
+        if (l[u] >= 0) l[u] = remap[l[u]];
+      }
+    }
+  });
+  return planes;
+}
+
+}  // namespace tessera::segment

@@ -1,0 +1,63 @@
+#pragma once
+// Pixel-level boundary refinement after block merging (PEAC's last step): blocks only follow
+// plane boundaries to within a block, so the boundary blocks of every plane are eroded and
+// their pixels, together with the valid pixels of adjacent rejected blocks, are re-assigned one
+// by one to the nearest adjacent plane when close enough and normal-consistent. Planes are then
+// re-fitted on the refined pixels.
+#include <cmath>
+#include <cstdint>
+#include <opencv2/core.hpp>
+#include <vector>
+
+#include "slam/segment/block_grid.h"
+#include "slam/segment/block_merging.h"
+#include "slam/segment/organized_cloud.h"
+#include "slam/segment/plane.h"
+#include "slam/segment/segment_options.h"
+
+namespace tessera::segment {
+
+/// A region's plane as used for pixel tests: unit normal toward the camera and offset, m.
+struct RegionPlane {
+  float nx, ny, nz, d;
+  float distance(const cv::Vec3f& x) const { return std::abs(nx * x[0] + ny * x[1] + nz * x[2] + d); }
+};
+
+struct RefinedLabels {
+  /// CV_32SC1: region index of the clustering, -1 = none.
+  cv::Mat labels;
+  /// Moments of every region's refined pixels: the interior blocks' moments (already known) plus
+  /// the re-assigned pixels, so the final re-fit never rescans the image.
+  std::vector<PlaneMoments> moments;
+  /// Per block: 1 if a plane block is in its 3x3 block neighbourhood (its pixels were candidates
+  /// for refinement), else 0.
+  std::vector<std::uint8_t> near_plane;
+  /// The regions' planes fitted on their blocks (the refinement's reference planes).
+  std::vector<RegionPlane> planes;
+};
+
+RefinedLabels refinePlaneLabels(const OrganizedCloud& cloud, const BlockGrid& grid,
+                                const BlockClustering& clustering, const SegmentOptions& o);
+
+/// Fits one plane per region on its refined pixels, drops regions with fewer than min_pixels
+/// pixels, renumbers the rest by size (largest first; ties by old index) and rewrites
+/// `refined.labels` in place accordingly.
+std::vector<Plane> finalizePlanes(RefinedLabels& refined, int min_pixels, bool parallel);
+
+/// The surface tangents at a pixel along its image row and column: central differences r px
+/// apart, r = px_per_metre * z clamped to [1, 16]. A pixel is consistent with a plane when each
+/// available tangent is within the refinement angle of the plane: no square root, no normalised
+/// cross product, and a tangent across a depth jump or an invalid pixel is simply not used.
+struct LocalTangents {
+  cv::Vec3f tu, tv;       ///< X(u + r, v) - X(u - r, v) and X(u, v + r) - X(u, v - r), m
+  float tu2 = 0, tv2 = 0; ///< their squared lengths
+  bool has_u = false, has_v = false;
+
+  /// Returns false when neither tangent is available (then every plane is consistent).
+  bool compute(const OrganizedCloud& cloud, int u, int v, float px_per_metre,
+               const SegmentOptions& o);
+  /// |n . t| <= sin(max angle) |t| for each available tangent (n unit).
+  bool consistentWith(float nx, float ny, float nz, float sin2_max) const;
+};
+
+}  // namespace tessera::segment

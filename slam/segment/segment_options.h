@@ -1,0 +1,135 @@
+#pragma once
+// Parameters of stage 1 (planes, super-pixels, region graphs): the one options struct of the
+// stage. Plane defaults are PEAC's (Feng, Taguchi, Kamat, ICRA 2014) converted from millimetres
+// to metres; sizes in pixels are given at VGA (640x480) and scaled with the image (see the
+// *For(width, height) helpers), so a QVGA frame gets 5x5 blocks and 750 px minimum support.
+#include <string>
+
+namespace tessera::segment {
+
+struct SegmentOptions {
+  // ---- Planes: block initialisation -----------------------------------------------------------
+  /// Block side in pixels at VGA. 10 px is PEAC's default: large enough for a stable plane fit
+  /// (100 points), small enough that a block rarely straddles an edge. Scaled with image width.
+  int block_size = 10;
+  /// Largest share of invalid-depth pixels a block may contain and still be fitted. PEAC rejects
+  /// any block with a missing pixel (0); Kinect holes sit mostly at edges, where rejection is what
+  /// we want, and the pixel-level refinement later claims the valid pixels of rejected blocks.
+  double block_max_invalid_fraction = 0.0;
+  /// Depth discontinuity between 4-neighbours inside a block, T_dz(z) = alpha |z| + beta:
+  /// relative part (dimensionless). 0.04 is PEAC's: about 10 quantisation steps of a Kinect at
+  /// 2 m, far above the step between neighbours on any surface tilted less than ~75 deg.
+  double discontinuity_alpha = 0.04;
+  /// Absolute part of T_dz, metres. PEAC's 0.02 keeps the test meaningful close to the camera.
+  double discontinuity_beta = 0.02;
+  /// Depth-dependent MSE threshold T_mse(z) = (sigma z^2 + eps)^2 (m^2; z in m): sigma in 1/m.
+  /// PEAC's 1.6e-6 /mm is 1.6e-3 /m (sigma z^2 in metres: 1.6e-6 * (1000 z)^2 mm = 1.6e-3 z^2 m),
+  /// the quadratic growth of Kinect depth noise with range.
+  double mse_sigma = 1.6e-3;
+  /// eps of T_mse for a block to be accepted at initialisation, metres (PEAC: 5 mm).
+  double mse_eps_init = 0.005;
+  /// eps of T_mse for a merge to be accepted, metres (PEAC: 8 mm): looser than init because a
+  /// large region averages over more depth, quantisation and calibration error.
+  double mse_eps_merge = 0.008;
+  /// Adjacent blocks are linked in the block graph only if their normals differ by less than an
+  /// angle that grows linearly from `init_angle_near_deg` at `init_depth_near` to
+  /// `init_angle_far_deg` at `init_depth_far` (clamped). PEAC: 15 deg at 0.5 m: near blocks have
+  /// precise normals, so a larger difference means a real crease.
+  double init_angle_near_deg = 15.0;
+  /// PEAC: 90 deg at 4 m: far normals are dominated by noise, let the MSE test decide.
+  double init_angle_far_deg = 90.0;
+  /// Depth where the near angle applies, metres (PEAC: 500 mm).
+  double init_depth_near = 0.5;
+  /// Depth where the far angle applies, metres (PEAC: 4000 mm).
+  double init_depth_far = 4.0;
+
+  // ---- Planes: agglomerative merging ---------------------------------------------------------
+  /// Two regions merge only if their normals differ by less than this, degrees (PEAC: cos > cos
+  /// 60 deg). Loose on purpose: the merged-MSE test is the real criterion, this one only stops
+  /// two parallel offset planes with a degenerate small region from merging.
+  double merge_max_angle_deg = 60.0;
+  /// Minimum pixels of a plane at VGA (PEAC: 3000), scaled by (width*height)/(640*480): smaller
+  /// regions are too small for ORB features and reliable per-plane motion later.
+  int min_plane_pixels = 3000;
+
+  // ---- Planes: pixel-level refinement ----------------------------------------------------------
+  /// Pixels of boundary and rejected blocks join an adjacent plane if their point-to-plane
+  /// distance |n.x + d| is below refine_sigma z^2 + refine_eps (metres). PEAC's merge tolerance
+  /// (1.6e-3) bounds the RMS of a region; a single pixel needs about 2.5 standard deviations, and
+  /// PEAC's sigma z^2 is one Kinect v1 standard deviation at range (2 cm at 3.5 m), hence twice
+  /// PEAC's value.
+  double refine_sigma = 3.2e-3;
+  /// See refine_sigma; metres (PEAC's merge eps, 8 mm).
+  double refine_eps = 0.008;
+  /// ... and if the local pixel normal differs from the plane normal by less than this, degrees
+  /// (PEAC's refinement threshold: cos > cos 30 deg). Keeps the foot of a box out of the floor.
+  double refine_max_angle_deg = 30.0;
+  /// Valid non-plane specks of at most this many pixels at VGA (scaled by image area) that are
+  /// enclosed by a single plane join it. 64 px is a quarter of a 16x16 super-pixel cell: smaller
+  /// pieces are noise spikes or rims of dropouts, not objects worth a segment of their own.
+  int plane_fragment_max_pixels = 64;
+  /// Half-width of the central-difference stencil of those tangents, in pixels at VGA per metre
+  /// of depth (scaled with image width; at least 1 px, at most 16). Growing with depth keeps the
+  /// tangent's length (~ r z / f, so ~ z^2) a fixed multiple of the depth noise (~ z^2). 2 px/m
+  /// is the best of 1-4 on the synthetic tests: longer stencils reach across creases, shorter
+  /// ones drown in noise.
+  double refine_tangent_px_per_m = 2.0;
+
+  // ---- Super-pixels (own SLIC restricted to the non-planar valid mask) -------------------------
+  /// Super-pixel grid step in pixels at VGA. 16 px is Co-Fusion's cell size. Scaled with width.
+  int superpixel_size = 16;
+  /// SLIC runs on an image downsampled by this integer factor (2 = QVGA for VGA input) and its
+  /// labels are copied back to full resolution: 4x less work, the budget of the stage is ~2 ms,
+  /// and 16 px cells are 8 px at QVGA, still well resolved.
+  int superpixel_downsample = 2;
+  /// SLIC iterations (Co-Fusion: 5). Centres move little after 3-5 iterations.
+  int superpixel_iterations = 5;
+  /// Colour distance (ITU-R 601 Y'CbCr, 0..255 units) that costs as much as one grid step in
+  /// the image. 10 is SLIC's usual compactness m (there in CIELAB units of similar range);
+  /// larger values give rounder, colour-blind super-pixels.
+  double superpixel_color_scale = 10.0;
+  /// Relative depth difference |dz| / z that costs as much as one grid step. 0.05 (5 cm at 1 m)
+  /// is ~10 noise standard deviations, so super-pixels follow depth edges but not noise.
+  double superpixel_depth_scale = 0.05;
+  /// Connected pieces smaller than this fraction of a cell's area (at the SLIC resolution) are
+  /// merged into a neighbouring super-pixel (SLIC's connectivity step; 0.25 as in SLIC).
+  double superpixel_min_fraction = 0.25;
+
+  // ---- Region graphs -------------------------------------------------------------------------
+  /// Two planes are adjacent in the image if their pixels are separated by at most this many
+  /// non-plane pixels along a row or column, at VGA (scaled). The refinement leaves a 1-3 px seam
+  /// of unassigned pixels at creases; 4 px bridges it.
+  int plane_graph_max_pixel_gap = 4;
+  /// ... and close in 3D if the median 3D distance of their border pixel pairs is below
+  /// plane_graph_gap_abs + plane_graph_gap_rel * z (metres; z the pair's mean depth). 3 cm +
+  /// 3 % of the depth covers the lateral extent of the seam (gap px * z / f) plus noise, and
+  /// rejects an occluding plane in front of a wall (typically >= 10 cm apart).
+  double plane_graph_gap_abs = 0.03;
+  /// See plane_graph_gap_abs; dimensionless.
+  double plane_graph_gap_rel = 0.03;
+  /// Minimum number of border pixel pairs for a plane edge: a couple of pairs are noise.
+  int plane_graph_min_border = 10;
+
+  // ---- Execution -----------------------------------------------------------------------------
+  /// Use cv::parallel_for_ over fixed row chunks. Results are bit-identical either way (fixed
+  /// chunking, reductions in chunk order); false is for profiling single-core cost.
+  bool parallel = true;
+
+  /// Throws core::ParameterError naming the first invalid field (non-positive sizes, angles
+  /// outside (0, 180), non-finite or negative thresholds).
+  void validate() const;
+
+  /// Reads overrides from a YAML file (a map of the field names above; unknown keys are an
+  /// error so typos do not go unnoticed). Throws core::InputError naming the file and key.
+  static SegmentOptions fromYaml(const std::string& path);
+
+  // Scaled pixel sizes for an image of width x height (reference VGA 640x480).
+  int blockSizeFor(int width) const;
+  int minPlanePixelsFor(int width, int height) const;
+  int planeFragmentMaxPixelsFor(int width, int height) const;
+  double refineTangentPxPerMetreFor(int width) const;
+  int superpixelSizeFor(int width) const;
+  int planeGraphGapFor(int width) const;
+};
+
+}  // namespace tessera::segment

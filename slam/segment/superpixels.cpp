@@ -1,0 +1,311 @@
+#include "slam/segment/superpixels.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+
+#include "slam/core/error.h"
+#include "slam/segment/row_chunks.h"
+
+namespace tessera::segment {
+
+namespace {
+
+// Sums over the masked full-resolution children of one SLIC-resolution pixel.
+struct CellSums {
+  float n = 0;
+  float z = 0, x = 0, y = 0;  // 3D point, m
+  float u = 0, v = 0;         // full-resolution pixel coordinates
+  float b = 0, g = 0, r = 0;  // colour
+};
+
+// The centres in structure-of-arrays form: the assignment loop reads 7 floats per candidate.
+struct Centres {
+  std::vector<float> x, y, c0, c1, c2, z, inv_z;
+  std::vector<std::uint8_t> active;
+  void resize(std::size_t n) {
+    for (auto* v : {&x, &y, &c0, &c1, &c2, &z, &inv_z}) v->assign(n, 0.0f);
+    active.assign(n, 0);
+  }
+};
+
+class MaskedSlic {
+ public:
+  MaskedSlic(const cv::Mat& bgr, const OrganizedCloud& cloud, const cv::Mat& plane_labels,
+             const SegmentOptions& o)
+      : o_(o), f_(o.superpixel_downsample) {
+    const int W = cloud.width(), H = cloud.height();
+    w_ = (W + f_ - 1) / f_;
+    h_ = (H + f_ - 1) / f_;
+    step_ = std::max(2.0f, static_cast<float>(o.superpixelSizeFor(W)) / f_);
+    gx_ = std::max(1, static_cast<int>(std::ceil(w_ / step_)));
+    gy_ = std::max(1, static_cast<int>(std::ceil(h_ / step_)));
+    use_color_ = !bgr.empty();
+
+    // One pass over the full-resolution image: sums over the masked children only, so neither
+    // plane pixels nor invalid depth leak into a super-pixel's colour, depth or statistics.
+    sums_.assign(static_cast<std::size_t>(w_) * h_, CellSums{});
+    for (int v = 0; v < H; ++v) {
+      const cv::Vec3f* p = cloud.xyz.ptr<cv::Vec3f>(v);
+      const int* pl = plane_labels.ptr<int>(v);
+      const cv::Vec3b* c = use_color_ ? bgr.ptr<cv::Vec3b>(v) : nullptr;
+      CellSums* row = sums_.data() + static_cast<std::size_t>(v / f_) * w_;
+      for (int x = 0; x < w_; ++x) {
+        CellSums& s = row[x];
+        for (int u = x * f_; u < std::min(W, (x + 1) * f_); ++u) {
+          if (!(p[u][2] > 0.0f) || pl[u] >= 0) continue;
+          s.n += 1;
+          s.x += p[u][0], s.y += p[u][1], s.z += p[u][2];
+          s.u += u, s.v += v;
+          if (c) s.b += c[u][0], s.g += c[u][1], s.r += c[u][2];
+        }
+      }
+    }
+    // Features of the masked SLIC pixels, listed in raster order with per-row offsets.
+    row_start_.assign(h_ + 1, 0);
+    for (int y = 0; y < h_; ++y) {
+      row_start_[y] = static_cast<int>(index_.size());
+      for (int x = 0; x < w_; ++x) {
+        const CellSums& s = sums_[static_cast<std::size_t>(y) * w_ + x];
+        if (s.n == 0) continue;
+        const float inv = 1.0f / s.n;
+        index_.push_back(y * w_ + x);
+        px_.push_back(static_cast<float>(x));
+        py_.push_back(static_cast<float>(y));
+        pz_.push_back(s.z * inv);
+        // ITU-R 601 luma and chroma (0..255): a cheap linear opponent space. CIELAB's
+        // perceptual uniformity is not worth its conversion cost at 16 px granularity.
+        const float b = s.b * inv, g = s.g * inv, r = s.r * inv;
+        const float luma = 0.299f * r + 0.587f * g + 0.114f * b;
+        p0_.push_back(luma);
+        p1_.push_back(128.0f + 0.564f * (b - luma));
+        p2_.push_back(128.0f + 0.713f * (r - luma));
+      }
+    }
+    row_start_[h_] = static_cast<int>(index_.size());
+  }
+
+  // Labels at the SLIC resolution (-1 outside the mask), connected and compact.
+  std::vector<int> run() {
+    const int n = static_cast<int>(index_.size());
+    cell_.resize(n);
+    for (int i = 0; i < n; ++i) cell_[i] = cellOf(px_[i], py_[i]);
+    label_.assign(n, -1);
+    initCentres();
+    for (int it = 0; it < o_.superpixel_iterations; ++it) {
+      assign();
+      update();
+    }
+    return enforceConnectivity();
+  }
+
+  const std::vector<CellSums>& sums() const { return sums_; }
+  int width() const { return w_; }
+
+ private:
+  int cellOf(float x, float y) const {
+    const int cx = std::min(gx_ - 1, static_cast<int>(x / step_));
+    const int cy = std::min(gy_ - 1, static_cast<int>(y / step_));
+    return cy * gx_ + cx;
+  }
+
+  void setCentre(int c, double n, double x, double y, double c0, double c1, double c2, double z) {
+    const double i = 1.0 / n;
+    centres_.x[c] = static_cast<float>(x * i);
+    centres_.y[c] = static_cast<float>(y * i);
+    centres_.c0[c] = static_cast<float>(c0 * i);
+    centres_.c1[c] = static_cast<float>(c1 * i);
+    centres_.c2[c] = static_cast<float>(c2 * i);
+    centres_.z[c] = static_cast<float>(z * i);
+    centres_.inv_z[c] = 1.0f / centres_.z[c];
+  }
+
+  // Centre c = the mean of the pixels `owner` gives it: its grid cell's pixels at the start,
+  // its assigned pixels afterwards. A centre that owns nothing keeps its previous value.
+  void recompute(const std::vector<int>& owner) {
+    const std::size_t nc = static_cast<std::size_t>(gx_) * gy_;
+    std::vector<double> acc(nc * 7, 0.0);
+    for (std::size_t i = 0; i < owner.size(); ++i) {
+      double* a = &acc[owner[i] * 7];
+      a[0] += 1, a[1] += px_[i], a[2] += py_[i], a[3] += p0_[i], a[4] += p1_[i], a[5] += p2_[i],
+          a[6] += pz_[i];
+    }
+    for (std::size_t c = 0; c < nc; ++c) {
+      const double* a = &acc[c * 7];
+      if (a[0] == 0) continue;
+      setCentre(static_cast<int>(c), a[0], a[1], a[2], a[3], a[4], a[5], a[6]);
+      centres_.active[c] = 1;
+    }
+  }
+
+  void initCentres() {
+    centres_.resize(static_cast<std::size_t>(gx_) * gy_);
+    recompute(cell_);
+  }
+
+  void update() { recompute(label_); }
+
+  // Each pixel looks at the centres of the 2x2 cells nearest to it (its own and the neighbours
+  // on the side of the cell it lies in): SLIC's 2S x 2S search window seen from the pixel side,
+  // since a centre more than S away along an axis is outside its window. Rows are then
+  // independent and the loop parallelises without changing the result. A pixel's own cell
+  // always has a centre (seeded from its pixels, never removed), so every masked pixel gets a
+  // label.
+  void assign() {
+    const float inv_s2 = 1.0f / (step_ * step_);
+    const float inv_c2 =
+        use_color_ ? static_cast<float>(1.0 / (o_.superpixel_color_scale * o_.superpixel_color_scale))
+                   : 0.0f;
+    const float inv_d2 =
+        static_cast<float>(1.0 / (o_.superpixel_depth_scale * o_.superpixel_depth_scale));
+    const Centres& C = centres_;
+    forEachRowChunk(h_, o_.parallel, [&](int, int y0, int y1) {
+      for (int i = row_start_[y0]; i < row_start_[y1]; ++i) {
+        const float fx = px_[i] / step_, fy = py_[i] / step_;
+        const int cx = std::min(gx_ - 1, static_cast<int>(fx));
+        const int cy = std::min(gy_ - 1, static_cast<int>(fy));
+        const int x_lo = std::max(0, fx - cx < 0.5f ? cx - 1 : cx);
+        const int y_lo = std::max(0, fy - cy < 0.5f ? cy - 1 : cy);
+        const int x_hi = std::min(gx_ - 1, x_lo + 1);
+        const int y_hi = std::min(gy_ - 1, y_lo + 1);
+        float best = std::numeric_limits<float>::infinity();
+        int best_c = label_[i];
+        for (int ny = y_lo; ny <= y_hi; ++ny) {
+          for (int nx = x_lo; nx <= x_hi; ++nx) {
+            const int c = ny * gx_ + nx;
+            if (!C.active[c]) continue;
+            const float dx = px_[i] - C.x[c], dy = py_[i] - C.y[c];
+            const float d0 = p0_[i] - C.c0[c], d1 = p1_[i] - C.c1[c], d2 = p2_[i] - C.c2[c];
+            const float dz = (pz_[i] - C.z[c]) * C.inv_z[c];  // relative: noise grows with z
+            const float d = (dx * dx + dy * dy) * inv_s2 + (d0 * d0 + d1 * d1 + d2 * d2) * inv_c2 +
+                            dz * dz * inv_d2;
+            if (d < best) {
+              best = d;
+              best_c = c;
+            }
+          }
+        }
+        label_[i] = best_c;
+      }
+    });
+  }
+
+  // SLIC's connectivity step: split every label into 4-connected pieces; a piece smaller than
+  // the minimum joins the finished piece it touches first (in flood order), so the result
+  // depends only on the labels. Final labels are compact, in raster order of first appearance.
+  std::vector<int> enforceConnectivity() {
+    const int min_size =
+        static_cast<int>(std::lround(o_.superpixel_min_fraction * step_ * step_));
+    // Dense maps at the SLIC resolution: SLIC label and final label per pixel.
+    std::vector<int> lab(static_cast<std::size_t>(w_) * h_, -1);
+    for (std::size_t i = 0; i < index_.size(); ++i) lab[index_[i]] = label_[i];
+    std::vector<int> out(lab.size(), -1);
+    std::vector<int> piece, stack;
+    int next = 0;
+    for (int seed : index_) {
+      if (out[seed] >= 0) continue;
+      int adjacent = -1;
+      const int l = lab[seed];
+      piece.clear();
+      stack.assign(1, seed);
+      out[seed] = next;
+      while (!stack.empty()) {
+        const int i = stack.back();
+        stack.pop_back();
+        piece.push_back(i);
+        const int x = i % w_, y = i / w_;
+        const int nbr[4] = {x > 0 ? i - 1 : -1, y > 0 ? i - w_ : -1, x + 1 < w_ ? i + 1 : -1,
+                            y + 1 < h_ ? i + w_ : -1};
+        for (int j : nbr) {
+          if (j < 0 || lab[j] < 0) continue;
+          if (lab[j] == l && out[j] < 0) {
+            out[j] = next;
+            stack.push_back(j);
+          } else if (adjacent < 0 && out[j] >= 0 && out[j] != next) {
+            adjacent = out[j];
+          }
+        }
+      }
+      if (static_cast<int>(piece.size()) < min_size && adjacent >= 0) {
+        for (int i : piece) out[i] = adjacent;
+      } else {
+        ++next;
+      }
+    }
+    return out;
+  }
+
+  const SegmentOptions& o_;
+  int f_;
+  int w_ = 0, h_ = 0;
+  float step_ = 8;
+  int gx_ = 1, gy_ = 1;
+  bool use_color_ = false;
+  std::vector<CellSums> sums_;
+  // Masked SLIC pixels (raster order): dense index, features, grid cell and current label.
+  std::vector<int> index_, row_start_, cell_, label_;
+  std::vector<float> px_, py_, pz_, p0_, p1_, p2_;
+  Centres centres_;
+};
+
+}  // namespace
+
+SuperpixelSegmentation computeSuperpixels(const cv::Mat& bgr, const OrganizedCloud& cloud,
+                                          const cv::Mat& plane_labels, const SegmentOptions& o) {
+  o.validate();
+  const int W = cloud.width(), H = cloud.height();
+  if (plane_labels.type() != CV_32SC1 || plane_labels.size() != cloud.xyz.size()) {
+    throw core::ParameterError("segment: plane labels must be CV_32SC1 of the depth's size");
+  }
+  if (!bgr.empty() && (bgr.type() != CV_8UC3 || bgr.size() != cloud.xyz.size())) {
+    throw core::ParameterError("segment: colour image must be CV_8UC3 of the depth's size (" +
+                               std::to_string(W) + "x" + std::to_string(H) + "), got " +
+                               std::to_string(bgr.cols) + "x" + std::to_string(bgr.rows));
+  }
+  SuperpixelSegmentation out;
+  out.labels.create(H, W, CV_32SC1);
+  MaskedSlic slic(bgr, cloud, plane_labels, o);
+  const std::vector<int> low = slic.run();
+  const int f = o.superpixel_downsample, lw = slic.width();
+  int count = 0;
+  for (int l : low) count = std::max(count, l + 1);
+
+  // Full-resolution labels: a masked pixel takes its SLIC pixel's label.
+  for (int v = 0; v < H; ++v) {
+    const cv::Vec3f* p = cloud.xyz.ptr<cv::Vec3f>(v);
+    const int* pl = plane_labels.ptr<int>(v);
+    const int* lrow = low.data() + static_cast<std::size_t>(v / f) * lw;
+    int* out_row = out.labels.ptr<int>(v);
+    for (int x = 0; x < lw; ++x) {
+      const int l = lrow[x];
+      for (int u = x * f; u < std::min(W, (x + 1) * f); ++u) {
+        out_row[u] = l >= 0 && p[u][2] > 0.0f && pl[u] < 0 ? l : -1;
+      }
+    }
+  }
+  // Statistics from the SLIC pixels' sums (which cover exactly the masked pixels).
+  std::vector<std::array<double, 9>> acc(count, std::array<double, 9>{});
+  const std::vector<CellSums>& sums = slic.sums();
+  for (std::size_t i = 0; i < low.size(); ++i) {
+    if (low[i] < 0) continue;
+    const CellSums& s = sums[i];
+    std::array<double, 9>& a = acc[low[i]];
+    a[0] += s.n, a[1] += s.x, a[2] += s.y, a[3] += s.z, a[4] += s.u, a[5] += s.v, a[6] += s.b,
+        a[7] += s.g, a[8] += s.r;
+  }
+  out.superpixels.resize(count);
+  for (int i = 0; i < count; ++i) {
+    const std::array<double, 9>& a = acc[i];
+    Superpixel& sp = out.superpixels[i];
+    const double inv = 1.0 / a[0];
+    sp.pixels = static_cast<int>(a[0]);
+    sp.mean_depth = a[3] * inv;
+    sp.centroid = core::Vec3(a[1], a[2], a[3]) * inv;
+    sp.image_centroid = Eigen::Vector2d(a[4], a[5]) * inv;
+    sp.mean_bgr = cv::Vec3d(a[6], a[7], a[8]) * inv;
+  }
+  return out;
+}
+
+}  // namespace tessera::segment

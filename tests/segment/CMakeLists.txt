@@ -1,0 +1,1 @@
+tessera_add_test(test_segment DEPS tessera_segment tessera_datasets)
