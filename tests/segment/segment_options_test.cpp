@@ -1,0 +1,93 @@
+// The options struct: validation, scaling with image size, YAML overrides.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+
+#include "slam/core/error.h"
+#include "slam/segment/segment_options.h"
+#include "tests/testing/test_data.h"
+
+namespace tessera::segment {
+namespace {
+
+TEST(SegmentOptions, DefaultsAreValidAndPeacConverted) {
+  const SegmentOptions o;
+  EXPECT_NO_THROW(o.validate());
+  EXPECT_DOUBLE_EQ(o.mse_sigma, 1.6e-3);  // 1.6e-6 /mm in metres
+  EXPECT_DOUBLE_EQ(o.mse_eps_init, 0.005);
+  EXPECT_DOUBLE_EQ(o.mse_eps_merge, 0.008);
+  EXPECT_EQ(o.blockSizeFor(640), 10);
+  EXPECT_EQ(o.minPlanePixelsFor(640, 480), 3000);
+}
+
+TEST(SegmentOptions, PixelSizesScaleWithTheImage) {
+  const SegmentOptions o;
+  EXPECT_EQ(o.blockSizeFor(320), 5);
+  EXPECT_EQ(o.minPlanePixelsFor(320, 240), 750);
+  EXPECT_EQ(o.blockSizeFor(1280), 20);
+  EXPECT_EQ(o.minPlanePixelsFor(1280, 960), 12000);
+  EXPECT_EQ(o.superpixelSizeFor(320), 8);
+  EXPECT_EQ(o.planeFragmentMaxPixelsFor(320, 240), 16);
+  EXPECT_GE(o.blockSizeFor(16), 2);
+}
+
+TEST(SegmentOptions, InvalidValuesAreRejectedByName) {
+  auto expectInvalid = [](SegmentOptions o, const std::string& field) {
+    try {
+      o.validate();
+      ADD_FAILURE() << field << " accepted";
+    } catch (const core::ParameterError& e) {
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+    }
+  };
+  SegmentOptions o;
+  o.block_size = 1;
+  expectInvalid(o, "block_size");
+  o = {};
+  o.mse_eps_merge = -1;
+  expectInvalid(o, "mse_eps_merge");
+  o = {};
+  o.merge_max_angle_deg = 200;
+  expectInvalid(o, "merge_max_angle_deg");
+  o = {};
+  o.init_depth_far = 0.1;
+  expectInvalid(o, "init_depth_far");
+  o = {};
+  o.superpixel_downsample = 20;
+  expectInvalid(o, "superpixel_downsample");
+  o = {};
+  o.refine_eps = std::nan("");
+  expectInvalid(o, "refine_eps");
+}
+
+TEST(SegmentOptions, YamlOverridesAndUnknownKeys) {
+  const std::string dir = tessera::testing::makeTempDir("segment-options");
+  const std::string good = dir + "/good.yaml";
+  std::ofstream(good) << "block_size: 8\nmse_eps_merge: 0.01\nparallel: false\n";
+  const SegmentOptions o = SegmentOptions::fromYaml(good);
+  EXPECT_EQ(o.block_size, 8);
+  EXPECT_DOUBLE_EQ(o.mse_eps_merge, 0.01);
+  EXPECT_FALSE(o.parallel);
+  EXPECT_DOUBLE_EQ(o.mse_sigma, SegmentOptions{}.mse_sigma);
+
+  const std::string typo = dir + "/typo.yaml";
+  std::ofstream(typo) << "blok_size: 8\n";
+  try {
+    SegmentOptions::fromYaml(typo);
+    FAIL() << "expected core::InputError";
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("blok_size"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find(typo), std::string::npos);
+  }
+  const std::string bad = dir + "/bad.yaml";
+  std::ofstream(bad) << "block_size: ten\n";
+  EXPECT_THROW(SegmentOptions::fromYaml(bad), core::InputError);
+  const std::string invalid = dir + "/invalid.yaml";
+  std::ofstream(invalid) << "block_size: 0\n";
+  EXPECT_THROW(SegmentOptions::fromYaml(invalid), core::InputError);
+  EXPECT_THROW(SegmentOptions::fromYaml(dir + "/missing.yaml"), core::InputError);
+}
+
+}  // namespace
+}  // namespace tessera::segment
