@@ -39,10 +39,12 @@ synth::Scene loadScene(const SynthArgs& a) {
   if (a.preset.empty() == a.scene_file.empty()) {
     throw core::ParameterError("synth: give exactly one of --preset NAME and --scene FILE.yaml");
   }
-  synth::Scene s = a.preset.empty() ? synth::loadSceneYaml(a.scene_file) : synth::makePreset(a.preset);
+  synth::Scene s =
+      a.preset.empty() ? synth::loadSceneYaml(a.scene_file) : synth::makePreset(a.preset);
   if (a.seed) s.seed = *a.seed;
   if (a.width || a.height) {
-    if (!a.width || !a.height) throw core::ParameterError("synth: give --width and --height together");
+    if (!a.width || !a.height)
+      throw core::ParameterError("synth: give --width and --height together");
     synth::resizeScene(s, *a.width, *a.height);
   }
   synth::validateScene(s);
@@ -59,7 +61,8 @@ void runSynth(const SynthArgs& a) {
     const auto problems = synth::checkPlausibility(scene);
     for (const std::string& p : problems) std::printf("%s: %s\n", scene.name.c_str(), p.c_str());
     std::printf("%s: %zu plausibility problem(s)\n", scene.name.c_str(), problems.size());
-    if (!problems.empty()) throw core::ComputeError("synth: scene '" + scene.name + "' is not plausible");
+    if (!problems.empty())
+      throw core::ComputeError("synth: scene '" + scene.name + "' is not plausible");
     if (a.out.empty() && a.dump.empty()) return;
   }
   if (!a.dump.empty()) {
@@ -72,7 +75,8 @@ void runSynth(const SynthArgs& a) {
   opt.out_dir = a.out;
   opt.frames = a.frames;
   opt.threads = a.threads;
-  const int total = a.frames > 0 ? std::min(a.frames, synth::frameCount(scene)) : synth::frameCount(scene);
+  const int total =
+      a.frames > 0 ? std::min(a.frames, synth::frameCount(scene)) : synth::frameCount(scene);
   core::ProgressReporter progress("synth " + scene.name, static_cast<std::size_t>(total));
   opt.progress = [&progress](std::size_t done, std::size_t) { progress.update(done); };
   const synth::GenerationResult r = synth::generateSequence(scene, opt);
@@ -81,8 +85,9 @@ void runSynth(const SynthArgs& a) {
       "synth %s: %d frames %dx%d, dynamic share of valid pixels mean %.1f %% max %.1f %%, "
       "%.1f fps (set-up %.1f s), written to %s\n",
       scene.name.c_str(), r.frames, scene.width, scene.height, 100.0 * r.dynamic_share_mean,
-      100.0 * r.dynamic_share_max, r.seconds > r.setup_seconds ? r.frames / (r.seconds - r.setup_seconds) : 0.0,
-      r.setup_seconds, r.out_dir.c_str());
+      100.0 * r.dynamic_share_max,
+      r.seconds > r.setup_seconds ? r.frames / (r.seconds - r.setup_seconds) : 0.0, r.setup_seconds,
+      r.out_dir.c_str());
 }
 
 }  // namespace

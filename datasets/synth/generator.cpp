@@ -4,11 +4,11 @@
 
 #include <algorithm>
 #include <chrono>
-#include <condition_variable>
-#include <mutex>
 #include <cmath>
+#include <condition_variable>
 #include <filesystem>
 #include <memory>
+#include <mutex>
 #include <opencv2/imgcodecs.hpp>
 #include <random>
 
@@ -79,8 +79,9 @@ cv::Mat cameraNormals(const cv::Mat& depth, const cv::Mat& surface,
       const core::Vec3 dy = K.backProject(u, v + 1, zd) - K.backProject(u, v - 1, zu);
       const core::Vec3 c = dx.cross(dy);
       const double len = c.norm();
-      if (len > 0) n[u] = cv::Vec3f(static_cast<float>(c.x() / len), static_cast<float>(c.y() / len),
-                                    static_cast<float>(c.z() / len));
+      if (len > 0)
+        n[u] = cv::Vec3f(static_cast<float>(c.x() / len), static_cast<float>(c.y() / len),
+                         static_cast<float>(c.z() / len));
     }
   }
   return normals;
@@ -95,7 +96,8 @@ std::vector<double> exposureGains(const SensorOptions& o, std::uint64_t seed, in
   std::normal_distribution<double> normal(0.0, 1.0);
   double g = 1.0;
   for (double& x : gains) {
-    g = std::clamp(g + o.exposure_step * normal(rng), 1.0 - o.exposure_range, 1.0 + o.exposure_range);
+    g = std::clamp(g + o.exposure_step * normal(rng), 1.0 - o.exposure_range,
+                   1.0 + o.exposure_range);
     x = g;
   }
   return gains;
@@ -283,8 +285,9 @@ GenerationResult generateSequence(const Scene& input, const GeneratorOptions& op
   const std::string& dir = opt.out_dir;
   core::writeFileAtomically(dir + "/rgb.txt", imageList(names, "rgb", "color images"));
   core::writeFileAtomically(dir + "/depth.txt", imageList(names, "depth", "depth maps"));
-  datasets::writeTumTrajectory(dir + "/groundtruth.txt", gt,
-                               "camera-to-world ground truth (tessera synth, scene " + scene.name + ")");
+  datasets::writeTumTrajectory(
+      dir + "/groundtruth.txt", gt,
+      "camera-to-world ground truth (tessera synth, scene " + scene.name + ")");
   for (std::size_t k = 0; k < objects.size(); ++k) {
     const std::string path = dir + "/objects/" + std::to_string(model.objectInstanceId(k)) + ".txt";
     const std::string header = "object-to-world pose of '" + scene.objects[k].name +
@@ -301,7 +304,8 @@ GenerationResult generateSequence(const Scene& input, const GeneratorOptions& op
   const datasets::DriftingPrior prior = datasets::makeDriftingPrior(gt, drift);
   datasets::writeTumTrajectory(
       dir + "/prior/" + priorFileName(scene.prior_drift), prior.prior,
-      fmt::format("odometry-like prior: ground truth + drift {} m/s (tessera synth)", scene.prior_drift));
+      fmt::format("odometry-like prior: ground truth + drift {} m/s (tessera synth)",
+                  scene.prior_drift));
   K.toYaml(dir + "/intrinsics.yaml");
   core::writeFileAtomically(dir + "/scene.yaml", sceneToYaml(scene));
   SceneJsonInputs json_in{&model, &result, n, opt.png_compression, renderer.description()};

@@ -15,7 +15,8 @@ int resolveThreads(int threads) {
 }
 
 void parallelFor(std::size_t n, int threads, const std::function<void(std::size_t)>& fn) {
-  const std::size_t workers = std::min<std::size_t>(n, static_cast<std::size_t>(resolveThreads(threads)));
+  const std::size_t workers =
+      std::min<std::size_t>(n, static_cast<std::size_t>(resolveThreads(threads)));
   std::atomic<std::size_t> next{0};
   std::exception_ptr error;
   std::mutex error_mutex;

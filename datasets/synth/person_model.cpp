@@ -19,7 +19,18 @@ using core::Vec3;
 
 constexpr double kDeg = M_PI / 180.0;
 enum Part : std::size_t {
-  kPartTorso, kPartPelvis, kPartHead, kPartHair, kPartNeck, kPartUpperArm, kPartForearm, kPartHand, kPartThigh, kPartShin, kPartFoot, kPartParts
+  kPartTorso,
+  kPartPelvis,
+  kPartHead,
+  kPartHair,
+  kPartNeck,
+  kPartUpperArm,
+  kPartForearm,
+  kPartHand,
+  kPartThigh,
+  kPartShin,
+  kPartFoot,
+  kPartParts
 };
 
 // Proportions as fractions of the standing height (after Winter's anthropometric table,
@@ -66,36 +77,48 @@ PersonModel::PersonModel(const Person& person, std::uint64_t seed, double densit
     gesture_phase_[k] = phase(rng);
   }
   constexpr double kTile = 0.5;  // metres covered by one repeat of a clothing texture
-  const cv::Mat shirt = makeTileTexture(person.shirt, deriveSeed(seed, "shirt"), kTile, density_scale);
+  const cv::Mat shirt =
+      makeTileTexture(person.shirt, deriveSeed(seed, "shirt"), kTile, density_scale);
   const cv::Mat trousers =
       makeTileTexture(person.trousers, deriveSeed(seed, "trousers"), kTile, density_scale);
-  const cv::Mat skin =
-      makeTileTexture(TextureSpec{"skin", 0, person.skin}, deriveSeed(seed, "skin"), kTile, density_scale);
+  const cv::Mat skin = makeTileTexture(TextureSpec{"skin", 0, person.skin},
+                                       deriveSeed(seed, "skin"), kTile, density_scale);
   static const char* kHairColours[] = {"#1a1410", "#3b2a1c", "#7a5a34", "#8c8c8c", "#c9a86a"};
   const cv::Mat hair = makeTileTexture(
       TextureSpec{"skin", 0, kHairColours[std::uniform_int_distribution<int>(0, 4)(rng)]},
       deriveSeed(seed, "hair"), kTile, density_scale);
-  const cv::Mat shoes =
-      makeTileTexture(TextureSpec{"fabric", 0, "#202020"}, deriveSeed(seed, "shoes"), kTile, density_scale);
+  const cv::Mat shoes = makeTileTexture(TextureSpec{"fabric", 0, "#202020"},
+                                        deriveSeed(seed, "shoes"), kTile, density_scale);
   const bool short_sleeves = std::uniform_real_distribution<double>(0, 1)(rng) < 0.4;
   const double H = H_;
   meshes_.resize(kPartParts);
-  meshes_[kPartTorso] = finish(render::makeEllipsoid({0.068 * H, 0.108 * H, 0.165 * H}, 28, 14, kTile), shirt);
-  meshes_[kPartPelvis] = finish(render::makeEllipsoid({0.062 * H, 0.098 * H, 0.065 * H}, 24, 12, kTile), trousers);
-  meshes_[kPartHead] = finish(render::makeEllipsoid({0.05 * H, 0.044 * H, 0.064 * H}, 24, 12, kTile), skin);
-  meshes_[kPartHair] = finish(render::makeEllipsoid({0.053 * H, 0.047 * H, 0.05 * H}, 24, 12, kTile), hair);
+  meshes_[kPartTorso] =
+      finish(render::makeEllipsoid({0.068 * H, 0.108 * H, 0.165 * H}, 28, 14, kTile), shirt);
+  meshes_[kPartPelvis] =
+      finish(render::makeEllipsoid({0.062 * H, 0.098 * H, 0.065 * H}, 24, 12, kTile), trousers);
+  meshes_[kPartHead] =
+      finish(render::makeEllipsoid({0.05 * H, 0.044 * H, 0.064 * H}, 24, 12, kTile), skin);
+  meshes_[kPartHair] =
+      finish(render::makeEllipsoid({0.053 * H, 0.047 * H, 0.05 * H}, 24, 12, kTile), hair);
   meshes_[kPartNeck] = finish(render::makeCapsule(0.024 * H, 0.1 * H, 16, 4, kTile), skin);
   meshes_[kPartUpperArm] =
       finish(render::makeCapsule(0.025 * H, (kUpperArmLen + 0.05) * H, 16, 4, kTile), shirt);
-  meshes_[kPartForearm] = finish(render::makeCapsule(0.021 * H, (kForearmLen + 0.042) * H, 16, 4, kTile),
-                             short_sleeves ? skin : shirt);
-  meshes_[kPartHand] = finish(render::makeEllipsoid({0.024 * H, 0.014 * H, kHandLen * H}, 16, 8, kTile), skin);
-  meshes_[kPartThigh] = finish(render::makeCapsule(0.038 * H, (kThigh + 0.076) * H, 18, 4, kTile), trousers);
-  meshes_[kPartShin] = finish(render::makeCapsule(0.029 * H, (kShin + 0.058) * H, 16, 4, kTile), trousers);
-  meshes_[kPartFoot] = finish(render::makeEllipsoid({0.07 * H, 0.028 * H, 0.024 * H}, 16, 8, kTile), shoes);
+  meshes_[kPartForearm] =
+      finish(render::makeCapsule(0.021 * H, (kForearmLen + 0.042) * H, 16, 4, kTile),
+             short_sleeves ? skin : shirt);
+  meshes_[kPartHand] =
+      finish(render::makeEllipsoid({0.024 * H, 0.014 * H, kHandLen * H}, 16, 8, kTile), skin);
+  meshes_[kPartThigh] =
+      finish(render::makeCapsule(0.038 * H, (kThigh + 0.076) * H, 18, 4, kTile), trousers);
+  meshes_[kPartShin] =
+      finish(render::makeCapsule(0.029 * H, (kShin + 0.058) * H, 16, 4, kTile), trousers);
+  meshes_[kPartFoot] =
+      finish(render::makeEllipsoid({0.07 * H, 0.028 * H, 0.024 * H}, 16, 8, kTile), shoes);
 }
 
-double PersonModel::shoulderHeight() const { return (kAnkle + kThigh + kShin + 0.03 + kShoulderAbovePivot) * H_; }
+double PersonModel::shoulderHeight() const {
+  return (kAnkle + kThigh + kShin + 0.03 + kShoulderAbovePivot) * H_;
+}
 double PersonModel::handLength() const { return 2.0 * kHandLen * H_; }
 std::size_t PersonModel::handMesh() { return kPartHand; }
 std::size_t PersonModel::footMesh() { return kPartFoot; }
@@ -187,7 +210,8 @@ std::vector<BodyPart> PersonModel::pose(const BodyMotion& m) const {
         e = s + L_ua * u;
         w = s + (L_ua + L_fa) * u;
       } else {
-        const double ca = std::clamp((L_ua * L_ua + d * d - L_fa * L_fa) / (2 * L_ua * d), -1.0, 1.0);
+        const double ca =
+            std::clamp((L_ua * L_ua + d * d - L_fa * L_fa) / (2 * L_ua * d), -1.0, 1.0);
         Vec3 perp = Vec3(0, side * 0.3, -1.0);  // elbows down and a little out
         perp = (perp - perp.dot(u) * u).normalized();
         e = s + L_ua * (ca * u + std::sqrt(1 - ca * ca) * perp);
@@ -195,7 +219,9 @@ std::vector<BodyPart> PersonModel::pose(const BodyMotion& m) const {
       }
     } else {
       const double abd = 0.08;
-      e = s + L_ua * (Rt * Vec3(std::sin(shoulder[i]), side * abd, -std::cos(shoulder[i]))).normalized();
+      e = s +
+          L_ua *
+              (Rt * Vec3(std::sin(shoulder[i]), side * abd, -std::cos(shoulder[i]))).normalized();
       const double f = shoulder[i] + elbow[i];
       w = e + L_fa * (Rt * Vec3(std::sin(f), side * abd, -std::cos(f))).normalized();
     }

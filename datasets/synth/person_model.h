@@ -56,7 +56,7 @@ class PersonModel {
 
  private:
   Person person_;
-  double H_;  // height
+  double H_;                               // height
   std::array<double, 6> gesture_freq_{};   // rad/s
   std::array<double, 6> gesture_phase_{};  // rad
   std::vector<std::shared_ptr<const render::Mesh>> meshes_;

@@ -1,10 +1,11 @@
 #include "datasets/synth/plausibility.h"
 
+#include <fmt/format.h>
+
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <fmt/format.h>
 #include <set>
 
 #include "datasets/synth/scene_geometry.h"
@@ -35,8 +36,10 @@ bool overlaps(const Rect& a, const Rect& b) {
     for (const double ang : {r->yaw, r->yaw + M_PI / 2}) {
       const Vec2 axis(std::cos(ang), std::sin(ang));
       double amin = 1e18, amax = -1e18, bmin = 1e18, bmax = -1e18;
-      for (const Vec2& p : ca) amin = std::min(amin, p.dot(axis)), amax = std::max(amax, p.dot(axis));
-      for (const Vec2& p : cb) bmin = std::min(bmin, p.dot(axis)), bmax = std::max(bmax, p.dot(axis));
+      for (const Vec2& p : ca)
+        amin = std::min(amin, p.dot(axis)), amax = std::max(amax, p.dot(axis));
+      for (const Vec2& p : cb)
+        bmin = std::min(bmin, p.dot(axis)), bmax = std::max(bmax, p.dot(axis));
       if (amax < bmin + 1e-3 || bmax < amin + 1e-3) return false;
     }
   }
@@ -71,7 +74,8 @@ bool collide(const Body& a, const Body& b) {
 bool outside(const Body& b, const core::Vec3& room) {
   const double hx = room.x() / 2, hy = room.y() / 2;
   if (b.circle) {
-    return std::abs(b.centre.x()) + b.radius > hx + 1e-3 || std::abs(b.centre.y()) + b.radius > hy + 1e-3;
+    return std::abs(b.centre.x()) + b.radius > hx + 1e-3 ||
+           std::abs(b.centre.y()) + b.radius > hy + 1e-3;
   }
   for (const Vec2& p : b.rect.corners()) {
     if (std::abs(p.x()) > hx + 1e-3 || std::abs(p.y()) > hy + 1e-3) return true;
@@ -99,8 +103,8 @@ std::vector<std::string> checkPlausibility(const Scene& scene, const Plausibilit
   for (const FurnitureBox& f : scene.furniture) {
     if (f.position.z() > 0.3) continue;  // on a table or a pile: its support is checked instead
     furniture.push_back({"furniture '" + f.name + "'", false,
-                         Rect{Vec2(f.position.x(), f.position.y()), Vec2(f.size.x() / 2, f.size.y() / 2),
-                              f.yaw_deg * M_PI / 180.0}});
+                         Rect{Vec2(f.position.x(), f.position.y()),
+                              Vec2(f.size.x() / 2, f.size.y() / 2), f.yaw_deg * M_PI / 180.0}});
   }
   std::vector<WaypointPath> object_paths;
   for (const PlanarObject& o : scene.objects) object_paths.emplace_back(o.path);
@@ -134,8 +138,9 @@ std::vector<std::string> checkPlausibility(const Scene& scene, const Plausibilit
       object_index.push_back(static_cast<int>(k));
       const PlanarPose v = object_paths[k].velocity(t);
       if (std::hypot(v.x, v.y) > opt.object_max_speed) {
-        report(t, "speed" + o.name, fmt::format("object '{}' moves at {:.2f} m/s (limit {:.2f})", o.name,
-                                                std::hypot(v.x, v.y), opt.object_max_speed));
+        report(t, "speed" + o.name,
+               fmt::format("object '{}' moves at {:.2f} m/s (limit {:.2f})", o.name,
+                           std::hypot(v.x, v.y), opt.object_max_speed));
       }
     }
     for (std::size_t k = 0; k < scene.people.size(); ++k) {
@@ -152,20 +157,23 @@ std::vector<std::string> checkPlausibility(const Scene& scene, const Plausibilit
       const PlanarPose q2 = person_at(k, t + 0.01);
       const double speed = std::hypot(q2.x - q.x, q2.y - q.y) / 0.01;
       if (speed > opt.person_max_speed) {
-        report(t, "speed" + p.name, fmt::format("person '{}' walks at {:.2f} m/s (limit {:.2f})", p.name,
-                                                speed, opt.person_max_speed));
+        report(t, "speed" + p.name,
+               fmt::format("person '{}' walks at {:.2f} m/s (limit {:.2f})", p.name, speed,
+                           opt.person_max_speed));
       }
     }
     const PlanarPose c = camera.at(t);
     const Body robot{"the robot", true, {}, Vec2(c.x, c.y), opt.robot_radius};
     const PlanarPose cv = camera.velocity(t);
     if (std::hypot(cv.x, cv.y) > opt.robot_max_speed) {
-      report(t, "robot-speed", fmt::format("the robot drives at {:.2f} m/s (limit {:.2f})",
-                                           std::hypot(cv.x, cv.y), opt.robot_max_speed));
+      report(t, "robot-speed",
+             fmt::format("the robot drives at {:.2f} m/s (limit {:.2f})", std::hypot(cv.x, cv.y),
+                         opt.robot_max_speed));
     }
     if (std::abs(cv.yaw) * 180.0 / M_PI > opt.robot_max_yaw_rate) {
-      report(t, "robot-yaw", fmt::format("the robot turns at {:.0f} deg/s (limit {:.0f})",
-                                         std::abs(cv.yaw) * 180.0 / M_PI, opt.robot_max_yaw_rate));
+      report(t, "robot-yaw",
+             fmt::format("the robot turns at {:.0f} deg/s (limit {:.0f})",
+                         std::abs(cv.yaw) * 180.0 / M_PI, opt.robot_max_yaw_rate));
     }
     auto check = [&](const Body& a, const Body& b) {
       if (collide(a, b)) report(t, a.what + "|" + b.what, a.what + " intersects " + b.what);
@@ -175,13 +183,15 @@ std::vector<std::string> checkPlausibility(const Scene& scene, const Plausibilit
     for (const Body& o : objects) check(robot, o);
     for (const Body& p : people) check(robot, p);
     for (std::size_t i = 0; i < objects.size(); ++i) {
-      if (outside(objects[i], scene.room.size)) report(t, objects[i].what + "wall", objects[i].what + " is inside a wall");
+      if (outside(objects[i], scene.room.size))
+        report(t, objects[i].what + "wall", objects[i].what + " is inside a wall");
       for (const Body& f : furniture) check(objects[i], f);
       for (std::size_t j = i + 1; j < objects.size(); ++j) check(objects[i], objects[j]);
     }
     for (std::size_t i = 0; i < people.size(); ++i) {
       const Person& p = scene.people[static_cast<std::size_t>(person_index[i])];
-      if (outside(people[i], scene.room.size)) report(t, people[i].what + "wall", people[i].what + " is inside a wall");
+      if (outside(people[i], scene.room.size))
+        report(t, people[i].what + "wall", people[i].what + " is inside a wall");
       if (p.posture != "sit") {
         for (const Body& f : furniture) check(people[i], f);
       }

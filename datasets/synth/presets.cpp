@@ -64,7 +64,8 @@ void appendLine(std::vector<Stop>& out, double t0, double t1, double x0, double 
 
 // ------------------------------------------------------------------ scene pieces
 
-TextureSpec tex(const std::string& kind, const std::string& colour = "", const std::string& text = "") {
+TextureSpec tex(const std::string& kind, const std::string& colour = "",
+                const std::string& text = "") {
   TextureSpec t;
   t.kind = kind;
   t.colour = colour;
@@ -82,12 +83,18 @@ FurnitureBox box(const std::string& name, Vec3 size, double x, double y, double 
 /// along x when yaw = 0.
 void addPile(Scene& s, const std::string& name, double x, double y, double yaw_deg) {
   const double c = std::cos(yaw_deg * M_PI / 180.0), sn = std::sin(yaw_deg * M_PI / 180.0);
-  auto at = [&](double lx, double ly) { return std::array<double, 2>{x + c * lx - sn * ly, y + sn * lx + c * ly}; };
-  s.furniture.push_back(box(name + "-pallet", {1.2, 0.6, 0.14}, x, y, 0.0, tex("wood", "#5a7fa6"), yaw_deg));
+  auto at = [&](double lx, double ly) {
+    return std::array<double, 2>{x + c * lx - sn * ly, y + sn * lx + c * ly};
+  };
+  s.furniture.push_back(
+      box(name + "-pallet", {1.2, 0.6, 0.14}, x, y, 0.0, tex("wood", "#5a7fa6"), yaw_deg));
   const auto l = at(-0.3, 0.0), r = at(0.3, 0.0), top = at(-0.05, 0.02);
-  s.furniture.push_back(box(name + "-a", {0.58, 0.55, 0.5}, l[0], l[1], 0.14, tex("cardboard"), yaw_deg));
-  s.furniture.push_back(box(name + "-b", {0.58, 0.5, 0.42}, r[0], r[1], 0.14, tex("cardboard"), yaw_deg + 2));
-  s.furniture.push_back(box(name + "-c", {0.6, 0.45, 0.4}, top[0], top[1], 0.64, tex("cardboard"), yaw_deg - 3));
+  s.furniture.push_back(
+      box(name + "-a", {0.58, 0.55, 0.5}, l[0], l[1], 0.14, tex("cardboard"), yaw_deg));
+  s.furniture.push_back(
+      box(name + "-b", {0.58, 0.5, 0.42}, r[0], r[1], 0.14, tex("cardboard"), yaw_deg + 2));
+  s.furniture.push_back(
+      box(name + "-c", {0.6, 0.45, 0.4}, top[0], top[1], 0.64, tex("cardboard"), yaw_deg - 3));
 }
 
 /// The warehouse hall of the paper-like presets: 12 x 9 x 3.2 m, block walls, concrete floor
@@ -131,14 +138,23 @@ Scene warehouse(const std::string& name, const std::string& description, std::ui
   s.furniture.push_back(box("shelf-w", {0.45, 1.6, 2.1}, -5.75, -3.4, 0, tex("wood")));
   // Posters and signs.
   const std::array<std::tuple<const char*, double, double, double, double>, 12> posters{{
-      {"north", -2.6, 1.7, 0.6, 0.8}, {"north", 0.2, 1.8, 0.9, 0.6}, {"north", 2.6, 1.6, 0.6, 0.85},
-      {"east", -3.6, 1.6, 0.7, 0.9},  {"east", -0.2, 1.9, 1.0, 0.7}, {"east", 2.6, 1.5, 0.6, 0.8},
-      {"south", 2.2, 1.7, 0.8, 0.6},  {"south", -1.0, 1.6, 0.6, 0.8}, {"south", -4.0, 1.8, 0.7, 0.5},
-      {"west", -0.4, 1.7, 0.9, 0.7},  {"west", 1.6, 1.6, 0.6, 0.8},  {"west", -3.2, 2.3, 0.6, 0.5},
+      {"north", -2.6, 1.7, 0.6, 0.8},
+      {"north", 0.2, 1.8, 0.9, 0.6},
+      {"north", 2.6, 1.6, 0.6, 0.85},
+      {"east", -3.6, 1.6, 0.7, 0.9},
+      {"east", -0.2, 1.9, 1.0, 0.7},
+      {"east", 2.6, 1.5, 0.6, 0.8},
+      {"south", 2.2, 1.7, 0.8, 0.6},
+      {"south", -1.0, 1.6, 0.6, 0.8},
+      {"south", -4.0, 1.8, 0.7, 0.5},
+      {"west", -0.4, 1.7, 0.9, 0.7},
+      {"west", 1.6, 1.6, 0.6, 0.8},
+      {"west", -3.2, 2.3, 0.6, 0.5},
   }};
   int k = 0;
   for (const auto& [wall, offset, z, w, h] : posters) {
-    s.posters.push_back(Poster{"poster-" + std::to_string(k++), wall, offset, z, w, h, tex("poster")});
+    s.posters.push_back(
+        Poster{"poster-" + std::to_string(k++), wall, offset, z, w, h, tex("poster")});
   }
   return s;
 }
@@ -178,7 +194,9 @@ Person pusher(const std::string& name, const std::string& object, const std::str
   return p;
 }
 
-std::vector<Waypoint> robot(const std::vector<Stop>& stops, double yaw_deg) { return fixed(stops, yaw_deg); }
+std::vector<Waypoint> robot(const std::vector<Stop>& stops, double yaw_deg) {
+  return fixed(stops, yaw_deg);
+}
 
 // ------------------------------------------------------------------ the presets
 
@@ -286,8 +304,10 @@ Scene robotTurn() {
                       "the robot turns by 110 degrees on an arc while a pushed stack and a "
                       "driven stack move through the hall",
                       108, 20.0);
-  s.camera.path = {{0, -3.5, -2.0, 0, 1, false},   {7, -1.6, -1.6, 30, 0, false},
-                   {13, -0.4, -0.2, 80, 0, false}, {19, -0.2, 1.0, 110, 0, false}};
+  s.camera.path = {{0, -3.5, -2.0, 0, 1, false},
+                   {7, -1.6, -1.6, 30, 0, false},
+                   {13, -0.4, -0.2, 80, 0, false},
+                   {19, -0.2, 1.0, 110, 0, false}};
   PlanarObject tall = tallStack("tall");
   tall.path = facing({{0, -0.8, 2.6, 1}, {18, 3.6, 2.0}}, 0);
   PlanarObject low = shortStack("short");
@@ -316,17 +336,24 @@ Scene longLoop() {
     appendLine(line, t, t1, xs[side], ys[side], xs[side + 1], ys[side + 1], 4);
     for (std::size_t k = 0; k < line.size(); ++k) {
       // Omnidirectional base: drive along the side, look 50 deg inwards at the middle.
-      s.camera.path.push_back({line[k].t, line[k].x, line[k].y, yaws[side] + 50.0, 0, k == 0 || k + 1 == line.size()});
+      s.camera.path.push_back(
+          {line[k].t, line[k].x, line[k].y, yaws[side] + 50.0, 0, k == 0 || k + 1 == line.size()});
     }
     t = t1 + 2.5;  // the turn
   }
   s.camera.path.push_back({t, xs[4], ys[4], 410, 0, true});
   PlanarObject tall = tallStack("tall");
-  tall.path = {{0, -2.2, 0, 0, 2, false},    {16, 1.2, 0, 0, 1, false},   {20, 1.2, 0, 180, 2, false},
-               {38, -2.2, 0, 180, 1, false}, {42, -2.2, 0, 360, 2, false}, {58, 1.2, 0, 360, 1, false},
+  tall.path = {{0, -2.2, 0, 0, 2, false},    {16, 1.2, 0, 0, 1, false},
+               {20, 1.2, 0, 180, 2, false},  {38, -2.2, 0, 180, 1, false},
+               {42, -2.2, 0, 360, 2, false}, {58, 1.2, 0, 360, 1, false},
                {62, 1.2, 0, 540, 2, false},  {79, -1.0, 0, 540, 0, false}};
   PlanarObject low = shortStack("short");
-  low.path = fixed({{0, 3.1, -1.0, 5}, {16, 3.1, 1.0, 8}, {34, 3.1, -1.0, 8}, {52, 3.1, 1.0, 8}, {70, 3.1, -1.0}}, 90);
+  low.path = fixed({{0, 3.1, -1.0, 5},
+                    {16, 3.1, 1.0, 8},
+                    {34, 3.1, -1.0, 8},
+                    {52, 3.1, 1.0, 8},
+                    {70, 3.1, -1.0}},
+                   90);
   s.objects = {tall, low};
   Person walker = person("walker", 1.7, "#d0d0c0", "#3a3a3a");
   std::vector<Stop> w;
@@ -359,14 +386,16 @@ Scene office(const std::string& name, const std::string& description, std::uint6
   s.camera.height = 1.25;
   s.camera.tilt_deg = 12.0;
   s.furniture.push_back(box("desk", {0.8, 1.8, 0.74}, 0.7, 0.0, 0, tex("wood", "#5f86ad")));
-  s.furniture.push_back(box("binder", {0.3, 0.25, 0.3}, 0.55, 0.55, 0.74, tex("cardboard", "#3050b0")));
+  s.furniture.push_back(
+      box("binder", {0.3, 0.25, 0.3}, 0.55, 0.55, 0.74, tex("cardboard", "#3050b0")));
   s.furniture.push_back(box("parcel", {0.35, 0.3, 0.2}, 0.6, -0.6, 0.74, tex("cardboard")));
   s.furniture.push_back(box("cabinet-e", {0.45, 1.2, 1.1}, 2.75, -1.5, 0, tex("metal", "#9aa3a8")));
   s.furniture.push_back(box("shelf-e", {0.4, 1.4, 2.0}, 2.78, 1.3, 0, tex("wood")));
   s.furniture.push_back(box("cabinet-n", {1.2, 0.45, 1.2}, -1.4, 2.25, 0, tex("metal")));
   s.furniture.push_back(box("cabinet-s", {1.0, 0.45, 0.9}, 1.2, -2.25, 0, tex("metal", "#6a7f9a")));
   s.furniture.push_back(box("plant-box", {0.4, 0.4, 0.5}, -2.6, -2.1, 0, tex("wood", "#3a6a4a")));
-  s.posters.push_back(Poster{"whiteboard", "east", 0.1, 1.5, 1.4, 0.9, tex("poster", "#f0f0f0", "MEETING")});
+  s.posters.push_back(
+      Poster{"whiteboard", "east", 0.1, 1.5, 1.4, 0.9, tex("poster", "#f0f0f0", "MEETING")});
   s.posters.push_back(Poster{"poster-e", "east", -1.6, 1.7, 0.5, 0.7, tex("poster")});
   s.posters.push_back(Poster{"poster-n1", "north", 0.3, 1.6, 0.7, 0.9, tex("poster")});
   s.posters.push_back(Poster{"poster-n2", "north", 1.6, 1.7, 0.6, 0.5, tex("poster")});
@@ -390,15 +419,16 @@ std::vector<Waypoint> xyzCamera(double duration) {
 }
 
 Scene sitting() {
-  Scene s = office("sitting",
-                   "TUM fr3 sitting_xyz-like: two people sit in front of a desk gesturing and turning, "
-                   "the camera moves slowly along x, y and yaw in a static planar office",
-                   110, 24.0);
+  Scene s =
+      office("sitting",
+             "TUM fr3 sitting_xyz-like: two people sit in front of a desk gesturing and turning, "
+             "the camera moves slowly along x, y and yaw in a static planar office",
+             110, 24.0);
   s.camera.path = xyzCamera(s.duration);
   for (int i = 0; i < 2; ++i) {
     const double y = i == 0 ? 0.55 : -0.55;
-    Person p = person(i == 0 ? "left" : "right", i == 0 ? 1.78 : 1.66, i == 0 ? "#7a2e2e" : "#2e4a7a",
-                      i == 0 ? "#303030" : "#45506a");
+    Person p = person(i == 0 ? "left" : "right", i == 0 ? 1.78 : 1.66,
+                      i == 0 ? "#7a2e2e" : "#2e4a7a", i == 0 ? "#303030" : "#45506a");
     p.posture = "sit";
     p.gesture = i == 0 ? 1.0 : 0.8;
     // Seated in front of the desk, turned towards the camera, swivelling now and then.
@@ -410,8 +440,10 @@ Scene sitting() {
     s.people.push_back(p);
     const std::string side = i == 0 ? "l" : "r";
     const double seat = 0.255 * p.height;  // where PersonModel's pelvis rests
-    s.furniture.push_back(box("seat-" + side, {0.45, 0.45, seat}, x - 0.12, y, 0, tex("fabric", "#202428")));
-    s.furniture.push_back(box("back-" + side, {0.06, 0.45, 0.5}, x + 0.2, y, seat, tex("fabric", "#202428")));
+    s.furniture.push_back(
+        box("seat-" + side, {0.45, 0.45, seat}, x - 0.12, y, 0, tex("fabric", "#202428")));
+    s.furniture.push_back(
+        box("back-" + side, {0.06, 0.45, 0.5}, x + 0.2, y, seat, tex("fabric", "#202428")));
   }
   return s;
 }
@@ -423,7 +455,10 @@ Scene walking() {
                    111, 24.0);
   s.camera.path = xyzCamera(s.duration);
   Person a = person("walker-a", 1.8, "#8c2d19", "#1f2a44");
-  a.path = facing({{0, -0.45, -1.8, 1}, {5, -0.45, 1.8, 1.5}, {11.5, -0.45, -1.8, 1}, {17.5, -0.45, 1.8, 1},
+  a.path = facing({{0, -0.45, -1.8, 1},
+                   {5, -0.45, 1.8, 1.5},
+                   {11.5, -0.45, -1.8, 1},
+                   {17.5, -0.45, 1.8, 1},
                    {23, -0.45, -0.6}},
                   90);
   Person b = person("walker-b", 1.68, "#e0c040", "#404040");
@@ -438,8 +473,10 @@ Scene staticControl() {
                       "nothing moves (dynamic share 0)",
                       112, 20.0);
   s.duration = 24.0;
-  s.camera.path = {{0, -4.8, -0.5, 0, 1, false},  {11, -1.2, -0.5, 10, 0, false},
-                   {17, 1.0, 0.4, 45, 0, false},  {23, 1.7, 1.6, 80, 0, false}};
+  s.camera.path = {{0, -4.8, -0.5, 0, 1, false},
+                   {11, -1.2, -0.5, 10, 0, false},
+                   {17, 1.0, 0.4, 45, 0, false},
+                   {23, 1.7, 1.6, 80, 0, false}};
   return s;
 }
 

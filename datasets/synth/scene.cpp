@@ -101,8 +101,8 @@ void validateScene(const Scene& s) {
   if (!sceneIntrinsics(s).isValid()) throw ParameterError("scene: invalid intrinsics");
   if (!(s.prior_drift >= 0.0)) throw ParameterError("scene: prior_drift must be >= 0");
   checkSize(s.room.size, "room");
-  for (const TextureSpec* t : {&s.room.floor, &s.room.ceiling, &s.room.wall_east,
-                               &s.room.wall_west, &s.room.wall_north, &s.room.wall_south}) {
+  for (const TextureSpec* t : {&s.room.floor, &s.room.ceiling, &s.room.wall_east, &s.room.wall_west,
+                               &s.room.wall_north, &s.room.wall_south}) {
     checkTexture(*t, "room");
   }
   std::set<std::string> names;

@@ -41,7 +41,10 @@ struct TextureSpec {
   TextureSpec() = default;
   TextureSpec(std::string kind_, std::uint64_t seed_ = 0, std::string colour_ = "",
               std::string text_ = "", double density_ = 0.0)
-      : kind(std::move(kind_)), seed(seed_), colour(std::move(colour_)), text(std::move(text_)),
+      : kind(std::move(kind_)),
+        seed(seed_),
+        colour(std::move(colour_)),
+        text(std::move(text_)),
         density(density_) {}
   /// One of textureKinds(): wood, carpet, concrete, blocks, plaster, ceiling, cardboard,
   /// poster, metal, fabric, skin, plain.

@@ -40,7 +40,8 @@ StackBounds stackBounds(const PlanarObject& object) {
   for (std::size_t i = 0; i < poses.size(); ++i) {
     const core::Vec3 h = object.boxes[i].size / 2;
     for (int c = 0; c < 8; ++c) {
-      const core::Vec3 corner(c & 1 ? h.x() : -h.x(), c & 2 ? h.y() : -h.y(), c & 4 ? h.z() : -h.z());
+      const core::Vec3 corner(c & 1 ? h.x() : -h.x(), c & 2 ? h.y() : -h.y(),
+                              c & 4 ? h.z() : -h.z());
       const core::Vec3 p = poses[i] * corner;
       bounds.min = bounds.min.cwiseMin(p);
       bounds.max = bounds.max.cwiseMax(p);

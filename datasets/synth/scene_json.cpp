@@ -16,17 +16,28 @@ Json timeOrNull(double t) { return std::isfinite(t) ? Json(t) : Json(nullptr); }
 double round6(double x) { return std::round(x * 1e6) / 1e6; }
 
 Json sensorJson(const SensorOptions& o) {
-  return Json{{"axial_noise", o.axial_noise},       {"axial_a", o.axial_a},
-              {"axial_b", o.axial_b},               {"axial_z0", o.axial_z0},
-              {"lateral_noise", o.lateral_noise},   {"lateral_sigma_px", o.lateral_sigma_px},
-              {"quantisation", o.quantisation},     {"baseline_m", o.baseline_m},
-              {"subpixel_steps", o.subpixel_steps}, {"range_limits", o.range_limits},
-              {"min_depth", o.min_depth},           {"max_depth", o.max_depth},
-              {"grazing_dropout", o.grazing_dropout}, {"grazing_start_deg", o.grazing_start_deg},
-              {"grazing_full_deg", o.grazing_full_deg}, {"shadows", o.shadows},
-              {"edge_jump_rel", o.edge_jump_rel},   {"colour_noise", o.colour_noise},
-              {"colour_sigma", o.colour_sigma},     {"exposure_drift", o.exposure_drift},
-              {"exposure_step", o.exposure_step},   {"exposure_range", o.exposure_range}};
+  return Json{{"axial_noise", o.axial_noise},
+              {"axial_a", o.axial_a},
+              {"axial_b", o.axial_b},
+              {"axial_z0", o.axial_z0},
+              {"lateral_noise", o.lateral_noise},
+              {"lateral_sigma_px", o.lateral_sigma_px},
+              {"quantisation", o.quantisation},
+              {"baseline_m", o.baseline_m},
+              {"subpixel_steps", o.subpixel_steps},
+              {"range_limits", o.range_limits},
+              {"min_depth", o.min_depth},
+              {"max_depth", o.max_depth},
+              {"grazing_dropout", o.grazing_dropout},
+              {"grazing_start_deg", o.grazing_start_deg},
+              {"grazing_full_deg", o.grazing_full_deg},
+              {"shadows", o.shadows},
+              {"edge_jump_rel", o.edge_jump_rel},
+              {"colour_noise", o.colour_noise},
+              {"colour_sigma", o.colour_sigma},
+              {"exposure_drift", o.exposure_drift},
+              {"exposure_step", o.exposure_step},
+              {"exposure_range", o.exposure_range}};
 }
 
 }  // namespace
@@ -54,13 +65,17 @@ std::string formatSceneJson(const SceneJsonInputs& in) {
                         {"prior_drift", s.prior_drift},
                         {"prior_file", "prior/" + priorFileName(s.prior_drift)},
                         {"renderer", in.renderer}};
-  j["intrinsics"] = Json{{"fx", K.fx}, {"fy", K.fy}, {"cx", K.cx}, {"cy", K.cy},
-                         {"width", K.width}, {"height", K.height}};
+  j["intrinsics"] = Json{{"fx", K.fx}, {"fy", K.fy},       {"cx", K.cx},
+                         {"cy", K.cy}, {"width", K.width}, {"height", K.height}};
   Json instances = Json::array();
   instances.push_back(Json{{"id", 0}, {"name", "background"}, {"kind", "static"}});
   for (const InstanceInfo& i : m.instances()) {
-    Json e{{"id", i.id}, {"name", i.name}, {"kind", i.kind}, {"size", vec(i.size)},
-           {"t_begin", timeOrNull(i.t_begin)}, {"t_end", timeOrNull(i.t_end)}};
+    Json e{{"id", i.id},
+           {"name", i.name},
+           {"kind", i.kind},
+           {"size", vec(i.size)},
+           {"t_begin", timeOrNull(i.t_begin)},
+           {"t_end", timeOrNull(i.t_end)}};
     if (i.kind == "planar_rigid") e["trajectory"] = "objects/" + std::to_string(i.id) + ".txt";
     if (i.kind == "person") {
       e["posture"] = i.posture;

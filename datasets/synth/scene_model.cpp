@@ -74,12 +74,14 @@ SceneModel::SceneModel(const Scene& scene, int threads) : scene_(scene) {
   auto add_static = [&](render::Mesh mesh, const SE3& pose, std::function<cv::Mat()> texture) {
     const std::size_t slot = static_.size();
     static_.push_back({nullptr, pose, 0});
-    pending.push_back({std::move(mesh), std::move(texture),
-                       [this, slot](std::shared_ptr<const render::Mesh> m) { static_[slot].mesh = m; }});
+    pending.push_back(
+        {std::move(mesh), std::move(texture),
+         [this, slot](std::shared_ptr<const render::Mesh> m) { static_[slot].mesh = m; }});
   };
   // Box faces of a box with pose T (in the world or an object frame).
   auto add_box_surfaces = [&](std::uint16_t first, std::uint16_t instance, const std::string& owner,
-                              const std::string& prefix, const SE3& T, const Vec3& size, bool object) {
+                              const std::string& prefix, const SE3& T, const Vec3& size,
+                              bool object) {
     for (int k = 0; k < 6; ++k) {
       Vec3 nb = Vec3::Zero();
       nb[k / 2] = k % 2 == 0 ? 1.0 : -1.0;
@@ -94,15 +96,19 @@ SceneModel::SceneModel(const Scene& scene, int threads) : scene_(scene) {
   const Vec3 L = room.size;
   {
     const std::uint16_t id = claim(1);
-    add_static(makeFittedQuad(L.x(), L.y(), id), SE3(),
-               [=] { return makeSurfaceTexture(room.floor, tex_seed(room.floor, "texture/room", 0), L.x(), L.y(), dscale); });
+    add_static(makeFittedQuad(L.x(), L.y(), id), SE3(), [=] {
+      return makeSurfaceTexture(room.floor, tex_seed(room.floor, "texture/room", 0), L.x(), L.y(),
+                                dscale);
+    });
     add_surface(id, 0, "room", "floor", Vec3::UnitZ(), Vec3::Zero(), false);
   }
   {
     const std::uint16_t id = claim(1);
     const Mat3 R = Vec3(1, -1, -1).asDiagonal();
-    add_static(makeFittedQuad(L.x(), L.y(), id), SE3(R, Vec3(0, 0, L.z())),
-               [=] { return makeSurfaceTexture(room.ceiling, tex_seed(room.ceiling, "texture/room", 1), L.x(), L.y(), dscale); });
+    add_static(makeFittedQuad(L.x(), L.y(), id), SE3(R, Vec3(0, 0, L.z())), [=] {
+      return makeSurfaceTexture(room.ceiling, tex_seed(room.ceiling, "texture/room", 1), L.x(),
+                                L.y(), dscale);
+    });
     add_surface(id, 0, "room", "ceiling", -Vec3::UnitZ(), Vec3(0, 0, L.z()), false);
   }
   struct WallDef {
@@ -121,8 +127,9 @@ SceneModel::SceneModel(const Scene& scene, int threads) : scene_(scene) {
     const std::uint16_t id = claim(1);
     const TextureSpec spec = *wd.spec;
     const double length = wd.length;
-    add_static(makeFittedQuad(length, L.z(), id), SE3(wallRotation(wd.n), wd.centre),
-               [=] { return makeSurfaceTexture(spec, tex_seed(spec, "texture/room", 2 + w), length, L.z(), dscale); });
+    add_static(makeFittedQuad(length, L.z(), id), SE3(wallRotation(wd.n), wd.centre), [=] {
+      return makeSurfaceTexture(spec, tex_seed(spec, "texture/room", 2 + w), length, L.z(), dscale);
+    });
     add_surface(id, 0, "room", wallNames()[static_cast<std::size_t>(w)], wd.n, wd.centre, false);
   }
   // Furniture.
@@ -131,8 +138,9 @@ SceneModel::SceneModel(const Scene& scene, int threads) : scene_(scene) {
     const std::uint16_t first = claim(6);
     const SE3 T = planarToSE3({f.position.x(), f.position.y(), f.yaw_deg * M_PI / 180.0},
                               f.position.z() + f.size.z() / 2);
-    add_static(makeAtlasBox(f.size, first), T,
-               [=] { return makeBoxAtlas(f.texture, tex_seed(f.texture, "texture/furniture", i), f.size, dscale); });
+    add_static(makeAtlasBox(f.size, first), T, [=] {
+      return makeBoxAtlas(f.texture, tex_seed(f.texture, "texture/furniture", i), f.size, dscale);
+    });
     add_box_surfaces(first, 0, f.name, "", T, f.size, false);
   }
   // Posters, 5 mm in front of their wall (a distinct plane, no z-fighting).
@@ -142,10 +150,13 @@ SceneModel::SceneModel(const Scene& scene, int threads) : scene_(scene) {
         std::find(wallNames().begin(), wallNames().end(), p.wall) - wallNames().begin());
     const WallDef& wd = walls[w];
     const Mat3 R = wallRotation(wd.n);
-    const Vec3 c = wd.centre + p.offset * R.col(0) + (p.z - L.z() / 2) * Vec3::UnitZ() + 0.005 * wd.n;
+    const Vec3 c =
+        wd.centre + p.offset * R.col(0) + (p.z - L.z() / 2) * Vec3::UnitZ() + 0.005 * wd.n;
     const std::uint16_t id = claim(1);
-    add_static(makeFittedQuad(p.width, p.height, id), SE3(R, c),
-               [=] { return makeSurfaceTexture(p.texture, tex_seed(p.texture, "texture/poster", i), p.width, p.height, dscale); });
+    add_static(makeFittedQuad(p.width, p.height, id), SE3(R, c), [=] {
+      return makeSurfaceTexture(p.texture, tex_seed(p.texture, "texture/poster", i), p.width,
+                                p.height, dscale);
+    });
     add_surface(id, 0, p.name, "front", wd.n, c, false);
   }
   // Moving stacks.
@@ -161,13 +172,17 @@ SceneModel::SceneModel(const Scene& scene, int threads) : scene_(scene) {
       const StackBox& b = o.boxes[j];
       const std::uint16_t first = claim(6);
       pending.push_back({makeAtlasBox(b.size, first),
-                         [=] { return makeBoxAtlas(b.texture, tex_seed(b.texture, "texture/object", 1000 * k + j), b.size, dscale); },
+                         [=] {
+                           return makeBoxAtlas(b.texture,
+                                               tex_seed(b.texture, "texture/object", 1000 * k + j),
+                                               b.size, dscale);
+                         },
                          [&obj, j](std::shared_ptr<const render::Mesh> m) { obj.meshes[j] = m; }});
       add_box_surfaces(first, instance, o.name, "box" + std::to_string(j) + ":", obj.box_poses[j],
                        b.size, true);
     }
-    instances_.push_back({instance, o.name, "planar_rigid", stackBounds(o).size(), o.t_begin,
-                          o.t_end, "", ""});
+    instances_.push_back(
+        {instance, o.name, "planar_rigid", stackBounds(o).size(), o.t_begin, o.t_end, "", ""});
   }
   parallelFor(pending.size(), threads, [&](std::size_t i) {
     render::Mesh& m = pending[i].mesh;
@@ -178,13 +193,20 @@ SceneModel::SceneModel(const Scene& scene, int threads) : scene_(scene) {
   // People.
   people_.resize(scene_.people.size());
   parallelFor(people_.size(), threads, [&](std::size_t k) {
-    people_[k].model = std::make_unique<PersonModel>(scene_.people[k], deriveSeed(seed, "person", k), dscale);
+    people_[k].model =
+        std::make_unique<PersonModel>(scene_.people[k], deriveSeed(seed, "person", k), dscale);
   });
   for (std::size_t k = 0; k < scene_.people.size(); ++k) {
     const Person& p = scene_.people[k];
     PersonState& ps = people_[k];
-    InstanceInfo info{static_cast<std::uint16_t>(objects_.size() + k + 1), p.name, "person",
-                      Vec3(0.5, 0.5, p.height), p.t_begin, p.t_end, p.posture, p.pushes};
+    InstanceInfo info{static_cast<std::uint16_t>(objects_.size() + k + 1),
+                      p.name,
+                      "person",
+                      Vec3(0.5, 0.5, p.height),
+                      p.t_begin,
+                      p.t_end,
+                      p.posture,
+                      p.pushes};
     if (!p.pushes.empty()) {
       const auto it = std::find_if(scene_.objects.begin(), scene_.objects.end(),
                                    [&](const PlanarObject& o) { return o.name == p.pushes; });

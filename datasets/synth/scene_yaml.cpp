@@ -28,7 +28,9 @@ class Reader {
   std::string where(const YAML::Node& n) const {
     return source_ + ":" + std::to_string(n.Mark().line + 1);
   }
-  std::string where(const YAML::Mark& m) const { return source_ + ":" + std::to_string(m.line + 1); }
+  std::string where(const YAML::Mark& m) const {
+    return source_ + ":" + std::to_string(m.line + 1);
+  }
   [[noreturn]] void fail(const YAML::Node& n, const std::string& what) const {
     throw InputError(where(n), what);
   }
@@ -44,8 +46,8 @@ class Reader {
                  std::initializer_list<const char*> allowed) const {
     for (auto it = n.begin(); it != n.end(); ++it) {
       const std::string key = it->first.Scalar();
-      const bool ok = std::any_of(allowed.begin(), allowed.end(),
-                                  [&](const char* a) { return key == a; });
+      const bool ok =
+          std::any_of(allowed.begin(), allowed.end(), [&](const char* a) { return key == a; });
       if (!ok) {
         std::string list;
         for (const char* a : allowed) list += std::string(list.empty() ? "" : ", ") + a;
@@ -85,17 +87,20 @@ class Reader {
   void get(const YAML::Node& m, const char* key, core::Vec3& out) const {
     if (const YAML::Node n = m[key]) {
       if (!n.IsSequence() || n.size() != 3) fail(n, std::string(key) + ": expected [x, y, z]");
-      for (std::size_t i = 0; i < 3; ++i) out[static_cast<Eigen::Index>(i)] = as<double>(n[i], key, "a number");
+      for (std::size_t i = 0; i < 3; ++i)
+        out[static_cast<Eigen::Index>(i)] = as<double>(n[i], key, "a number");
     }
   }
   void positive(const YAML::Node& m, const char* key, double value) const {
     if (!(value > 0.0)) fail(m[key] ? m[key] : m, std::string(key) + " must be > 0");
   }
   void positive(const YAML::Node& m, const char* key, const core::Vec3& v) const {
-    if (!(v.minCoeff() > 0.0)) fail(m[key] ? m[key] : m, std::string(key) + ": all sizes must be > 0");
+    if (!(v.minCoeff() > 0.0))
+      fail(m[key] ? m[key] : m, std::string(key) + ": all sizes must be > 0");
   }
   template <class List>
-  void oneOf(const YAML::Node& m, const char* key, const std::string& value, const List& allowed) const {
+  void oneOf(const YAML::Node& m, const char* key, const std::string& value,
+             const List& allowed) const {
     if (std::find(allowed.begin(), allowed.end(), value) == allowed.end()) {
       std::string list;
       for (const auto& a : allowed) list += std::string(list.empty() ? "" : ", ") + a;
@@ -125,7 +130,8 @@ class Reader {
     if (std::find(kinds.begin(), kinds.end(), t.kind) == kinds.end()) {
       std::string list;
       for (const auto& k : kinds) list += std::string(list.empty() ? "" : ", ") + k;
-      fail(n.IsScalar() ? n : n["kind"], what + ": unknown texture kind '" + t.kind + "' (" + list + ")");
+      fail(n.IsScalar() ? n : n["kind"],
+           what + ": unknown texture kind '" + t.kind + "' (" + list + ")");
     }
     return t;
   }
@@ -174,11 +180,12 @@ class Reader {
 void readSensor(const Reader& r, const YAML::Node& n, Scene& s) {
   r.requireMap(n, "sensor");
   r.checkKeys(n, "sensor",
-              {"enabled", "axial_noise", "axial_a", "axial_b", "axial_z0", "lateral_noise",
-               "lateral_sigma_px", "quantisation", "baseline_m", "subpixel_steps", "range_limits",
-               "min_depth", "max_depth", "grazing_dropout", "grazing_start_deg", "grazing_full_deg",
-               "shadows", "edge_jump_rel", "colour_noise", "colour_sigma", "exposure_drift",
-               "exposure_step", "exposure_range"});
+              {"enabled",        "axial_noise",     "axial_a",           "axial_b",
+               "axial_z0",       "lateral_noise",   "lateral_sigma_px",  "quantisation",
+               "baseline_m",     "subpixel_steps",  "range_limits",      "min_depth",
+               "max_depth",      "grazing_dropout", "grazing_start_deg", "grazing_full_deg",
+               "shadows",        "edge_jump_rel",   "colour_noise",      "colour_sigma",
+               "exposure_drift", "exposure_step",   "exposure_range"});
   SensorOptions& o = s.sensor;
   r.get(n, "enabled", s.sensor_enabled);
   r.get(n, "axial_noise", o.axial_noise);
@@ -239,10 +246,10 @@ void readTimes(const Reader& r, const YAML::Node& n, double& t_begin, double& t_
 Scene readScene(const YAML::Node& root, const Reader& r) {
   Scene s;
   r.requireMap(root, "scene");
-  r.checkKeys(root, "scene",
-              {"name", "description", "width", "height", "fps", "duration", "seed", "intrinsics",
-               "sensor", "prior_drift", "room", "camera", "furniture", "posters", "objects",
-               "people"});
+  r.checkKeys(
+      root, "scene",
+      {"name", "description", "width", "height", "fps", "duration", "seed", "intrinsics", "sensor",
+       "prior_drift", "room", "camera", "furniture", "posters", "objects", "people"});
   r.get(root, "name", s.name);
   r.get(root, "description", s.description);
   r.get(root, "width", s.width);
@@ -357,30 +364,36 @@ Scene readScene(const YAML::Node& root, const Reader& r) {
     r.requireSeq(list, "people");
     for (const YAML::Node& n : list) {
       r.requireMap(n, "person");
-      r.checkKeys(n, "person", {"name", "height", "posture", "path", "pushes", "gesture", "shirt",
-                                "trousers", "skin", "t_begin", "t_end"});
+      r.checkKeys(n, "person",
+                  {"name", "height", "posture", "path", "pushes", "gesture", "shirt", "trousers",
+                   "skin", "t_begin", "t_end"});
       Person p;
       r.get(n, "name", p.name);
       r.get(n, "height", p.height);
-      if (!(p.height > 0.5 && p.height < 2.5)) r.fail(n["height"], "person height must be in (0.5, 2.5) m");
+      if (!(p.height > 0.5 && p.height < 2.5))
+        r.fail(n["height"], "person height must be in (0.5, 2.5) m");
       r.get(n, "posture", p.posture);
       r.oneOf(n, "posture", p.posture, postureNames());
       r.get(n, "pushes", p.pushes);
       if (!p.pushes.empty()) {
         const bool found = std::any_of(s.objects.begin(), s.objects.end(),
                                        [&](const PlanarObject& o) { return o.name == p.pushes; });
-        if (!found) r.fail(n["pushes"], "pushes: no object named '" + p.pushes + "' (objects come before people)");
+        if (!found)
+          r.fail(n["pushes"],
+                 "pushes: no object named '" + p.pushes + "' (objects come before people)");
       }
       if (n["path"]) {
         p.path = r.path(n["path"], "person '" + p.name + "' path");
       } else if (p.pushes.empty()) {
-        r.fail(n, "person '" + p.name + "': 'path' is required unless the person 'pushes' an object");
+        r.fail(n,
+               "person '" + p.name + "': 'path' is required unless the person 'pushes' an object");
       }
       r.get(n, "gesture", p.gesture);
       r.getTexture(n, "shirt", p.shirt);
       r.getTexture(n, "trousers", p.trousers);
       r.get(n, "skin", p.skin);
-      if (!p.skin.empty() && !parseColour(p.skin)) r.fail(n["skin"], "skin: '" + p.skin + "' is not #rrggbb");
+      if (!p.skin.empty() && !parseColour(p.skin))
+        r.fail(n["skin"], "skin: '" + p.skin + "' is not #rrggbb");
       readTimes(r, n, p.t_begin, p.t_end);
       s.people.push_back(p);
     }
@@ -418,7 +431,8 @@ std::string texture(const TextureSpec& t) {
   return s + "}";
 }
 
-void writePath(std::ostringstream& o, const std::vector<Waypoint>& path, const std::string& indent) {
+void writePath(std::ostringstream& o, const std::vector<Waypoint>& path,
+               const std::string& indent) {
   o << indent << "path:\n";
   for (const Waypoint& w : path) {
     o << indent << "  - {t: " << num(w.t) << ", x: " << num(w.x) << ", y: " << num(w.y)
@@ -486,28 +500,33 @@ std::string sceneToYaml(const Scene& s) {
     << "  lateral_noise: " << boolean(q.lateral_noise) << "\n"
     << "  lateral_sigma_px: " << num(q.lateral_sigma_px) << "\n"
     << "  quantisation: " << boolean(q.quantisation) << "\n"
-    << "  baseline_m: " << num(q.baseline_m) << "\n  subpixel_steps: " << num(q.subpixel_steps) << "\n"
+    << "  baseline_m: " << num(q.baseline_m) << "\n  subpixel_steps: " << num(q.subpixel_steps)
+    << "\n"
     << "  range_limits: " << boolean(q.range_limits) << "\n"
     << "  min_depth: " << num(q.min_depth) << "\n  max_depth: " << num(q.max_depth) << "\n"
     << "  grazing_dropout: " << boolean(q.grazing_dropout) << "\n"
     << "  grazing_start_deg: " << num(q.grazing_start_deg) << "\n"
     << "  grazing_full_deg: " << num(q.grazing_full_deg) << "\n"
     << "  shadows: " << boolean(q.shadows) << "\n  edge_jump_rel: " << num(q.edge_jump_rel) << "\n"
-    << "  colour_noise: " << boolean(q.colour_noise) << "\n  colour_sigma: " << num(q.colour_sigma) << "\n"
+    << "  colour_noise: " << boolean(q.colour_noise) << "\n  colour_sigma: " << num(q.colour_sigma)
+    << "\n"
     << "  exposure_drift: " << boolean(q.exposure_drift) << "\n"
-    << "  exposure_step: " << num(q.exposure_step) << "\n  exposure_range: " << num(q.exposure_range) << "\n";
+    << "  exposure_step: " << num(q.exposure_step)
+    << "\n  exposure_range: " << num(q.exposure_range) << "\n";
   o << "prior_drift: " << num(s.prior_drift) << "\n";
   o << "room:\n  size: " << vec3(s.room.size) << "\n  floor: " << texture(s.room.floor)
     << "\n  ceiling: " << texture(s.room.ceiling) << "\n  walls:\n"
     << "    east: " << texture(s.room.wall_east) << "\n    west: " << texture(s.room.wall_west)
-    << "\n    north: " << texture(s.room.wall_north) << "\n    south: " << texture(s.room.wall_south)
+    << "\n    north: " << texture(s.room.wall_north)
+    << "\n    south: " << texture(s.room.wall_south) << "\n";
+  o << "camera:\n  height: " << num(s.camera.height) << "\n  tilt: " << num(s.camera.tilt_deg)
     << "\n";
-  o << "camera:\n  height: " << num(s.camera.height) << "\n  tilt: " << num(s.camera.tilt_deg) << "\n";
   writePath(o, s.camera.path, "  ");
   if (!s.furniture.empty()) o << "furniture:\n";
   for (const FurnitureBox& f : s.furniture) {
-    o << "  - {name: " << quote(f.name) << ", size: " << vec3(f.size) << ", position: "
-      << vec3(f.position) << ", yaw: " << num(f.yaw_deg) << ", texture: " << texture(f.texture) << "}\n";
+    o << "  - {name: " << quote(f.name) << ", size: " << vec3(f.size)
+      << ", position: " << vec3(f.position) << ", yaw: " << num(f.yaw_deg)
+      << ", texture: " << texture(f.texture) << "}\n";
   }
   if (!s.posters.empty()) o << "posters:\n";
   for (const Poster& p : s.posters) {

@@ -37,7 +37,8 @@ cv::Vec3f baseColour(const TextureSpec& spec, Rng& rng, const cv::Vec3f& fallbac
   const double g = 1.0 + uni(rng, -jitter, jitter);
   cv::Vec3f out;
   for (int k = 0; k < 3; ++k) {
-    out[k] = static_cast<float>(std::clamp(fallback[k] * g * (1.0 + uni(rng, -0.03, 0.03)), 0.0, 255.0));
+    out[k] =
+        static_cast<float>(std::clamp(fallback[k] * g * (1.0 + uni(rng, -0.03, 0.03)), 0.0, 255.0));
   }
   return out;
 }
@@ -66,8 +67,8 @@ cv::Mat valueNoise(Rng& rng, cv::Size size, double cell_x, double cell_y) {
     for (int x = 0; x < gw; ++x) grid.at<float>(y, x) = static_cast<float>(uni(rng));
   }
   cv::Mat up;
-  cv::resize(grid, up, cv::Size(static_cast<int>(gw * cell_x), static_cast<int>(gh * cell_y)), 0,
-             0, cv::INTER_CUBIC);
+  cv::resize(grid, up, cv::Size(static_cast<int>(gw * cell_x), static_cast<int>(gh * cell_y)), 0, 0,
+             cv::INTER_CUBIC);
   const int ox = static_cast<int>(cell_x), oy = static_cast<int>(cell_y);
   return up(cv::Rect(ox, oy, size.width, size.height)).clone();
 }
@@ -129,7 +130,9 @@ void paint(cv::Mat& img, const cv::Mat& mask, const cv::Vec3f& c) {
   }
 }
 
-int px(double metres, double ppm) { return std::max(1, static_cast<int>(std::lround(metres * ppm))); }
+int px(double metres, double ppm) {
+  return std::max(1, static_cast<int>(std::lround(metres * ppm)));
+}
 
 /// Draws text fitted into `box` (at most its width, about its height), anti-aliased.
 void drawText(cv::Mat& img8, const std::string& text, const cv::Rect& box, const cv::Scalar& c,
@@ -179,9 +182,9 @@ std::string randomWord(Rng& rng, int len) {
 }
 
 const std::vector<std::string>& brands() {
-  static const std::vector<std::string> b{
-      "NORDLAND", "ACME PARTS", "KESTREL", "BOLT & CO", "ORION", "TESSERA", "VOLTA", "MERIDIAN",
-      "HALDEN", "PIKE FOODS", "ARGO", "LUMEN"};
+  static const std::vector<std::string> b{"NORDLAND", "ACME PARTS", "KESTREL", "BOLT & CO",
+                                          "ORION",    "TESSERA",    "VOLTA",   "MERIDIAN",
+                                          "HALDEN",   "PIKE FOODS", "ARGO",    "LUMEN"};
   return b;
 }
 
@@ -247,7 +250,8 @@ cv::Mat concreteDesign(Rng& rng, cv::Size sz, double ppm, const cv::Vec3f& base,
   const int dots = static_cast<int>(sz.area() / (ppm * ppm) * 60);
   for (int k = 0; k < dots; ++k) {
     const cv::Point c(uniInt(rng, 0, sz.width - 1), uniInt(rng, 0, sz.height - 1));
-    const float g = static_cast<float>(chance(rng, 0.5) ? uni(rng, 0.65, 0.85) : uni(rng, 1.1, 1.2));
+    const float g =
+        static_cast<float>(chance(rng, 0.5) ? uni(rng, 0.65, 0.85) : uni(rng, 1.1, 1.2));
     cv::circle(img8, c, std::max(1, px(uni(rng, 0.002, 0.006), ppm)), toScalar(base * g),
                cv::FILLED, cv::LINE_AA);
   }
@@ -311,8 +315,9 @@ void wallFixtures(cv::Mat& img8, Rng& rng, double ppm, double height_m, bool off
                           door.height / 4);
     cv::rectangle(img8, window, cv::Scalar(200, 185, 160), cv::FILLED);
     cv::rectangle(img8, window, cv::Scalar(50, 50, 50), std::max(1, px(0.015, ppm)));
-    cv::rectangle(img8, cv::Rect(door.x + door.width * 8 / 10, door.y + door.height / 2,
-                                 px(0.12, ppm), px(0.03, ppm)),
+    cv::rectangle(img8,
+                  cv::Rect(door.x + door.width * 8 / 10, door.y + door.height / 2, px(0.12, ppm),
+                           px(0.03, ppm)),
                   cv::Scalar(200, 200, 205), cv::FILLED);
     const cv::Rect sign(door.x + door.width / 4, door.y - px(0.25, ppm), door.width / 2,
                         px(0.18, ppm));
@@ -327,8 +332,9 @@ void wallFixtures(cv::Mat& img8, Rng& rng, double ppm, double height_m, bool off
     const cv::Rect r(px(uni(rng, 0.2, std::max(0.3, width_m - 0.5)), ppm),
                      px(uni(rng, 0.6, std::max(0.7, height_m - 1.4)), ppm), s, s);
     const int type = uniInt(rng, 0, 2);
-    const cv::Scalar bg = type == 0 ? cv::Scalar(30, 30, 200)
-                                    : (type == 1 ? cv::Scalar(60, 150, 30) : cv::Scalar(30, 200, 240));
+    const cv::Scalar bg = type == 0
+                              ? cv::Scalar(30, 30, 200)
+                              : (type == 1 ? cv::Scalar(60, 150, 30) : cv::Scalar(30, 200, 240));
     cv::rectangle(img8, r, bg, cv::FILLED);
     cv::rectangle(img8, r, cv::Scalar(255, 255, 255), std::max(1, s / 20));
     if (type == 1) {
@@ -386,8 +392,8 @@ cv::Mat plasterDesign(Rng& rng, cv::Size sz, double ppm, const cv::Vec3f& base, 
   modulate(img, whiteNoise(rng, sz), 0.035);
   cv::Mat img8 = to8u(img);
   const int skirting = px(0.1, ppm);
-  cv::rectangle(img8, cv::Rect(0, sz.height - skirting, sz.width, skirting),
-                cv::Scalar(70, 80, 95), cv::FILLED);
+  cv::rectangle(img8, cv::Rect(0, sz.height - skirting, sz.width, skirting), cv::Scalar(70, 80, 95),
+                cv::FILLED);
   const int rail = px(height_m - 0.9, ppm);
   cv::line(img8, {0, rail}, {sz.width, rail}, toScalar(base * 0.7f), std::max(1, px(0.03, ppm)));
   const double width_m = sz.width / ppm;
@@ -401,9 +407,11 @@ cv::Mat plasterDesign(Rng& rng, cv::Size sz, double ppm, const cv::Vec3f& base, 
   const int marks = static_cast<int>(sz.area() / (ppm * ppm) * 25);
   for (int k = 0; k < marks; ++k) {
     const cv::Point c(uniInt(rng, 0, sz.width - 1), uniInt(rng, 0, sz.height - 1));
-    const float g = static_cast<float>(chance(rng, 0.7) ? uni(rng, 0.6, 0.85) : uni(rng, 1.08, 1.15));
+    const float g =
+        static_cast<float>(chance(rng, 0.7) ? uni(rng, 0.6, 0.85) : uni(rng, 1.08, 1.15));
     const cv::Size axes(px(uni(rng, 0.003, 0.02), ppm), px(uni(rng, 0.002, 0.008), ppm));
-    cv::ellipse(img8, c, axes, uni(rng, 0, 180), 0, 360, toScalar(base * g), cv::FILLED, cv::LINE_AA);
+    cv::ellipse(img8, c, axes, uni(rng, 0, 180), 0, 360, toScalar(base * g), cv::FILLED,
+                cv::LINE_AA);
   }
   const int windows = chance(rng, 0.5) ? uniInt(rng, 1, 2) : 0;
   for (int k = 0; k < windows && width_m > 3.0; ++k) {  // windows with blinds
@@ -457,7 +465,8 @@ cv::Mat carpetDesign(Rng& rng, cv::Size sz, double ppm, const cv::Vec3f& base) {
   const cv::Mat grain_v = valueNoise(rng, sz, 0.006 * ppm, 0.04 * ppm);
   const cv::Mat fine = whiteNoise(rng, sz);
   const cv::Mat blotch = fractal(rng, sz, 0.4 * ppm, 3);
-  const int cols = static_cast<int>(sz.width / tile) + 1, rows = static_cast<int>(sz.height / tile) + 1;
+  const int cols = static_cast<int>(sz.width / tile) + 1,
+            rows = static_cast<int>(sz.height / tile) + 1;
   std::vector<float> tint(static_cast<std::size_t>(cols * rows));
   for (float& t : tint) t = static_cast<float>(uni(rng, 0.9, 1.1));
   cv::Mat img(sz, CV_32FC3);
@@ -469,8 +478,9 @@ cv::Mat carpetDesign(Rng& rng, cv::Size sz, double ppm, const cv::Vec3f& base) {
       const bool along = (r + c) % 2 == 0;
       const float g = along ? grain_u.at<float>(y, x) : grain_v.at<float>(y, x);
       const bool seam = std::fmod(y, tile) < 1.0 || std::fmod(x, tile) < 1.0;
-      const double k = tint[static_cast<std::size_t>(r * cols + c)] *
-                       (0.8 + 0.3 * g + 0.06 * fine.at<float>(y, x) + 0.08 * blotch.at<float>(y, x));
+      const double k =
+          tint[static_cast<std::size_t>(r * cols + c)] *
+          (0.8 + 0.3 * g + 0.06 * fine.at<float>(y, x) + 0.08 * blotch.at<float>(y, x));
       o[x] = base * static_cast<float>(seam ? 0.7 * k : k);
     }
   }
@@ -499,8 +509,12 @@ cv::Mat posterDesign(Rng& rng, cv::Size sz, const cv::Vec3f& base, const std::st
     const cv::Point p(uniInt(rng, 0, w - 1), uniInt(rng, h / 5, h - 1));
     const int s = std::max(2, static_cast<int>(uni(rng, 0.06, 0.25) * std::min(w, h)));
     switch (uniInt(rng, 0, 2)) {
-      case 0: cv::circle(img8, p, s, c, cv::FILLED, cv::LINE_AA); break;
-      case 1: cv::rectangle(img8, cv::Rect(p.x - s, p.y - s / 2, 2 * s, s), c, cv::FILLED); break;
+      case 0:
+        cv::circle(img8, p, s, c, cv::FILLED, cv::LINE_AA);
+        break;
+      case 1:
+        cv::rectangle(img8, cv::Rect(p.x - s, p.y - s / 2, 2 * s, s), c, cv::FILLED);
+        break;
       default: {
         const std::vector<cv::Point> tri{{p.x, p.y - s}, {p.x - s, p.y + s}, {p.x + s, p.y + s}};
         cv::fillConvexPoly(img8, tri, c, cv::LINE_AA);
@@ -519,8 +533,8 @@ cv::Mat posterDesign(Rng& rng, cv::Size sz, const cv::Vec3f& base, const std::st
     }
   }
   static const std::vector<std::string> titles{
-      "SAFETY FIRST", "QUALITY", "TEAM WORK", "ZONE B", "LOADING BAY", "INNOVATE", "WAREHOUSE 3",
-      "KEEP CLEAR", "LEAN", "Q3 GOALS", "WELCOME", "AISLE 7"};
+      "SAFETY FIRST", "QUALITY",    "TEAM WORK", "ZONE B",   "LOADING BAY", "INNOVATE",
+      "WAREHOUSE 3",  "KEEP CLEAR", "LEAN",      "Q3 GOALS", "WELCOME",     "AISLE 7"};
   const std::string title = text.empty() ? pick(rng, titles) : text;
   cv::rectangle(img8, cv::Rect(0, 0, w, h / 5), cv::Scalar(30, 30, 30), cv::FILLED);
   drawText(img8, title, cv::Rect(w / 20, h / 40, w * 18 / 20, h / 7), cv::Scalar(255, 255, 255),
@@ -529,7 +543,8 @@ cv::Mat posterDesign(Rng& rng, cv::Size sz, const cv::Vec3f& base, const std::st
   for (int k = 0; k < lines; ++k) {
     std::string line;
     for (int wd = 0; wd < 4; ++wd) line += randomWord(rng, uniInt(rng, 2, 7)) + " ";
-    drawText(img8, line, cv::Rect(w / 12, h * 4 / 5 + k * h / (6 * lines), w * 10 / 12, h / (7 * lines)),
+    drawText(img8, line,
+             cv::Rect(w / 12, h * 4 / 5 + k * h / (6 * lines), w * 10 / 12, h / (7 * lines)),
              cv::Scalar(20, 20, 20));
   }
   cv::rectangle(img8, cv::Rect(0, 0, w, h), cv::Scalar(245, 245, 245), std::max(1, w / 40));
@@ -551,7 +566,8 @@ cv::Mat cabinetFace(Rng& rng, cv::Size sz, double ppm, const cv::Vec3f& base, bo
   if (top) {
     for (int k = 0; k < 6; ++k) {  // scratches
       cv::line(img8, {uniInt(rng, 0, w - 1), uniInt(rng, 0, h - 1)},
-               {uniInt(rng, 0, w - 1), uniInt(rng, 0, h - 1)}, toScalar(base * 1.15f), 1, cv::LINE_AA);
+               {uniInt(rng, 0, w - 1), uniInt(rng, 0, h - 1)}, toScalar(base * 1.15f), 1,
+               cv::LINE_AA);
     }
     return to32f(img8);
   }
@@ -566,8 +582,9 @@ cv::Mat cabinetFace(Rng& rng, cv::Size sz, double ppm, const cv::Vec3f& base, bo
       cv::rectangle(img8, inset + cv::Point(1, 1), toScalar(base * 0.6f), 1);
     }
     const int hx = d == 0 && doors == 2 ? door.x + door.width - 3 * m : door.x + 2 * m;
-    cv::rectangle(img8, cv::Rect(hx, door.y + door.height * 9 / 20, std::max(2, px(0.02, ppm)),
-                                 std::max(3, px(0.15, ppm))),
+    cv::rectangle(img8,
+                  cv::Rect(hx, door.y + door.height * 9 / 20, std::max(2, px(0.02, ppm)),
+                           std::max(3, px(0.15, ppm))),
                   cv::Scalar(40, 40, 45), cv::FILLED);
     for (int v = 0; v < 5; ++v) {  // vents near the bottom
       const int y = door.y + door.height * 8 / 10 + v * px(0.025, ppm);
@@ -613,8 +630,8 @@ cv::Mat cardboardFace(Rng& rng, cv::Size sz, double ppm, const cv::Vec3f& base, 
                   cv::FILLED, cv::LINE_AA);
     }
   } else {
-    drawText(img8, brand, cv::Rect(w / 10, h / 6, w * 8 / 10, h / 5), ink,
-             cv::FONT_HERSHEY_DUPLEX, 0.14);
+    drawText(img8, brand, cv::Rect(w / 10, h / 6, w * 8 / 10, h / 5), ink, cv::FONT_HERSHEY_DUPLEX,
+             0.14);
   }
   if (chance(rng, 0.75)) {  // shipping label
     const int lw = std::min(w * 6 / 10, px(0.16, ppm)), lh = std::min(h / 2, px(0.11, ppm));
@@ -622,12 +639,15 @@ cv::Mat cardboardFace(Rng& rng, cv::Size sz, double ppm, const cv::Vec3f& base, 
                          uniInt(rng, h / 2, std::max(h / 2, h - lh - h / 12)), lw, lh);
     cv::rectangle(img8, label, cv::Scalar(242, 244, 244), cv::FILLED);
     for (int k = 0; k < 3; ++k) {
-      const std::string line = k == 0 ? "SHIP TO" : (k == 1 ? randomCode(rng) : std::to_string(uniInt(rng, 10000, 99999)));
+      const std::string line =
+          k == 0 ? "SHIP TO"
+                 : (k == 1 ? randomCode(rng) : std::to_string(uniInt(rng, 10000, 99999)));
       drawText(img8, line,
                cv::Rect(label.x + lw / 12, label.y + k * lh / 6 + lh / 20, lw * 7 / 12, lh / 7),
                cv::Scalar(25, 25, 25));
     }
-    drawBarcode(img8, cv::Rect(label.x + lw / 12, label.y + lh / 2, lw * 10 / 12, lh * 4 / 10), rng);
+    drawBarcode(img8, cv::Rect(label.x + lw / 12, label.y + lh / 2, lw * 10 / 12, lh * 4 / 10),
+                rng);
   }
   if (chance(rng, 0.5)) {  // "this side up" arrows
     const int s = std::max(3, px(0.05, ppm));
@@ -635,7 +655,8 @@ cv::Mat cardboardFace(Rng& rng, cv::Size sz, double ppm, const cv::Vec3f& base, 
     for (int k = 0; k < 2; ++k) {
       const int x = x0 + k * s * 5 / 4;
       cv::line(img8, {x, y0 + s}, {x, y0}, ink, std::max(1, s / 5));
-      const std::vector<cv::Point> head{{x - s / 3, y0 + s / 5}, {x + s / 3, y0 + s / 5}, {x, y0 - s / 4}};
+      const std::vector<cv::Point> head{
+          {x - s / 3, y0 + s / 5}, {x + s / 3, y0 + s / 5}, {x, y0 - s / 4}};
       cv::fillConvexPoly(img8, head, ink, cv::LINE_AA);
     }
   }
@@ -672,16 +693,24 @@ double defaultWallHeight(const cv::Size& sz, double ppm) { return sz.height / pp
 
 cv::Vec3f kindDefault(const std::string& kind, Rng& rng) {
   if (kind == "wood") return chance(rng, 0.5) ? cv::Vec3f(70, 125, 175) : cv::Vec3f(55, 95, 140);
-  if (kind == "carpet") return pick(rng, std::vector<cv::Vec3f>{{110, 85, 70}, {80, 90, 95}, {70, 70, 120}, {95, 110, 80}});
+  if (kind == "carpet")
+    return pick(rng,
+                std::vector<cv::Vec3f>{{110, 85, 70}, {80, 90, 95}, {70, 70, 120}, {95, 110, 80}});
   if (kind == "concrete") return cv::Vec3f(150, 152, 155);
-  if (kind == "blocks") return pick(rng, std::vector<cv::Vec3f>{{205, 210, 212}, {190, 205, 215}, {210, 200, 190}});
-  if (kind == "plaster") return pick(rng, std::vector<cv::Vec3f>{{215, 225, 230}, {200, 215, 225}, {225, 220, 205}});
+  if (kind == "blocks")
+    return pick(rng, std::vector<cv::Vec3f>{{205, 210, 212}, {190, 205, 215}, {210, 200, 190}});
+  if (kind == "plaster")
+    return pick(rng, std::vector<cv::Vec3f>{{215, 225, 230}, {200, 215, 225}, {225, 220, 205}});
   if (kind == "ceiling") return cv::Vec3f(225, 228, 228);
   if (kind == "cardboard") return cv::Vec3f(95, 145, 190);
   if (kind == "poster") return cv::Vec3f(uni(rng, 60, 240), uni(rng, 60, 240), uni(rng, 60, 240));
-  if (kind == "metal") return pick(rng, std::vector<cv::Vec3f>{{170, 170, 165}, {150, 120, 90}, {110, 130, 120}, {190, 190, 190}});
+  if (kind == "metal")
+    return pick(rng, std::vector<cv::Vec3f>{
+                         {170, 170, 165}, {150, 120, 90}, {110, 130, 120}, {190, 190, 190}});
   if (kind == "fabric") return cv::Vec3f(uni(rng, 30, 200), uni(rng, 30, 200), uni(rng, 30, 200));
-  if (kind == "skin") return pick(rng, std::vector<cv::Vec3f>{{150, 180, 225}, {120, 150, 200}, {80, 110, 160}, {60, 80, 120}});
+  if (kind == "skin")
+    return pick(rng, std::vector<cv::Vec3f>{
+                         {150, 180, 225}, {120, 150, 200}, {80, 110, 160}, {60, 80, 120}});
   return cv::Vec3f(150, 150, 150);
 }
 
@@ -710,7 +739,8 @@ cv::Mat surfaceDesign(const TextureSpec& spec, Rng& rng, cv::Size sz, double ppm
   if (k == "poster") return posterDesign(rng, sz, base, spec.text);
   if (k == "metal") return cabinetFace(rng, sz, ppm, base, false);
   if (k == "cardboard") {
-    return cardboardFace(rng, sz, ppm, base, 2, spec.text, pick(rng, brands()), cv::Scalar(30, 30, 30));
+    return cardboardFace(rng, sz, ppm, base, 2, spec.text, pick(rng, brands()),
+                         cv::Scalar(30, 30, 30));
   }
   if (k == "fabric") return fabricDesign(rng, sz, base);
   if (k == "skin") {
@@ -724,9 +754,9 @@ cv::Mat surfaceDesign(const TextureSpec& spec, Rng& rng, cv::Size sz, double ppm
 }  // namespace
 
 const std::vector<std::string>& textureKinds() {
-  static const std::vector<std::string> kinds{"wood",      "carpet", "concrete", "blocks",
-                                              "plaster",   "ceiling", "cardboard", "poster",
-                                              "metal",     "fabric", "skin",     "plain"};
+  static const std::vector<std::string> kinds{"wood",    "carpet",  "concrete",  "blocks",
+                                              "plaster", "ceiling", "cardboard", "poster",
+                                              "metal",   "fabric",  "skin",      "plain"};
   return kinds;
 }
 
@@ -776,8 +806,9 @@ cv::Mat makeBoxAtlas(const TextureSpec& spec, std::uint64_t seed, const core::Ve
   const double fh[6] = {size.z(), size.z(), size.z(), size.z(), size.y(), size.y()};
   const cv::Vec3f base = baseColour(spec, rng, kindDefault(spec.kind, rng));
   const std::string brand = spec.text.empty() ? pick(rng, brands()) : spec.text;
-  const cv::Scalar ink = chance(rng, 0.6) ? cv::Scalar(30, 30, 30)
-                                          : cv::Scalar(uni(rng, 20, 160), uni(rng, 20, 120), uni(rng, 20, 160));
+  const cv::Scalar ink = chance(rng, 0.6)
+                             ? cv::Scalar(30, 30, 30)
+                             : cv::Scalar(uni(rng, 20, 160), uni(rng, 20, 120), uni(rng, 20, 160));
   for (int k = 0; k < 6; ++k) {
     const double face_ppm = cell / std::max(fw[k], fh[k]);
     const cv::Size sz(std::max(8, static_cast<int>(std::lround(fw[k] * face_ppm))),

@@ -56,7 +56,8 @@ class DistanceTable {
     double prev = speed(t0);
     for (int i = 1; i < n; ++i) {
       const double s = speed(t0 + i * kStep);
-      d_[static_cast<std::size_t>(i)] = d_[static_cast<std::size_t>(i - 1)] + 0.5 * (prev + s) * kStep;
+      d_[static_cast<std::size_t>(i)] =
+          d_[static_cast<std::size_t>(i - 1)] + 0.5 * (prev + s) * kStep;
       prev = s;
     }
   }

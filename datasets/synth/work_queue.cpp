@@ -4,7 +4,8 @@
 
 namespace tessera::synth {
 
-WorkQueue::WorkQueue(int threads, std::size_t capacity) : capacity_(std::max<std::size_t>(1, capacity)) {
+WorkQueue::WorkQueue(int threads, std::size_t capacity)
+    : capacity_(std::max<std::size_t>(1, capacity)) {
   for (int i = 0; i < std::max(1, threads); ++i) threads_.emplace_back([this] { worker(); });
 }
 

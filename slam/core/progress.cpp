@@ -61,12 +61,15 @@ void ProgressReporter::update(std::size_t done) {
   last_print_ = t;
   const double r = rate();
   char buf[256];
-  const double pct = total_ > 0 ? 100.0 * static_cast<double>(done) / static_cast<double>(total_) : 0.0;
-  const std::string eta = r > 0 && total_ >= done ? formatDuration(static_cast<double>(total_ - done) / r) : "?";
+  const double pct =
+      total_ > 0 ? 100.0 * static_cast<double>(done) / static_cast<double>(total_) : 0.0;
+  const std::string eta =
+      r > 0 && total_ >= done ? formatDuration(static_cast<double>(total_ - done) / r) : "?";
   const int n = std::snprintf(buf, sizeof buf, "%s: %zu/%zu %s (%.0f %%), %.1f %s/s, ETA %s",
                               label_.c_str(), done, total_, options_.unit.c_str(), pct, r,
                               options_.unit.c_str(), eta.c_str());
-  std::string line(buf, static_cast<std::size_t>(std::max(0, std::min(n, static_cast<int>(sizeof buf) - 1))));
+  std::string line(
+      buf, static_cast<std::size_t>(std::max(0, std::min(n, static_cast<int>(sizeof buf) - 1))));
   const std::size_t width = line.size();
   if (width < last_width_) line.append(last_width_ - width, ' ');  // erase a longer old line
   last_width_ = width;

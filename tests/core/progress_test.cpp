@@ -1,7 +1,6 @@
 #include "slam/core/progress.h"
 
 #include <gtest/gtest.h>
-
 #include <unistd.h>
 
 #include <algorithm>

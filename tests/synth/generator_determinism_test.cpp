@@ -77,7 +77,8 @@ TEST(GeneratorDeterminism, StaleFramesOfAnEarlierRunAreRemoved) {
   const GenerationResult r = generateSequence(s, opt);
   EXPECT_EQ(r.frames, 2);
   std::size_t pngs = 0;
-  for (const auto& e : std::filesystem::directory_iterator(dir + "/rgb")) pngs += e.is_regular_file();
+  for (const auto& e : std::filesystem::directory_iterator(dir + "/rgb"))
+    pngs += e.is_regular_file();
   EXPECT_EQ(pngs, 2u);
 }
 

@@ -94,7 +94,8 @@ TEST_F(GeneratedSequence, DepthOfEveryPlanarSurfaceLiesOnItsPlane) {
   const core::Intrinsics K = seq.intrinsics().K;
   std::vector<core::Trajectory> objects;
   for (int id = 1; id <= 2; ++id) {
-    objects.push_back(datasets::readTumTrajectory(*dir_ + "/objects/" + std::to_string(id) + ".txt"));
+    objects.push_back(
+        datasets::readTumTrajectory(*dir_ + "/objects/" + std::to_string(id) + ".txt"));
   }
   std::size_t checked = 0;
   for (std::size_t i = 0; i < seq.size(); ++i) {
@@ -164,14 +165,15 @@ TEST_F(GeneratedSequence, ObjectPosesAgreeWithMasks) {
       const Vec3 centre = traj[i].pose * Vec3(0, 0, 0.5 * bounds.max.z());
       const Vec3 c_cam = f.groundtruth->inverse() * centre;
       const Eigen::Vector2d uv = K.project(c_cam);
-      EXPECT_TRUE(bb.contains(cv::Point(static_cast<int>(std::lround(uv.x())),
-                                        static_cast<int>(std::lround(uv.y())))))
+      EXPECT_TRUE(bb.contains(
+          cv::Point(static_cast<int>(std::lround(uv.x())), static_cast<int>(std::lround(uv.y())))))
           << "object " << id << " frame " << i;
       // Every mask pixel back-projects into one of the stack's boxes (1 cm margin).
       for (int v = 0; v < mask.rows; ++v) {
         for (int u = 0; u < mask.cols; ++u) {
           if (mask.at<std::uint16_t>(v, u) != id) continue;
-          const Vec3 x = traj[i].pose.inverse() * (*f.groundtruth * K.backProject(u, v, f.depth.at<float>(v, u)));
+          const Vec3 x = traj[i].pose.inverse() *
+                         (*f.groundtruth * K.backProject(u, v, f.depth.at<float>(v, u)));
           bool inside = false;
           for (std::size_t b = 0; b < box_poses.size() && !inside; ++b) {
             const Vec3 local = box_poses[b].inverse() * x;
@@ -242,7 +244,8 @@ TEST(GeneratedPrior, HasTheRequestedDriftPerSecond) {
   s.height = 24;
   s.duration = 12.0;
   s.sensor_enabled = false;
-  s.camera.path = {{0, -2.4, 0, 0, 0, false}, {6, -1.0, 0.6, 30, 0, false}, {12, -2.2, -0.4, -10, 0, false}};
+  s.camera.path = {
+      {0, -2.4, 0, 0, 0, false}, {6, -1.0, 0.6, 30, 0, false}, {12, -2.2, -0.4, -10, 0, false}};
   const std::string dir = tessera::testing::makeTempDir("synth-prior");
   GeneratorOptions opt;
   opt.out_dir = dir;

@@ -49,7 +49,7 @@ TEST(PersonModel, WalkersKeepAFootOnTheFloorAndSwingTheirLegs) {
     max_lift = std::max(max_lift, highest - lowest);
     EXPECT_LT(lowest, 0.06) << t;  // the stance foot is down (foot centre ~2 cm up)
   }
-  EXPECT_GT(min_gap, 0.0);   // never below the floor
+  EXPECT_GT(min_gap, 0.0);    // never below the floor
   EXPECT_GT(max_lift, 0.02);  // the swing foot lifts
 }
 

@@ -62,7 +62,8 @@ TEST(Presets, DynamicPresetsShowMovingThingsAndSomeFillMostOfTheView) {
       EXPECT_EQ(mx, 0.0);
       continue;
     }
-    const auto seen = std::count_if(shares.begin(), shares.end(), [](double x) { return x > 0.01; });
+    const auto seen =
+        std::count_if(shares.begin(), shares.end(), [](double x) { return x > 0.01; });
     EXPECT_GE(seen, static_cast<long>(shares.size() / 3)) << p.name << " shows too little motion";
     above_half += mx > 0.5;
   }

@@ -23,13 +23,13 @@ std::string errorOf(const std::string& text) {
 }
 
 const char* kMinimal =
-    "name: tiny\n"                             // 1
-    "duration: 2\n"                            // 2
-    "camera:\n"                                // 3
-    "  height: 1.1\n"                          // 4
-    "  path:\n"                                // 5
-    "    - {t: 0, x: 0, y: 0, yaw: 0}\n"       // 6
-    "    - {t: 2, x: 1, y: 0, yaw: 10}\n";     // 7
+    "name: tiny\n"                          // 1
+    "duration: 2\n"                         // 2
+    "camera:\n"                             // 3
+    "  height: 1.1\n"                       // 4
+    "  path:\n"                             // 5
+    "    - {t: 0, x: 0, y: 0, yaw: 0}\n"    // 6
+    "    - {t: 2, x: 1, y: 0, yaw: 10}\n";  // 7
 
 TEST(SceneYaml, MinimalFileTakesTheDefaults) {
   const Scene s = parseSceneYaml(kMinimal, "scene.yaml");
@@ -85,11 +85,11 @@ TEST(SceneYaml, WrongTypeNamesFileAndLine) {
   const std::string e = errorOf(std::string("width: wide\n") + kMinimal);
   EXPECT_NE(e.find("scene.yaml:1:"), std::string::npos) << e;
   EXPECT_NE(e.find("integer"), std::string::npos) << e;
-  const std::string v = errorOf(std::string(kMinimal) +
-                                "furniture:\n  - {name: t, size: [1, 2], texture: wood}\n");
+  const std::string v =
+      errorOf(std::string(kMinimal) + "furniture:\n  - {name: t, size: [1, 2], texture: wood}\n");
   EXPECT_NE(v.find("scene.yaml:9:"), std::string::npos) << v;
-  const std::string k = errorOf(std::string(kMinimal) +
-                                "furniture:\n  - {name: t, texture: {kind: marble}}\n");
+  const std::string k =
+      errorOf(std::string(kMinimal) + "furniture:\n  - {name: t, texture: {kind: marble}}\n");
   EXPECT_NE(k.find("scene.yaml:9:"), std::string::npos) << k;
   EXPECT_NE(k.find("marble"), std::string::npos) << k;
 }

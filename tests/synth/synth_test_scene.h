@@ -26,7 +26,8 @@ inline Scene smallScene() {
   s.camera.height = 1.0;
   s.camera.tilt_deg = 5.0;
   s.camera.path = {{0.0, -2.4, 0.0, 0.0, 0.0, false}, {1.0, -2.2, 0.05, 3.0, 0.0, false}};
-  s.furniture.push_back(FurnitureBox{"cabinet", {0.5, 1.0, 1.8}, {2.6, -1.5, 0.0}, 0.0, TextureSpec("metal")});
+  s.furniture.push_back(
+      FurnitureBox{"cabinet", {0.5, 1.0, 1.8}, {2.6, -1.5, 0.0}, 0.0, TextureSpec("metal")});
   s.posters.push_back(Poster{"poster", "east", 0.5, 1.6, 0.6, 0.8, TextureSpec("poster")});
   PlanarObject a;
   a.name = "a";

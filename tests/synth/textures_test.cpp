@@ -88,7 +88,8 @@ TEST(Textures, BoxAtlasGivesEveryFaceItsOwnPrint) {
     faces.push_back(grey(atlas(cv::Rect((k % 3) * cell, (k / 3) * cell, cell, cell))));
     EXPECT_GT(meanGradient(faces.back()), 1.0) << k;
   }
-  for (int k = 1; k < 6; ++k) EXPECT_FALSE(equal(faces[0], faces[static_cast<std::size_t>(k)])) << k;
+  for (int k = 1; k < 6; ++k)
+    EXPECT_FALSE(equal(faces[0], faces[static_cast<std::size_t>(k)])) << k;
 }
 
 TEST(Textures, TileTexturesWrapWithoutSeams) {
