@@ -1,3 +1,4 @@
 add_subdirectory(core)
 add_subdirectory(render)
 add_subdirectory(segment)
+add_subdirectory(motion)

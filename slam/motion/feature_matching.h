@@ -1,0 +1,22 @@
+#pragma once
+// Stage 2b: matching ORB keypoints between consecutive frames (Hamming distance, Lowe ratio,
+// cross check). Brute force: with ~1000 features per frame it takes ~2 ms and is exactly
+// reproducible, which an approximate index is not.
+#include <vector>
+
+#include "slam/motion/motion_options.h"
+#include "slam/motion/plane_features.h"
+
+namespace tessera::motion {
+
+struct KeypointMatch {
+  int prev = -1;  ///< keypoint index in the previous frame
+  int cur = -1;   ///< keypoint index in the current frame
+  int distance = 0;  ///< Hamming distance, bits
+};
+
+/// Matches `cur` against `prev`; sorted by current index. Deterministic.
+std::vector<KeypointMatch> matchFeatures(const FrameFeatures& prev, const FrameFeatures& cur,
+                                         const MatchOptions& options = {});
+
+}  // namespace tessera::motion

@@ -1,0 +1,52 @@
+#pragma once
+// Parameters of stage 2 (features per plane and plane association): the one options struct of
+// the stage. Defaults after ORB-SLAM2 (features) and the paper (association thresholds).
+#include "slam/core/depth_noise.h"
+
+namespace tessera::motion {
+
+struct FeatureOptions {
+  /// ORB features per VGA image (ORB-SLAM2: 1000), scaled with the image area.
+  int max_features = 1000;
+  /// Pyramid scale factor and levels (ORB-SLAM2: 1.2, 8).
+  double scale_factor = 1.2;
+  int levels = 8;
+  /// FAST threshold (ORB-SLAM2's initial 20; it retries with 7 in cells without corners, we
+  /// retry the whole image with `fast_threshold_min` when fewer than half the wanted features
+  /// are found: texture-poor frames would otherwise starve the per-plane motion).
+  int fast_threshold = 20;
+  int fast_threshold_min = 7;
+  /// Keypoints are spread over a grid of cells (ORB-SLAM2 spreads them with a quad-tree) so that
+  /// every plane gets some, not only the most textured one: at most
+  /// ceil(max_features / cells) strongest per cell, the rest filled by global response order.
+  int grid_cols = 8;
+  int grid_rows = 6;
+  /// Depth-noise model for the 3D keypoint covariances.
+  core::DepthNoiseModel noise;
+};
+
+struct MatchOptions {
+  /// Hamming distance limit (ORB-SLAM2's TH_HIGH = 100 of 256 bits; we are stricter because
+  /// consecutive frames at 30 Hz change little and wrong matches across moving objects hurt).
+  int max_hamming = 64;
+  /// Lowe ratio of best to second-best distance (ORB-SLAM2 uses 0.6-0.9 by context).
+  double ratio = 0.8;
+  /// Keep only mutual best matches (cross check).
+  bool cross_check = true;
+};
+
+struct AssociationOptions {
+  /// Candidate planes: normals within this angle (paper: 10 deg) ...
+  double max_normal_angle_deg = 10.0;
+  /// ... and point-to-plane distance below this, metres (paper: 0.1 m), measured both ways
+  /// between each centroid and the other plane, the larger counting.
+  double max_plane_distance = 0.1;
+  /// Among candidates the largest Jaccard index of the pixel masks wins; below this no match
+  /// (two planes that do not overlap at all in the image are different surfaces).
+  double min_jaccard = 0.1;
+  /// Masks are compared on every `stride`-th pixel in both directions (2: 4x faster, the Jaccard
+  /// index of planes >= 3000 px changes by < 1 %).
+  int stride = 2;
+};
+
+}  // namespace tessera::motion

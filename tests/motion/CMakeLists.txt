@@ -1,0 +1,1 @@
+tessera_add_test(test_motion DEPS tessera_motion tessera_render)
