@@ -1,1 +1,1 @@
-tessera_add_test(test_synth DEPS tessera_synth)
+tessera_add_test(test_synth DEPS tessera_synth tessera_experiments)

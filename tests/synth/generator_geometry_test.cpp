@@ -259,3 +259,33 @@ TEST(GeneratedPrior, HasTheRequestedDriftPerSecond) {
 
 }  // namespace
 }  // namespace tessera::synth
+
+namespace tessera::synth {
+namespace {
+
+TEST(GeneratedExistence, ObjectsExistOnlyDuringTheirInterval) {
+  Scene s = testing::smallScene();
+  s.width = 80;
+  s.height = 60;
+  s.sensor_enabled = false;
+  s.objects[1].t_begin = 1.0 / 30.0;  // appears in frame 1
+  s.objects[1].t_end = 2.0 / 30.0;    // gone after frame 2
+  const std::string dir = tessera::testing::makeTempDir("synth-exist");
+  GeneratorOptions opt;
+  opt.out_dir = dir;
+  opt.frames = 5;
+  generateSequence(s, opt);
+  const core::Trajectory b = datasets::readTumTrajectory(dir + "/objects/2.txt");
+  ASSERT_EQ(b.size(), 2u);
+  EXPECT_NEAR(b[0].stamp, kStampEpoch + 1.0 / 30.0, 1e-9);
+  EXPECT_EQ(datasets::readTumTrajectory(dir + "/objects/1.txt").size(), 5u);
+  const datasets::TumSequence seq(dir);
+  for (std::size_t i = 0; i < seq.size(); ++i) {
+    const cv::Mat mask =
+        read16(dir + "/masks/" + datasets::formatStamp(seq.frame(i).stamp) + ".png");
+    EXPECT_EQ(cv::countNonZero(mask == 2) > 0, i == 1 || i == 2) << "frame " << i;
+  }
+}
+
+}  // namespace
+}  // namespace tessera::synth
