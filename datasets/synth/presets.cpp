@@ -14,33 +14,42 @@ using core::Vec3;
 
 // ------------------------------------------------------------------ path helpers
 
-/// (t, x, y, hold) stops of a walker or pushed object; yaw is the direction of travel
-/// (unwrapped, kept while standing), so bodies face where they go.
+/// (t, x, y, hold) stops of a walker or pushed object.
 struct Stop {
   double t, x, y, hold = 0.0;
 };
 
+/// `angle` (deg) plus the multiple of 360 that brings it closest to `reference`.
+double unwrapNear(double angle, double reference) {
+  while (angle - reference > 180.0) angle -= 360.0;
+  while (angle - reference < -180.0) angle += 360.0;
+  return angle;
+}
+
+/// Waypoints whose yaw is the direction of travel, so bodies face where they go: at a
+/// pass-through stop the mean of the incoming and outgoing directions, and at a stop with a
+/// hold the body arrives facing the incoming direction and turns on the spot during the hold.
 std::vector<Waypoint> facing(const std::vector<Stop>& stops, double initial_yaw_deg) {
+  auto direction = [&](std::size_t a, std::size_t b, double fallback) {
+    const double dx = stops[b].x - stops[a].x, dy = stops[b].y - stops[a].y;
+    if (std::hypot(dx, dy) < 1e-6) return fallback;
+    return unwrapNear(std::atan2(dy, dx) * 180.0 / M_PI, fallback);
+  };
   std::vector<Waypoint> out;
   double yaw = initial_yaw_deg;
   for (std::size_t i = 0; i < stops.size(); ++i) {
     const Stop& s = stops[i];
-    // Direction towards the next distinct point (or from the previous one at the end).
-    const Stop* a = &s;
-    const Stop* b = nullptr;
-    if (i + 1 < stops.size()) {
-      b = &stops[i + 1];
-    } else if (i > 0) {
-      a = &stops[i - 1];
-      b = &s;
+    const double in =
+        i > 0 ? direction(i - 1, i, yaw) : (i + 1 < stops.size() ? direction(i, i + 1, yaw) : yaw);
+    const double out_dir = i + 1 < stops.size() ? direction(i, i + 1, in) : in;
+    if (s.hold > 0.0) {
+      out.push_back({s.t, s.x, s.y, in, 0.0, true});
+      out.push_back({s.t + s.hold, s.x, s.y, unwrapNear(out_dir, in), 0.0, true});
+      yaw = out.back().yaw_deg;
+    } else {
+      yaw = 0.5 * (in + unwrapNear(out_dir, in));
+      out.push_back({s.t, s.x, s.y, yaw, 0.0, false});
     }
-    if (b && std::hypot(b->x - a->x, b->y - a->y) > 1e-6) {
-      double d = std::atan2(b->y - a->y, b->x - a->x) * 180.0 / M_PI;
-      while (d - yaw > 180.0) d -= 360.0;
-      while (d - yaw < -180.0) d += 360.0;
-      yaw = d;
-    }
-    out.push_back({s.t, s.x, s.y, yaw, s.hold, false});
   }
   return out;
 }
