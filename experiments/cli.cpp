@@ -15,6 +15,7 @@ int runCli(int argc, char** argv) {
   registerPriorCommand(app);
   registerInfoCommand(app);
   registerSynthCommand(app);
+  registerSegmentCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

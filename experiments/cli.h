@@ -17,5 +17,7 @@ void registerEvalSegCommand(CLI::App& eval);
 void registerEvalObjectsCommand(CLI::App& eval);
 /// `synth`: synthetic sequences (cli_synth.cpp).
 void registerSynthCommand(CLI::App& app);
+/// `segment SEQ_DIR --out DIR`: stage 1 per frame (cli_segment.cpp).
+void registerSegmentCommand(CLI::App& app);
 
 }  // namespace tessera::experiments

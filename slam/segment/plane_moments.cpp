@@ -44,13 +44,37 @@ core::Vec3 PlaneMoments::normal(double lambda) const {
   return n.dot(centroid()) > 0.0 ? -n : n;
 }
 
+namespace {
+
+// Trigonometric solution of the characteristic cubic (A = q I + p B, B traceless, eigenvalues
+// q + 2 p cos(phi + 2 pi k / 3), det B = 2 cos 3 phi): accurate for repeated eigenvalues, where
+// Newton's method stalls, but it needs acos and cos.
+double smallestEigenvalueTrig(const core::Mat3& a) {
+  const double p1 = a(0, 1) * a(0, 1) + a(0, 2) * a(0, 2) + a(1, 2) * a(1, 2);
+  const double q = a.trace() / 3.0;
+  const double d0 = a(0, 0) - q, d1 = a(1, 1) - q, d2 = a(2, 2) - q;
+  const double p2 = d0 * d0 + d1 * d1 + d2 * d2 + 2.0 * p1;
+  if (p2 <= 0.0) return q;  // a multiple of the identity
+  const double p = std::sqrt(p2 / 6.0);
+  const double ip = 1.0 / p;
+  const double b00 = d0 * ip, b11 = d1 * ip, b22 = d2 * ip;
+  const double b01 = a(0, 1) * ip, b02 = a(0, 2) * ip, b12 = a(1, 2) * ip;
+  const double det = b00 * (b11 * b22 - b12 * b12) - b01 * (b01 * b22 - b12 * b02) +
+                     b02 * (b01 * b12 - b11 * b02);
+  const double phi = std::acos(std::clamp(det * 0.5, -1.0, 1.0)) / 3.0;
+  constexpr double kTwoPiOver3 = 2.0943951023931954923;
+  return q + 2.0 * p * std::cos(phi + kTwoPiOver3);
+}
+
+}  // namespace
+
 double smallestEigenvalue(const core::Mat3& a) {
   // Newton's method on the characteristic polynomial f(l) = l^3 - c2 l^2 + c1 l - c0, started at
   // 0. For a positive semi-definite matrix f is increasing and concave left of its smallest root
   // (the inflection is at the mean eigenvalue), so the iterates increase monotonically toward it
   // without overshoot, and converge quadratically when the smallest eigenvalue is well separated
-  // - the planar case this is called for. No transcendental functions: about 4x cheaper than
-  // the trigonometric closed form in the merge loop.
+  // - the planar case this is called for, in the merge loop. No transcendental functions: about
+  // 4x cheaper than the trigonometric form, which remains the fallback for repeated roots.
   const double c2 = a(0, 0) + a(1, 1) + a(2, 2);
   const double c1 = a(0, 0) * a(1, 1) - a(0, 1) * a(0, 1) + a(0, 0) * a(2, 2) -
                     a(0, 2) * a(0, 2) + a(1, 1) * a(2, 2) - a(1, 2) * a(1, 2);
@@ -59,14 +83,17 @@ double smallestEigenvalue(const core::Mat3& a) {
                     a(0, 2) * (a(0, 1) * a(1, 2) - a(1, 1) * a(0, 2));
   if (c0 <= 0.0) return 0.0;  // singular (or rounding below zero): points exactly on a plane
   double l = 0.0;
-  for (int it = 0; it < 16; ++it) {
+  double df = c1;
+  for (int it = 0; it < 12; ++it) {
     const double f = ((l - c2) * l + c1) * l - c0;
-    const double df = (3.0 * l - 2.0 * c2) * l + c1;
+    df = (3.0 * l - 2.0 * c2) * l + c1;
     if (!(df > 0.0)) break;
     const double step = -f / df;
     l += step;
-    if (step <= 1e-12 * l) break;
+    if (step <= 1e-13 * l) break;
   }
+  // f'(l1) = (l2 - l1)(l3 - l1): small when the smallest root is (nearly) repeated.
+  if (!(df > 1e-4 * c2 * c2)) return smallestEigenvalueTrig(a);
   return l;
 }
 

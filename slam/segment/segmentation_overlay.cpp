@@ -52,7 +52,7 @@ cv::Mat renderSegmentationOverlay(const cv::Mat& bgr, const FrameSegmentation& s
                                    (u + 1 < seg.cols && l[u + 1] >= 0 && l[u + 1] < P) ||
                                    (up && up[u] >= 0 && up[u] < P) ||
                                    (down && down[u] >= 0 && down[u] < P);
-        if (!against_plane) o[u] = cv::Vec3b(235, 235, 235);
+        if (!against_plane) o[u] = o[u] * 0.3 + cv::Vec3b(245, 245, 245) * 0.7;
       }
     }
   }
