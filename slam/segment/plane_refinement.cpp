@@ -15,27 +15,34 @@ constexpr float kNone = -1.0f;  // a candidate that failed a test
 
 }  // namespace
 
-bool LocalTangents::compute(const OrganizedCloud& cloud, int u, int v, float px_per_metre,
-                            const SegmentOptions& o) {
-  const cv::Vec3f& c = cloud.at(u, v);
-  const int radius = std::clamp(static_cast<int>(px_per_metre * c[2] + 0.5f), 1, 16);
+TangentStencil TangentStencil::from(const SegmentOptions& o, int width) {
+  return {static_cast<float>(o.refineTangentPxPerMetreFor(width)),
+          static_cast<float>(o.discontinuity_alpha), static_cast<float>(o.discontinuity_beta)};
+}
+
+bool LocalTangents::compute(const OrganizedCloud& cloud, int u, int v, const TangentStencil& s) {
+  // Raw indexing: this runs for every pixel the refinement tests.
+  const int w = cloud.width(), h = cloud.height();
+  const cv::Vec3f* c = reinterpret_cast<const cv::Vec3f*>(cloud.xyz.data) + v * w + u;
+  const float zc = (*c)[2];
+  const int r = std::clamp(static_cast<int>(s.px_per_metre * zc + 0.5f), 1, 16);
   // Both stencil points must lie on the pixel's surface: valid and without a depth jump (the
-  // stencil spans `radius` neighbour steps, so the tolerance scales with it).
-  const float tol = static_cast<float>(discontinuityThreshold(c[2], o) * radius);
-  auto usable = [&](const cv::Vec3f& p) { return p[2] > 0.0f && std::abs(p[2] - c[2]) <= tol; };
+  // stencil spans r neighbour steps, so the tolerance scales with it).
+  const float tol = (s.alpha * zc + s.beta) * static_cast<float>(r);
+  auto usable = [&](const cv::Vec3f& p) { return p[2] > 0.0f && std::abs(p[2] - zc) <= tol; };
   has_u = has_v = false;
-  if (u >= radius && u + radius < cloud.width()) {
-    const cv::Vec3f& a = cloud.at(u + radius, v);
-    const cv::Vec3f& b = cloud.at(u - radius, v);
+  if (u >= r && u + r < w) {
+    const cv::Vec3f& a = c[r];
+    const cv::Vec3f& b = c[-r];
     if (usable(a) && usable(b)) {
       tu = a - b;
       tu2 = tu.dot(tu);
       has_u = tu2 > 0.0f;
     }
   }
-  if (v >= radius && v + radius < cloud.height()) {
-    const cv::Vec3f& a = cloud.at(u, v + radius);
-    const cv::Vec3f& b = cloud.at(u, v - radius);
+  if (v >= r && v + r < h) {
+    const cv::Vec3f& a = c[r * w];
+    const cv::Vec3f& b = c[-r * w];
     if (usable(a) && usable(b)) {
       tv = a - b;
       tv2 = tv.dot(tv);
@@ -72,7 +79,7 @@ RefinedLabels refinePlaneLabels(const OrganizedCloud& cloud, const BlockGrid& g,
   const std::vector<RegionPlane>& planes = out.planes;
   const float sin_refine = static_cast<float>(std::sin(o.refine_max_angle_deg * M_PI / 180.0));
   const float sin2_refine = sin_refine * sin_refine;
-  const float radius = static_cast<float>(o.refineTangentPxPerMetreFor(w));
+  const TangentStencil stencil = TangentStencil::from(o, w);
   auto regionAt = [&](int bx, int by) {
     if (bx < 0 || by < 0 || bx >= g.cols || by >= g.rows) return -2;  // outside the image
     return clustering.block_region[g.index(bx, by)];
@@ -145,18 +152,26 @@ RefinedLabels refinePlaneLabels(const OrganizedCloud& cloud, const BlockGrid& g,
                   }
                 }
                 if (ncl == 0) continue;
-                // The tangents only once per pixel, and only when a plane passes the distance
-                // test.
+                // The nearest plane that passes both tests. When the nearest is the plane of the
+                // pixel's own block, the tangent test is skipped: the block passed the MSE test
+                // as part of that plane, so a pixel of another surface in it lies within noise
+                // of the plane. The tangents (computed once, on demand) guard the pixels of
+                // rejected blocks and of other planes' blocks, and an own plane that is only the
+                // second choice, where nothing vouches for them.
                 LocalTangents t;
-                t.compute(cloud, u, v, radius, o);
-                // The nearest plane that passes both tests.
+                bool have_tangents = false;
                 for (int round = 0; round < ncl; ++round) {
                   int best = -1;
                   for (int i = 0; i < nc; ++i) {
                     if (dist[i] != kNone && (best < 0 || dist[i] < dist[best])) best = i;
                   }
                   const RegionPlane& pl = planes[cand[best]];
-                  if (t.consistentWith(pl.nx, pl.ny, pl.nz, sin2_refine)) {
+                  const bool trusted = round == 0 && cand[best] == k;
+                  if (!trusted && !have_tangents) {
+                    t.compute(cloud, u, v, stencil);
+                    have_tangents = true;
+                  }
+                  if (trusted || t.consistentWith(pl.nx, pl.ny, pl.nz, sin2_refine)) {
                     l[u] = cand[best];
                     acc[cand[best]].add(p[u][0], p[u][1], z);
                     break;

@@ -48,14 +48,20 @@ std::vector<Plane> finalizePlanes(RefinedLabels& refined, int min_pixels, bool p
 /// apart, r = px_per_metre * z clamped to [1, 16]. A pixel is consistent with a plane when each
 /// available tangent is within the refinement angle of the plane: no square root, no normalised
 /// cross product, and a tangent across a depth jump or an invalid pixel is simply not used.
+/// Parameters of LocalTangents, converted once per frame.
+struct TangentStencil {
+  float px_per_metre;  ///< stencil half-width per metre of depth, px
+  float alpha, beta;   ///< depth-discontinuity threshold alpha z + beta per neighbour step
+  static TangentStencil from(const SegmentOptions& o, int width);
+};
+
 struct LocalTangents {
   cv::Vec3f tu, tv;       ///< X(u + r, v) - X(u - r, v) and X(u, v + r) - X(u, v - r), m
   float tu2 = 0, tv2 = 0; ///< their squared lengths
   bool has_u = false, has_v = false;
 
   /// Returns false when neither tangent is available (then every plane is consistent).
-  bool compute(const OrganizedCloud& cloud, int u, int v, float px_per_metre,
-               const SegmentOptions& o);
+  bool compute(const OrganizedCloud& cloud, int u, int v, const TangentStencil& s);
   /// |n . t| <= sin(max angle) |t| for each available tangent (n unit).
   bool consistentWith(float nx, float ny, float nz, float sin2_max) const;
 };

@@ -46,20 +46,20 @@ class MaskedSlic {
     // One pass over the full-resolution image: sums over the masked children only, so neither
     // plane pixels nor invalid depth leak into a super-pixel's colour, depth or statistics.
     sums_.assign(static_cast<std::size_t>(w_) * h_, CellSums{});
+    std::vector<int> low_col(W);
+    for (int u = 0; u < W; ++u) low_col[u] = u / f_;
     for (int v = 0; v < H; ++v) {
       const cv::Vec3f* p = cloud.xyz.ptr<cv::Vec3f>(v);
       const int* pl = plane_labels.ptr<int>(v);
       const cv::Vec3b* c = use_color_ ? bgr.ptr<cv::Vec3b>(v) : nullptr;
       CellSums* row = sums_.data() + static_cast<std::size_t>(v / f_) * w_;
-      for (int x = 0; x < w_; ++x) {
-        CellSums& s = row[x];
-        for (int u = x * f_; u < std::min(W, (x + 1) * f_); ++u) {
-          if (!(p[u][2] > 0.0f) || pl[u] >= 0) continue;
-          s.n += 1;
-          s.x += p[u][0], s.y += p[u][1], s.z += p[u][2];
-          s.u += u, s.v += v;
-          if (c) s.b += c[u][0], s.g += c[u][1], s.r += c[u][2];
-        }
+      for (int u = 0; u < W; ++u) {
+        if (pl[u] >= 0 || !(p[u][2] > 0.0f)) continue;
+        CellSums& s = row[low_col[u]];
+        s.n += 1;
+        s.x += p[u][0], s.y += p[u][1], s.z += p[u][2];
+        s.u += u, s.v += v;
+        if (c) s.b += c[u][0], s.g += c[u][1], s.r += c[u][2];
       }
     }
     // Features of the masked SLIC pixels, listed in raster order with per-row offsets.
@@ -91,6 +91,18 @@ class MaskedSlic {
     const int n = static_cast<int>(index_.size());
     cell_.resize(n);
     for (int i = 0; i < n; ++i) cell_[i] = cellOf(px_[i], py_[i]);
+    // First candidate cell column of every pixel and first candidate cell row of every row:
+    // the nearer neighbour cell on the side of the pixel's cell it lies in.
+    auto lowNeighbour = [&](float coord, int cells) {
+      const float f = coord / step_;
+      const int c = std::min(cells - 1, static_cast<int>(f));
+      return std::max(0, f - c < 0.5f ? c - 1 : c);
+    };
+    lo_col_.resize(n);
+    for (int i = 0; i < n; ++i) lo_col_[i] = lowNeighbour(px_[i], gx_);
+    lo_row_.resize(h_);
+    for (int y = 0; y < h_; ++y) lo_row_[y] = lowNeighbour(static_cast<float>(y), gy_);
+    best_.assign(n, 0.0f);
     label_.assign(n, -1);
     initCentres();
     for (int it = 0; it < o_.superpixel_iterations; ++it) {
@@ -148,10 +160,11 @@ class MaskedSlic {
 
   // Each pixel looks at the centres of the 2x2 cells nearest to it (its own and the neighbours
   // on the side of the cell it lies in): SLIC's 2S x 2S search window seen from the pixel side,
-  // since a centre more than S away along an axis is outside its window. Rows are then
-  // independent and the loop parallelises without changing the result. A pixel's own cell
-  // always has a centre (seeded from its pixels, never removed), so every masked pixel gets a
-  // label.
+  // since a centre more than S away along an axis is outside its window. Rows are independent,
+  // so the loop parallelises without changing the result, and a run of pixels of a row that
+  // share their four candidates is scanned once per candidate (a loop that vectorises). A
+  // pixel's own cell always has a centre (seeded from its pixels, never removed), so every
+  // masked pixel gets a label; ties go to the first candidate in (row, column) order.
   void assign() {
     const float inv_s2 = 1.0f / (step_ * step_);
     const float inv_c2 =
@@ -161,32 +174,39 @@ class MaskedSlic {
         static_cast<float>(1.0 / (o_.superpixel_depth_scale * o_.superpixel_depth_scale));
     const Centres& C = centres_;
     forEachRowChunk(h_, o_.parallel, [&](int, int y0, int y1) {
-      for (int i = row_start_[y0]; i < row_start_[y1]; ++i) {
-        const float fx = px_[i] / step_, fy = py_[i] / step_;
-        const int cx = std::min(gx_ - 1, static_cast<int>(fx));
-        const int cy = std::min(gy_ - 1, static_cast<int>(fy));
-        const int x_lo = std::max(0, fx - cx < 0.5f ? cx - 1 : cx);
-        const int y_lo = std::max(0, fy - cy < 0.5f ? cy - 1 : cy);
-        const int x_hi = std::min(gx_ - 1, x_lo + 1);
-        const int y_hi = std::min(gy_ - 1, y_lo + 1);
-        float best = std::numeric_limits<float>::infinity();
-        int best_c = label_[i];
-        for (int ny = y_lo; ny <= y_hi; ++ny) {
-          for (int nx = x_lo; nx <= x_hi; ++nx) {
-            const int c = ny * gx_ + nx;
-            if (!C.active[c]) continue;
-            const float dx = px_[i] - C.x[c], dy = py_[i] - C.y[c];
-            const float d0 = p0_[i] - C.c0[c], d1 = p1_[i] - C.c1[c], d2 = p2_[i] - C.c2[c];
-            const float dz = (pz_[i] - C.z[c]) * C.inv_z[c];  // relative: noise grows with z
-            const float d = (dx * dx + dy * dy) * inv_s2 + (d0 * d0 + d1 * d1 + d2 * d2) * inv_c2 +
-                            dz * dz * inv_d2;
-            if (d < best) {
-              best = d;
-              best_c = c;
+      for (int y = y0; y < y1; ++y) {
+        const int ny_lo = lo_row_[y], ny_hi = std::min(gy_ - 1, ny_lo + 1);
+        const int end = row_start_[y + 1];
+        for (int i = row_start_[y]; i < end;) {
+          const int nx_lo = lo_col_[i];
+          int j = i + 1;
+          while (j < end && lo_col_[j] == nx_lo) ++j;
+          const int nx_hi = std::min(gx_ - 1, nx_lo + 1);
+          float* best = best_.data();
+          int* label = label_.data();
+          const float *px = px_.data(), *py = py_.data(), *pz = pz_.data();
+          const float *p0 = p0_.data(), *p1 = p1_.data(), *p2 = p2_.data();
+          std::fill(best + i, best + j, std::numeric_limits<float>::infinity());
+          for (int ny = ny_lo; ny <= ny_hi; ++ny) {
+            for (int nx = nx_lo; nx <= nx_hi; ++nx) {
+              const int c = ny * gx_ + nx;
+              if (!C.active[c]) continue;
+              const float cx = C.x[c], cy = C.y[c], c0 = C.c0[c], c1 = C.c1[c], c2 = C.c2[c];
+              const float cz = C.z[c], iz = C.inv_z[c];
+              for (int k = i; k < j; ++k) {
+                const float dx = px[k] - cx, dy = py[k] - cy;
+                const float d0 = p0[k] - c0, d1 = p1[k] - c1, d2 = p2[k] - c2;
+                const float dz = (pz[k] - cz) * iz;  // relative: noise grows with depth
+                const float d = (dx * dx + dy * dy) * inv_s2 +
+                                (d0 * d0 + d1 * d1 + d2 * d2) * inv_c2 + dz * dz * inv_d2;
+                const bool better = d < best[k];
+                best[k] = better ? d : best[k];
+                label[k] = better ? c : label[k];
+              }
             }
           }
+          i = j;
         }
-        label_[i] = best_c;
       }
     });
   }
@@ -244,7 +264,8 @@ class MaskedSlic {
   bool use_color_ = false;
   std::vector<CellSums> sums_;
   // Masked SLIC pixels (raster order): dense index, features, grid cell and current label.
-  std::vector<int> index_, row_start_, cell_, label_;
+  std::vector<int> index_, row_start_, cell_, label_, lo_col_, lo_row_;
+  std::vector<float> best_;  // assignment scratch: best distance per pixel
   std::vector<float> px_, py_, pz_, p0_, p1_, p2_;
   Centres centres_;
 };
@@ -270,6 +291,8 @@ SuperpixelSegmentation computeSuperpixels(const cv::Mat& bgr, const OrganizedClo
   const int f = o.superpixel_downsample, lw = slic.width();
   int count = 0;
   for (int l : low) count = std::max(count, l + 1);
+  std::vector<int> low_col(W);
+  for (int u = 0; u < W; ++u) low_col[u] = u / f;
 
   // Full-resolution labels: a masked pixel takes its SLIC pixel's label.
   for (int v = 0; v < H; ++v) {
@@ -277,11 +300,9 @@ SuperpixelSegmentation computeSuperpixels(const cv::Mat& bgr, const OrganizedClo
     const int* pl = plane_labels.ptr<int>(v);
     const int* lrow = low.data() + static_cast<std::size_t>(v / f) * lw;
     int* out_row = out.labels.ptr<int>(v);
-    for (int x = 0; x < lw; ++x) {
-      const int l = lrow[x];
-      for (int u = x * f; u < std::min(W, (x + 1) * f); ++u) {
-        out_row[u] = l >= 0 && p[u][2] > 0.0f && pl[u] < 0 ? l : -1;
-      }
+    for (int u = 0; u < W; ++u) {
+      const int l = lrow[low_col[u]];
+      out_row[u] = l >= 0 && pl[u] < 0 && p[u][2] > 0.0f ? l : -1;
     }
   }
   // Statistics from the SLIC pixels' sums (which cover exactly the masked pixels).
