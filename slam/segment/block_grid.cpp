@@ -22,22 +22,45 @@ void BlockGrid::pixelRange(int bx, int by, int& u0, int& u1, int& v0, int& v1, i
 
 namespace {
 
-// One pass over a block: its invalid pixels, whether a 4-neighbour depth step exceeds
-// T_dz(z) = alpha z + beta (pairs with an invalid pixel are skipped), and the moments of its
-// valid points. Moments are accumulated in float relative to the block's centre pixel (or the
-// first valid one): ~100 points of similar size lose no precision, and the loop has no branch
-// but the validity select. They are shifted to the origin in double afterwards, so that blocks
-// can be summed over the whole image.
-struct BlockScan {
+// Invalid pixels of a block, from the contiguous z image; stops counting past `limit`.
+int invalidCount(const cv::Mat& z, int u0, int u1, int v0, int v1, int limit) {
   int invalid = 0;
-  bool jump = false;
-  PlaneMoments moments;
-};
+  for (int v = v0; v < v1 && invalid <= limit; ++v) {
+    const float* zr = z.ptr<float>(v);
+    for (int u = u0; u < u1; ++u) invalid += zr[u] <= 0.0f;
+  }
+  return invalid;
+}
 
-BlockScan scanBlock(const OrganizedCloud& cloud, int u0, int u1, int v0, int v1,
-                    const SegmentOptions& o) {
+// A depth step between 4-neighbours above T_dz(z) = alpha z + beta; pairs with an invalid
+// pixel are skipped. Branch-free per row so that it vectorises.
+bool hasDiscontinuity(const cv::Mat& z, int u0, int u1, int v0, int v1, const SegmentOptions& o) {
   const float alpha = static_cast<float>(o.discontinuity_alpha);
   const float beta = static_cast<float>(o.discontinuity_beta);
+  int jump = 0;
+  for (int v = v0; v < v1; ++v) {
+    const float* zr = z.ptr<float>(v);
+    for (int u = u0; u + 1 < u1; ++u) {
+      const float a = zr[u], b = zr[u + 1];
+      jump |= (a > 0.0f) & (b > 0.0f) & (std::abs(b - a) > alpha * a + beta);
+    }
+    if (v + 1 < v1) {
+      const float* zb = z.ptr<float>(v + 1);
+      for (int u = u0; u < u1; ++u) {
+        const float a = zr[u], b = zb[u];
+        jump |= (a > 0.0f) & (b > 0.0f) & (std::abs(b - a) > alpha * a + beta);
+      }
+    }
+  }
+  return jump != 0;
+}
+
+// Moments of a block's valid points, accumulated in float relative to the block's centre pixel
+// (or its first valid one): ~100 points of similar size lose no precision. They are shifted to
+// the origin in double afterwards, so that blocks can be summed over the whole image. `dense`
+// blocks (no invalid pixel, the usual case) skip the validity test.
+template <bool kDense>
+PlaneMoments blockMoments(const OrganizedCloud& cloud, int u0, int u1, int v0, int v1) {
   cv::Vec3f origin = cloud.at((u0 + u1) / 2, (v0 + v1) / 2);
   for (int v = v0; v < v1 && !(origin[2] > 0.0f); ++v) {
     const cv::Vec3f* p = cloud.xyz.ptr<cv::Vec3f>(v);
@@ -49,44 +72,30 @@ BlockScan scanBlock(const OrganizedCloud& cloud, int u0, int u1, int v0, int v1,
     }
   }
   const float ox = origin[0], oy = origin[1], oz = origin[2];
-  BlockScan r;
-  bool jump = false;
-  int invalid = 0;
   float cnt = 0, ax = 0, ay = 0, az = 0, axx = 0, axy = 0, axz = 0, ayy = 0, ayz = 0, azz = 0;
   for (int v = v0; v < v1; ++v) {
     const cv::Vec3f* p = cloud.xyz.ptr<cv::Vec3f>(v);
-    const cv::Vec3f* below = v + 1 < v1 ? cloud.xyz.ptr<cv::Vec3f>(v + 1) : p;
     for (int u = u0; u < u1; ++u) {
-      const float z = p[u][2];
-      const bool ok = z > 0.0f;
-      invalid += !ok;
-      const float t = alpha * z + beta;
-      const int ur = u + 1 < u1 ? u + 1 : u;  // the last column compares with itself: no step
-      const float zr = p[ur][2], zb = below[u][2];
-      jump |= ok && zr > 0.0f && std::abs(zr - z) > t;
-      jump |= ok && zb > 0.0f && std::abs(zb - z) > t;
-      const float m = ok ? 1.0f : 0.0f;
-      const float x = (p[u][0] - ox) * m, y = (p[u][1] - oy) * m, dz = (z - oz) * m;
-      cnt += m;
+      if (!kDense && !(p[u][2] > 0.0f)) continue;
+      const float x = p[u][0] - ox, y = p[u][1] - oy, dz = p[u][2] - oz;
+      cnt += 1;
       ax += x, ay += y, az += dz;
       axx += x * x, axy += x * y, axz += x * dz, ayy += y * y, ayz += y * dz, azz += dz * dz;
     }
   }
-  r.invalid = invalid;
-  r.jump = jump;
-  PlaneMoments& mo = r.moments;
+  PlaneMoments m;
   const double n = cnt, X = ox, Y = oy, Z = oz;
-  mo.n = n;
-  mo.sx = ax + n * X;
-  mo.sy = ay + n * Y;
-  mo.sz = az + n * Z;
-  mo.sxx = axx + 2.0 * X * ax + n * X * X;
-  mo.syy = ayy + 2.0 * Y * ay + n * Y * Y;
-  mo.szz = azz + 2.0 * Z * az + n * Z * Z;
-  mo.sxy = axy + X * ay + Y * ax + n * X * Y;
-  mo.sxz = axz + X * az + Z * ax + n * X * Z;
-  mo.syz = ayz + Y * az + Z * ay + n * Y * Z;
-  return r;
+  m.n = n;
+  m.sx = ax + n * X;
+  m.sy = ay + n * Y;
+  m.sz = az + n * Z;
+  m.sxx = axx + 2.0 * X * ax + n * X * X;
+  m.syy = ayy + 2.0 * Y * ay + n * Y * Y;
+  m.szz = azz + 2.0 * Z * az + n * Z * Z;
+  m.sxy = axy + X * ay + Y * ax + n * X * Y;
+  m.sxz = axz + X * az + Z * ax + n * X * Z;
+  m.syz = ayz + Y * az + Z * ay + n * Y * Z;
+  return m;
 }
 
 }  // namespace
@@ -114,16 +123,18 @@ BlockGrid initBlocks(const OrganizedCloud& cloud, const SegmentOptions& o) {
             const int area = (u1 - u0) * (v1 - v0);
             const int max_invalid = std::min(
                 area - 3, static_cast<int>(std::floor(o.block_max_invalid_fraction * area)));
-            const BlockScan scan = scanBlock(cloud, u0, u1, v0, v1, o);
-            if (scan.invalid > max_invalid) {
+            // The cheap depth-only tests first, on the contiguous z image.
+            const int invalid = invalidCount(cloud.z, u0, u1, v0, v1, max_invalid);
+            if (invalid > max_invalid) {
               g.status[b] = BlockStatus::kMissingDepth;
               continue;
             }
-            if (scan.jump) {
+            if (hasDiscontinuity(cloud.z, u0, u1, v0, v1, o)) {
               g.status[b] = BlockStatus::kDiscontinuous;
               continue;
             }
-            const PlaneMoments& m = scan.moments;
+            const PlaneMoments m = invalid == 0 ? blockMoments<true>(cloud, u0, u1, v0, v1)
+                                                : blockMoments<false>(cloud, u0, u1, v0, v1);
             const double z = m.sz / m.n;
             const double mse = m.planeMse();
             if (mse > mseThreshold(z, o.mse_sigma, o.mse_eps_init)) {

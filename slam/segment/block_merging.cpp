@@ -17,6 +17,12 @@ struct Candidate {
   int a, b;
 };
 
+// A popped candidate whose true key grew by less than this factor is merged without going back
+// to the heap: regions grow a little between queueing and popping, and re-queueing every such
+// candidate doubled the heap traffic for an order that differs only among near-equal keys (the
+// merge test itself is always exact).
+constexpr float kRekeySlack = 1.25f;
+
 // Min-heap order with a total tie-break, so equal keys pop in the same order on every run.
 struct Later {
   bool operator()(const Candidate& x, const Candidate& y) const {
@@ -80,7 +86,7 @@ class Clusterer {
       double mse;
       if (!acceptable(ra, rb, mse)) continue;
       const float key = static_cast<float>(mse);
-      if (key > c.mse && !heap.empty() && key > heap.top().mse) {
+      if (key > kRekeySlack * c.mse && !heap.empty() && key > heap.top().mse) {
         heap.push({key, ra, rb});
         continue;
       }

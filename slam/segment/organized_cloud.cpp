@@ -24,6 +24,7 @@ OrganizedCloud backProjectDepth(const cv::Mat& depth, const core::Intrinsics& K,
   }
   OrganizedCloud cloud;
   cloud.xyz.create(depth.rows, depth.cols, CV_32FC3);
+  cloud.z.create(depth.rows, depth.cols, CV_32FC1);
   // Per-column and per-row ray slopes: back-projection becomes two multiplies per pixel.
   std::vector<float> kx(depth.cols), ky(depth.rows);
   for (int u = 0; u < depth.cols; ++u) kx[u] = static_cast<float>((u - K.cx) / K.fx);
@@ -37,6 +38,7 @@ OrganizedCloud backProjectDepth(const cv::Mat& depth, const core::Intrinsics& K,
     for (int v = v0; v < v1; ++v) {
       const float* d = depth.ptr<float>(v);
       cv::Vec3f* p = cloud.xyz.ptr<cv::Vec3f>(v);
+      float* zo = cloud.z.ptr<float>(v);
       const float kyv = ky[v];
       // Branch-free so that it vectorises; NaN fails every comparison, so it is rejected too.
       for (int u = 0; u < depth.cols; ++u) {
@@ -44,6 +46,7 @@ OrganizedCloud backProjectDepth(const cv::Mat& depth, const core::Intrinsics& K,
         const bool ok = z > 0.0f && z < kInf;
         const float zz = ok ? z : 0.0f;
         p[u] = cv::Vec3f(kx[u] * zz, kyv * zz, zz);
+        zo[u] = zz;
         valid += ok;
       }
     }

@@ -11,6 +11,8 @@ struct OrganizedCloud {
   /// CV_32FC3, (x, y, z) in metres in the camera frame (x right, y down, z forward); z = 0 (and
   /// x = y = 0) marks a pixel without valid depth.
   cv::Mat xyz;
+  /// CV_32FC1: the z channel alone (0 = invalid), contiguous for the depth-only tests.
+  cv::Mat z;
   int valid_pixels = 0;  ///< pixels with z > 0
 
   int width() const { return xyz.cols; }

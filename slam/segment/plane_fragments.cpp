@@ -21,16 +21,16 @@ int absorbPlaneFragments(const OrganizedCloud& cloud, const BlockGrid& grid,
   auto nearPlane = [&](int u, int v) {
     return refined.near_plane[block_row[v] * grid.cols + block_col[u]] != 0;
   };
-  auto valid = [&](int u, int v) { return cloud.xyz.ptr<cv::Vec3f>(v)[u][2] > 0.0f; };
+  auto valid = [&](int u, int v) { return cloud.z.ptr<float>(v)[u] > 0.0f; };
   cv::Mat piece_of(h, w, CV_32SC1, cv::Scalar(0));  // 0 = not visited, else piece id
   std::vector<std::pair<int, int>> piece, stack;
   int next_piece = 0, absorbed = 0;
   for (int v = 0; v < h; ++v) {
     const int* lrow = labels.ptr<int>(v);
-    const cv::Vec3f* xyz = cloud.xyz.ptr<cv::Vec3f>(v);
+    const float* zrow = cloud.z.ptr<float>(v);
     int* prow = piece_of.ptr<int>(v);
     for (int u = 0; u < w; ++u) {
-      if (lrow[u] >= 0 || prow[u] || !(xyz[u][2] > 0.0f)) continue;
+      if (lrow[u] >= 0 || !(zrow[u] > 0.0f) || prow[u]) continue;
       const int id = ++next_piece;
       prow[u] = id;
       if (!nearPlane(u, v)) continue;

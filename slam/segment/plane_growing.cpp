@@ -16,20 +16,23 @@ int growPlanes(const OrganizedCloud& cloud, RefinedLabels& refined, const Segmen
   // The last plane a pixel failed for: a frontier touches the same pixel from up to four sides.
   std::vector<int> failed(static_cast<std::size_t>(w) * h, -1);
 
-  // Raw indexing (both images are continuous): the seed scan visits every pixel.
+  // Raw indexing (the images are continuous): the seed scan visits every pixel.
   int* lab = reinterpret_cast<int*>(labels.data);
   const cv::Vec3f* xyz = reinterpret_cast<const cv::Vec3f*>(cloud.xyz.data);
-  auto unlabelledValid = [&](int i) { return lab[i] < 0 && xyz[i][2] > 0.0f; };
-  // Seeds: labelled pixels with an unlabelled valid 4-neighbour, in raster order.
+  const float* zs = reinterpret_cast<const float*>(cloud.z.data);
+  auto unlabelledValid = [&](int i) { return lab[i] < 0 && zs[i] > 0.0f; };
+  // Seeds: the labelled 4-neighbours of the unlabelled valid pixels, in raster order of those
+  // (a labelled pixel may enter twice; the second visit finds nothing left to test). Scanning
+  // the unlabelled pixels is cheaper than scanning the labelled ones, which are most.
   std::vector<int> queue;
   for (int v = 0; v < h; ++v) {
     for (int u = 0; u < w; ++u) {
       const int i = v * w + u;
-      if (lab[i] < 0) continue;
-      if ((u > 0 && unlabelledValid(i - 1)) || (u + 1 < w && unlabelledValid(i + 1)) ||
-          (v > 0 && unlabelledValid(i - w)) || (v + 1 < h && unlabelledValid(i + w))) {
-        queue.push_back(i);
-      }
+      if (!unlabelledValid(i)) continue;
+      if (u > 0 && lab[i - 1] >= 0) queue.push_back(i - 1);
+      if (u + 1 < w && lab[i + 1] >= 0) queue.push_back(i + 1);
+      if (v > 0 && lab[i - w] >= 0) queue.push_back(i - w);
+      if (v + 1 < h && lab[i + w] >= 0) queue.push_back(i + w);
     }
   }
   int claimed = 0;

@@ -48,20 +48,23 @@ class MaskedSlic {
     sums_.assign(static_cast<std::size_t>(w_) * h_, CellSums{});
     std::vector<int> low_col(W);
     for (int u = 0; u < W; ++u) low_col[u] = u / f_;
-    for (int v = 0; v < H; ++v) {
-      const cv::Vec3f* p = cloud.xyz.ptr<cv::Vec3f>(v);
-      const int* pl = plane_labels.ptr<int>(v);
-      const cv::Vec3b* c = use_color_ ? bgr.ptr<cv::Vec3b>(v) : nullptr;
-      CellSums* row = sums_.data() + static_cast<std::size_t>(v / f_) * w_;
-      for (int u = 0; u < W; ++u) {
-        if (pl[u] >= 0 || !(p[u][2] > 0.0f)) continue;
-        CellSums& s = row[low_col[u]];
-        s.n += 1;
-        s.x += p[u][0], s.y += p[u][1], s.z += p[u][2];
-        s.u += u, s.v += v;
-        if (c) s.b += c[u][0], s.g += c[u][1], s.r += c[u][2];
+    // Parallel over SLIC rows: each writes only its own row of sums, children in fixed order.
+    forEachRowChunk(h_, o.parallel, [&](int, int y0, int y1) {
+      for (int v = y0 * f_; v < std::min(H, y1 * f_); ++v) {
+        const cv::Vec3f* p = cloud.xyz.ptr<cv::Vec3f>(v);
+        const int* pl = plane_labels.ptr<int>(v);
+        const cv::Vec3b* c = use_color_ ? bgr.ptr<cv::Vec3b>(v) : nullptr;
+        CellSums* row = sums_.data() + static_cast<std::size_t>(v / f_) * w_;
+        for (int u = 0; u < W; ++u) {
+          if (pl[u] >= 0 || !(p[u][2] > 0.0f)) continue;
+          CellSums& s = row[low_col[u]];
+          s.n += 1;
+          s.x += p[u][0], s.y += p[u][1], s.z += p[u][2];
+          s.u += u, s.v += v;
+          if (c) s.b += c[u][0], s.g += c[u][1], s.r += c[u][2];
+        }
       }
-    }
+    });
     // Features of the masked SLIC pixels, listed in raster order with per-row offsets.
     row_start_.assign(h_ + 1, 0);
     for (int y = 0; y < h_; ++y) {
@@ -295,16 +298,18 @@ SuperpixelSegmentation computeSuperpixels(const cv::Mat& bgr, const OrganizedClo
   for (int u = 0; u < W; ++u) low_col[u] = u / f;
 
   // Full-resolution labels: a masked pixel takes its SLIC pixel's label.
-  for (int v = 0; v < H; ++v) {
-    const cv::Vec3f* p = cloud.xyz.ptr<cv::Vec3f>(v);
-    const int* pl = plane_labels.ptr<int>(v);
-    const int* lrow = low.data() + static_cast<std::size_t>(v / f) * lw;
-    int* out_row = out.labels.ptr<int>(v);
-    for (int u = 0; u < W; ++u) {
-      const int l = lrow[low_col[u]];
-      out_row[u] = l >= 0 && pl[u] < 0 && p[u][2] > 0.0f ? l : -1;
+  forEachRowChunk(H, o.parallel, [&](int, int v0, int v1) {
+    for (int v = v0; v < v1; ++v) {
+      const float* z = cloud.z.ptr<float>(v);
+      const int* pl = plane_labels.ptr<int>(v);
+      const int* lrow = low.data() + static_cast<std::size_t>(v / f) * lw;
+      int* out_row = out.labels.ptr<int>(v);
+      for (int u = 0; u < W; ++u) {
+        const int l = lrow[low_col[u]];
+        out_row[u] = l >= 0 && pl[u] < 0 && z[u] > 0.0f ? l : -1;
+      }
     }
-  }
+  });
   // Statistics from the SLIC pixels' sums (which cover exactly the masked pixels).
   std::vector<std::array<double, 9>> acc(count, std::array<double, 9>{});
   const std::vector<CellSums>& sums = slic.sums();
