@@ -62,7 +62,10 @@ nlohmann::ordered_json vec(const core::Vec3& v) { return {v.x(), v.y(), v.z()}; 
 nlohmann::ordered_json graphJson(const segment::RegionGraph& g) {
   nlohmann::ordered_json edges = nlohmann::ordered_json::array();
   for (const segment::RegionEdge& e : g.edges) {
-    edges.push_back({{"a", e.a}, {"b", e.b}, {"border", e.border}, {"median_gap", e.median_gap},
+    edges.push_back({{"a", e.a},
+                     {"b", e.b},
+                     {"border", e.border},
+                     {"median_gap", e.median_gap},
                      {"mean_depth", e.mean_depth}});
   }
   return edges;
@@ -83,8 +86,12 @@ nlohmann::ordered_json frameJson(std::size_t index, const datasets::TumFrameInfo
   nlohmann::ordered_json planes = nlohmann::ordered_json::array();
   for (std::size_t i = 0; i < s.planes.size(); ++i) {
     const segment::Plane& p = s.planes[i];
-    planes.push_back({{"id", i}, {"normal", vec(p.normal)}, {"d", p.d}, {"pixels", p.pixels},
-                      {"mse", p.mse}, {"centroid", vec(p.centroid)}});
+    planes.push_back({{"id", i},
+                      {"normal", vec(p.normal)},
+                      {"d", p.d},
+                      {"pixels", p.pixels},
+                      {"mse", p.mse},
+                      {"centroid", vec(p.centroid)}});
   }
   j["planes"] = planes;
   nlohmann::ordered_json sps = nlohmann::ordered_json::array();
@@ -100,10 +107,10 @@ nlohmann::ordered_json frameJson(std::size_t index, const datasets::TumFrameInfo
   j["plane_graph"] = graphJson(s.plane_graph);
   j["superpixel_graph"] = graphJson(s.superpixel_graph);
   const segment::SegmentTimings& t = s.timings;
-  j["timings_ms"] = {{"planes", t.planes.total_ms},        {"cloud", t.planes.cloud_ms},
-                     {"blocks", t.planes.blocks_ms},       {"merge", t.planes.merge_ms},
-                     {"refine", t.planes.refine_ms},       {"superpixels", t.superpixels_ms},
-                     {"graphs", t.graphs_ms},              {"total", t.total_ms}};
+  j["timings_ms"] = {{"planes", t.planes.total_ms},  {"cloud", t.planes.cloud_ms},
+                     {"blocks", t.planes.blocks_ms}, {"merge", t.planes.merge_ms},
+                     {"refine", t.planes.refine_ms}, {"superpixels", t.superpixels_ms},
+                     {"graphs", t.graphs_ms},        {"total", t.total_ms}};
   return j;
 }
 
@@ -143,10 +150,11 @@ void runSegment(const SegmentArgs& a) {
     const std::string stem = fmt::format("{}/{:06d}", a.out, i);
     writeJson(stem + ".json", frameJson(i, seq.frame(i), s));
     if (!a.no_overlay) writePng(stem + ".png", segment::renderSegmentationOverlay(f.rgb, s));
-    std::printf("frame %zu: %zu planes (%.1f %% of valid pixels), %zu super-pixels, %zu plane "
-                "edges, %.2f ms\n",
-                i, s.planes.size(), 100.0 * s.planarShare(), s.superpixels.size(),
-                s.plane_graph.edges.size(), s.timings.total_ms);
+    std::printf(
+        "frame %zu: %zu planes (%.1f %% of valid pixels), %zu super-pixels, %zu plane "
+        "edges, %.2f ms\n",
+        i, s.planes.size(), 100.0 * s.planarShare(), s.superpixels.size(),
+        s.plane_graph.edges.size(), s.timings.total_ms);
     summary_frames.push_back({{"frame", i},
                               {"planes", s.planes.size()},
                               {"planar_share", s.planarShare()},

@@ -22,16 +22,15 @@ struct BlockGrid {
   int block_size = 0;  ///< side in pixels
   int cols = 0;        ///< blocks per row: width / block_size (the remainder joins the last)
   int rows = 0;        ///< blocks per column
-  std::vector<BlockStatus> status;   ///< per block, row-major
-  std::vector<PlaneMoments> moments; ///< of the block's valid points (set for kPlanar only)
-  std::vector<core::Vec3> normal;    ///< unit, toward the camera (kPlanar only)
+  std::vector<BlockStatus> status;    ///< per block, row-major
+  std::vector<PlaneMoments> moments;  ///< of the block's valid points (set for kPlanar only)
+  std::vector<core::Vec3> normal;     ///< unit, toward the camera (kPlanar only)
 
   int index(int bx, int by) const { return by * cols + bx; }
   /// Block of a pixel; pixels of the right and bottom remainder strips map to the last block.
   int blockOfPixel(int u, int v) const;
   /// Pixel rectangle of a block, remainder strips included: [u0, u1) x [v0, v1).
-  void pixelRange(int bx, int by, int& u0, int& u1, int& v0, int& v1, int width,
-                  int height) const;
+  void pixelRange(int bx, int by, int& u0, int& u1, int& v0, int& v1, int width, int height) const;
 };
 
 /// Fits every block of the cloud. Throws nothing for degenerate content (an all-invalid cloud

@@ -103,8 +103,7 @@ class Clusterer {
         roots.push_back(b);
       }
     }
-    std::stable_sort(roots.begin(), roots.end(),
-                     [&](int x, int y) { return m_[x].n > m_[y].n; });
+    std::stable_sort(roots.begin(), roots.end(), [&](int x, int y) { return m_[x].n > m_[y].n; });
     std::vector<int> region_of_root(nb, -1);
     for (std::size_t i = 0; i < roots.size(); ++i) {
       region_of_root[roots[i]] = static_cast<int>(i);
@@ -146,10 +145,10 @@ class Clusterer {
   const BlockGrid& grid_;
   const SegmentOptions& o_;
   const double merge_cos_;
-  std::vector<PlaneMoments> m_;        // per root: moments of the region
-  std::vector<core::Vec3> normal_;     // per root: plane normal, toward the camera
+  std::vector<PlaneMoments> m_;     // per root: moments of the region
+  std::vector<core::Vec3> normal_;  // per root: plane normal, toward the camera
   std::vector<std::uint8_t> normal_stale_;
-  std::vector<int> parent_;            // union-find over blocks
+  std::vector<int> parent_;  // union-find over blocks
 };
 
 }  // namespace

@@ -22,8 +22,7 @@ std::string FrameSegmentation::summary() const {
       superpixels.empty() ? 0.0 : static_cast<double>(sp_pixels) / superpixels.size(),
       plane_graph.edges.size(), superpixel_graph.edges.size(), timings.total_ms,
       timings.planes.total_ms, timings.planes.cloud_ms, timings.planes.blocks_ms,
-      timings.planes.merge_ms, timings.planes.refine_ms, timings.superpixels_ms,
-      timings.graphs_ms);
+      timings.planes.merge_ms, timings.planes.refine_ms, timings.superpixels_ms, timings.graphs_ms);
 }
 
 FrameSegmentation segmentFrame(const cv::Mat& bgr, const cv::Mat& depth, const core::Intrinsics& K,

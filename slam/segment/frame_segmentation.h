@@ -20,9 +20,9 @@ namespace tessera::segment {
 
 /// Wall-clock milliseconds per step.
 struct SegmentTimings {
-  PlaneTimings planes;        ///< including back-projection (planes.cloud_ms)
+  PlaneTimings planes;  ///< including back-projection (planes.cloud_ms)
   double superpixels_ms = 0;
-  double graphs_ms = 0;       ///< both graphs and the segment label image
+  double graphs_ms = 0;  ///< both graphs and the segment label image
   double total_ms = 0;
 };
 

@@ -36,16 +36,17 @@ struct PlaneExtraction {
   /// CV_32SC1, same size as the depth: index into `planes`, or -1 for pixels on no plane
   /// (invalid depth, or valid but non-planar).
   cv::Mat labels;
-  int valid_pixels = 0;    ///< pixels with valid depth
-  int planar_pixels = 0;   ///< pixels with a plane label
-  int blocks = 0;          ///< blocks in the grid
-  int accepted_blocks = 0; ///< blocks that passed the initial tests
-  int merges = 0;          ///< merges of the clustering
+  int valid_pixels = 0;     ///< pixels with valid depth
+  int planar_pixels = 0;    ///< pixels with a plane label
+  int blocks = 0;           ///< blocks in the grid
+  int accepted_blocks = 0;  ///< blocks that passed the initial tests
+  int merges = 0;           ///< merges of the clustering
   PlaneTimings timings;
 
   /// planar_pixels / valid_pixels, 0 when there is no valid pixel.
   double coverage() const;
-  /// One line: "N planes, X % of valid pixels, t ms (cloud ..., blocks ..., merge ..., refine ...)".
+  /// One line: "N planes, X % of valid pixels, t ms (cloud ..., blocks ..., merge ..., refine
+  /// ...)".
   std::string summary() const;
 };
 

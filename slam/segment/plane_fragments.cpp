@@ -6,8 +6,8 @@
 
 namespace tessera::segment {
 
-int absorbPlaneFragments(const OrganizedCloud& cloud, const BlockGrid& grid,
-                         RefinedLabels& refined, int max_pixels) {
+int absorbPlaneFragments(const OrganizedCloud& cloud, const BlockGrid& grid, RefinedLabels& refined,
+                         int max_pixels) {
   if (max_pixels <= 0) return 0;
   const int w = cloud.width(), h = cloud.height();
   cv::Mat& labels = refined.labels;

@@ -12,7 +12,7 @@ namespace tessera::segment {
 /// Every 4-connected piece of valid, unlabelled pixels with at most `max_pixels` pixels whose
 /// 4-neighbours are all labelled with one plane k (or invalid, or outside the image) is
 /// labelled k, and its points are added to refined.moments[k]. Returns the pixels absorbed.
-int absorbPlaneFragments(const OrganizedCloud& cloud, const BlockGrid& grid,
-                         RefinedLabels& refined, int max_pixels);
+int absorbPlaneFragments(const OrganizedCloud& cloud, const BlockGrid& grid, RefinedLabels& refined,
+                         int max_pixels);
 
 }  // namespace tessera::segment

@@ -59,8 +59,8 @@ double smallestEigenvalueTrig(const core::Mat3& a) {
   const double ip = 1.0 / p;
   const double b00 = d0 * ip, b11 = d1 * ip, b22 = d2 * ip;
   const double b01 = a(0, 1) * ip, b02 = a(0, 2) * ip, b12 = a(1, 2) * ip;
-  const double det = b00 * (b11 * b22 - b12 * b12) - b01 * (b01 * b22 - b12 * b02) +
-                     b02 * (b01 * b12 - b11 * b02);
+  const double det =
+      b00 * (b11 * b22 - b12 * b12) - b01 * (b01 * b22 - b12 * b02) + b02 * (b01 * b12 - b11 * b02);
   const double phi = std::acos(std::clamp(det * 0.5, -1.0, 1.0)) / 3.0;
   constexpr double kTwoPiOver3 = 2.0943951023931954923;
   return q + 2.0 * p * std::cos(phi + kTwoPiOver3);
@@ -76,8 +76,8 @@ double smallestEigenvalue(const core::Mat3& a) {
   // - the planar case this is called for, in the merge loop. No transcendental functions: about
   // 4x cheaper than the trigonometric form, which remains the fallback for repeated roots.
   const double c2 = a(0, 0) + a(1, 1) + a(2, 2);
-  const double c1 = a(0, 0) * a(1, 1) - a(0, 1) * a(0, 1) + a(0, 0) * a(2, 2) -
-                    a(0, 2) * a(0, 2) + a(1, 1) * a(2, 2) - a(1, 2) * a(1, 2);
+  const double c1 = a(0, 0) * a(1, 1) - a(0, 1) * a(0, 1) + a(0, 0) * a(2, 2) - a(0, 2) * a(0, 2) +
+                    a(1, 1) * a(2, 2) - a(1, 2) * a(1, 2);
   const double c0 = a(0, 0) * (a(1, 1) * a(2, 2) - a(1, 2) * a(1, 2)) -
                     a(0, 1) * (a(0, 1) * a(2, 2) - a(1, 2) * a(0, 2)) +
                     a(0, 2) * (a(0, 1) * a(1, 2) - a(1, 1) * a(0, 2));

@@ -8,8 +8,8 @@
 namespace tessera::segment {
 
 struct PlaneMoments {
-  double n = 0;                                  ///< number of points
-  double sx = 0, sy = 0, sz = 0;                 ///< sums of coordinates, m
+  double n = 0;                                                 ///< number of points
+  double sx = 0, sy = 0, sz = 0;                                ///< sums of coordinates, m
   double sxx = 0, sxy = 0, sxz = 0, syy = 0, syz = 0, szz = 0;  ///< sums of products, m^2
 
   void add(double x, double y, double z) {
@@ -40,10 +40,10 @@ struct PlaneMoments {
 
 /// Least-squares plane of a point set.
 struct PlaneFit {
-  core::Vec3 normal = core::Vec3::UnitZ();  ///< unit, oriented toward the camera: n . c < 0
-  double d = 0;                             ///< plane n . x + d = 0, m
-  double mse = 0;                           ///< mean squared point-to-plane distance, m^2
-  core::Vec3 centroid = core::Vec3::Zero(); ///< m
+  core::Vec3 normal = core::Vec3::UnitZ();     ///< unit, oriented toward the camera: n . c < 0
+  double d = 0;                                ///< plane n . x + d = 0, m
+  double mse = 0;                              ///< mean squared point-to-plane distance, m^2
+  core::Vec3 centroid = core::Vec3::Zero();    ///< m
   core::Mat3 covariance = core::Mat3::Zero();  ///< of the points, m^2
   /// Curvature lambda_min / (lambda_0 + lambda_1 + lambda_2), for diagnostics.
   double curvature = 0;

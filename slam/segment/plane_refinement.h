@@ -20,7 +20,9 @@ namespace tessera::segment {
 /// A region's plane as used for pixel tests: unit normal toward the camera and offset, m.
 struct RegionPlane {
   float nx, ny, nz, d;
-  float distance(const cv::Vec3f& x) const { return std::abs(nx * x[0] + ny * x[1] + nz * x[2] + d); }
+  float distance(const cv::Vec3f& x) const {
+    return std::abs(nx * x[0] + ny * x[1] + nz * x[2] + d);
+  }
 };
 
 struct RefinedLabels {
@@ -56,8 +58,8 @@ struct TangentStencil {
 };
 
 struct LocalTangents {
-  cv::Vec3f tu, tv;       ///< X(u + r, v) - X(u - r, v) and X(u, v + r) - X(u, v - r), m
-  float tu2 = 0, tv2 = 0; ///< their squared lengths
+  cv::Vec3f tu, tv;        ///< X(u + r, v) - X(u - r, v) and X(u, v + r) - X(u, v - r), m
+  float tu2 = 0, tv2 = 0;  ///< their squared lengths
   bool has_u = false, has_v = false;
 
   /// Returns false when neither tangent is available (then every plane is consistent).

@@ -2,9 +2,8 @@
 // Deterministic row-parallel loops: the rows are cut into a FIXED number of chunks that does not
 // depend on the thread count, each chunk writes only its own slot, and callers reduce the slots
 // in chunk order. So floating-point sums are bit-identical for 1, 2 or 64 threads.
-#include <opencv2/core.hpp>
-
 #include <algorithm>
+#include <opencv2/core.hpp>
 
 namespace tessera::segment {
 
@@ -16,7 +15,8 @@ inline int rowChunkCount(int rows) { return (rows + kRowsPerChunk - 1) / kRowsPe
 
 /// Calls body(chunk, row_begin, row_end) for every chunk, in parallel when `parallel`.
 template <typename Body>
-void forEachRowChunk(int rows, bool parallel, const Body& body, int rows_per_chunk = kRowsPerChunk) {
+void forEachRowChunk(int rows, bool parallel, const Body& body,
+                     int rows_per_chunk = kRowsPerChunk) {
   const int chunks = (rows + rows_per_chunk - 1) / rows_per_chunk;
   auto run = [&](const cv::Range& r) {
     for (int c = r.start; c < r.end; ++c) {

@@ -23,7 +23,8 @@ int scaleLength(int value_at_vga, int width, int minimum) {
 
 void requirePositive(double v, const char* name) {
   if (!std::isfinite(v) || v <= 0.0) {
-    throw core::ParameterError(std::string("SegmentOptions.") + name + " must be positive and finite");
+    throw core::ParameterError(std::string("SegmentOptions.") + name +
+                               " must be positive and finite");
   }
 }
 
@@ -104,7 +105,8 @@ void SegmentOptions::validate() const {
     throw core::ParameterError("SegmentOptions.init_depth_far must exceed init_depth_near");
   }
   requireAngle(merge_max_angle_deg, "merge_max_angle_deg");
-  if (min_plane_pixels < 1) throw core::ParameterError("SegmentOptions.min_plane_pixels must be >= 1");
+  if (min_plane_pixels < 1)
+    throw core::ParameterError("SegmentOptions.min_plane_pixels must be >= 1");
   requireNonNegative(refine_sigma, "refine_sigma");
   requirePositive(refine_eps, "refine_eps");
   requireAngle(refine_max_angle_deg, "refine_max_angle_deg");
@@ -112,7 +114,8 @@ void SegmentOptions::validate() const {
     throw core::ParameterError("SegmentOptions.plane_fragment_max_pixels must be >= 0");
   }
   requirePositive(refine_tangent_px_per_m, "refine_tangent_px_per_m");
-  if (superpixel_size < 2) throw core::ParameterError("SegmentOptions.superpixel_size must be >= 2");
+  if (superpixel_size < 2)
+    throw core::ParameterError("SegmentOptions.superpixel_size must be >= 2");
   if (superpixel_downsample < 1 || superpixel_downsample > superpixel_size / 2) {
     throw core::ParameterError(
         "SegmentOptions.superpixel_downsample must be in [1, superpixel_size / 2]");
@@ -148,7 +151,8 @@ SegmentOptions SegmentOptions::fromYaml(const std::string& path) {
   for (const auto& kv : root) {
     const std::string key = kv.first.as<std::string>();
     const auto it = setters().find(key);
-    if (it == setters().end()) throw core::InputError(path, "unknown SegmentOptions field '" + key + "'");
+    if (it == setters().end())
+      throw core::InputError(path, "unknown SegmentOptions field '" + key + "'");
     try {
       it->second(o, kv.second);
     } catch (const YAML::Exception& e) {

@@ -2,9 +2,8 @@
 
 #include <fmt/format.h>
 
-#include <opencv2/imgproc.hpp>
-
 #include <cmath>
+#include <opencv2/imgproc.hpp>
 #include <string>
 
 #include "slam/core/error.h"

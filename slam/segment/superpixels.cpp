@@ -171,8 +171,9 @@ class MaskedSlic {
   void assign() {
     const float inv_s2 = 1.0f / (step_ * step_);
     const float inv_c2 =
-        use_color_ ? static_cast<float>(1.0 / (o_.superpixel_color_scale * o_.superpixel_color_scale))
-                   : 0.0f;
+        use_color_
+            ? static_cast<float>(1.0 / (o_.superpixel_color_scale * o_.superpixel_color_scale))
+            : 0.0f;
     const float inv_d2 =
         static_cast<float>(1.0 / (o_.superpixel_depth_scale * o_.superpixel_depth_scale));
     const Centres& C = centres_;
@@ -218,8 +219,7 @@ class MaskedSlic {
   // the minimum joins the finished piece it touches first (in flood order), so the result
   // depends only on the labels. Final labels are compact, in raster order of first appearance.
   std::vector<int> enforceConnectivity() {
-    const int min_size =
-        static_cast<int>(std::lround(o_.superpixel_min_fraction * step_ * step_));
+    const int min_size = static_cast<int>(std::lround(o_.superpixel_min_fraction * step_ * step_));
     // Dense maps at the SLIC resolution: SLIC label and final label per pixel.
     std::vector<int> lab(static_cast<std::size_t>(w_) * h_, -1);
     for (std::size_t i = 0; i < index_.size(); ++i) lab[index_[i]] = label_[i];

@@ -18,11 +18,11 @@
 namespace tessera::segment {
 
 struct Superpixel {
-  int pixels = 0;                                         ///< at full resolution
-  double mean_depth = 0;                                  ///< m
-  core::Vec3 centroid = core::Vec3::Zero();               ///< mean 3D point, m
+  int pixels = 0;                                            ///< at full resolution
+  double mean_depth = 0;                                     ///< m
+  core::Vec3 centroid = core::Vec3::Zero();                  ///< mean 3D point, m
   Eigen::Vector2d image_centroid = Eigen::Vector2d::Zero();  ///< mean (u, v), px
-  cv::Vec3d mean_bgr = cv::Vec3d(0, 0, 0);                ///< mean colour, 0..255 (0 without colour)
+  cv::Vec3d mean_bgr = cv::Vec3d(0, 0, 0);  ///< mean colour, 0..255 (0 without colour)
 };
 
 struct SuperpixelSegmentation {

@@ -98,7 +98,8 @@ void BM_TesseraSegment(benchmark::State& state, const std::string& folder) {
   std::size_t i = 0;
   for (auto _ : state) {
     const Frame& f = (*fs)[i++ % fs->size()];
-    const tessera::segment::FrameSegmentation r = tessera::segment::segmentFrame(f.bgr, f.depth, f.K);
+    const tessera::segment::FrameSegmentation r =
+        tessera::segment::segmentFrame(f.bgr, f.depth, f.K);
     benchmark::DoNotOptimize(r.segment_labels.data);
     s.ms["planes"].push_back(r.timings.planes.total_ms);
     s.ms["superpixels"].push_back(r.timings.superpixels_ms);

@@ -40,8 +40,8 @@ void expectIdentical(const FrameSegmentation& a, const FrameSegmentation& b) {
   ASSERT_EQ(a.superpixel_graph.edges.size(), b.superpixel_graph.edges.size());
   for (std::size_t i = 0; i < a.superpixel_graph.edges.size(); ++i) {
     EXPECT_EQ(a.superpixel_graph.edges[i].border, b.superpixel_graph.edges[i].border);
-    EXPECT_TRUE(sameBits(a.superpixel_graph.edges[i].median_gap,
-                         b.superpixel_graph.edges[i].median_gap));
+    EXPECT_TRUE(
+        sameBits(a.superpixel_graph.edges[i].median_gap, b.superpixel_graph.edges[i].median_gap));
   }
 }
 

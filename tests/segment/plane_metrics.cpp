@@ -1,22 +1,21 @@
 #include "tests/segment/plane_metrics.h"
 
-#include <opencv2/imgproc.hpp>
-
 #include <algorithm>
 #include <cmath>
+#include <opencv2/imgproc.hpp>
 #include <sstream>
 
 namespace tessera::segment::testing {
 
 std::string PlaneScores::describe() const {
   std::ostringstream s;
-  s << planes << " planes, recall " << recall << ", precision " << precision
-    << ", mean IoU " << mean_iou << ", max normal error " << max_normal_error_deg
-    << " deg, worst crease share " << worst_crease_share << ", worst straddle " << worst_straddle
-    << " (plane " << worst_plane << " on face " << worst_face << ");";
+  s << planes << " planes, recall " << recall << ", precision " << precision << ", mean IoU "
+    << mean_iou << ", max normal error " << max_normal_error_deg << " deg, worst crease share "
+    << worst_crease_share << ", worst straddle " << worst_straddle << " (plane " << worst_plane
+    << " on face " << worst_face << ");";
   for (const FaceScore& f : faces) {
-    s << " face " << f.face << " (" << f.gt_pixels << " px): plane " << f.plane << " IoU "
-      << f.iou << " err " << f.normal_error_deg << " deg;";
+    s << " face " << f.face << " (" << f.gt_pixels << " px): plane " << f.plane << " IoU " << f.iou
+      << " err " << f.normal_error_deg << " deg;";
   }
   return s.str();
 }
@@ -81,9 +80,9 @@ PlaneScores scorePlanes(const Rendering& gt, const std::vector<std::pair<int, in
     if (plane_px[p] == 0) continue;
     for (auto [f, g] : creases) {
       if (f >= F || g >= F) continue;
-      s.worst_crease_share = std::max(
-          s.worst_crease_share,
-          static_cast<double>(std::min(inter[p][f], inter[p][g])) / plane_px[p]);
+      s.worst_crease_share =
+          std::max(s.worst_crease_share,
+                   static_cast<double>(std::min(inter[p][f], inter[p][g])) / plane_px[p]);
       if (inter[p][f] < inter[p][g]) std::swap(f, g);  // f: the plane's face of the two
       int deep = 0;
       for (int v = 0; v < labels.rows; ++v) {

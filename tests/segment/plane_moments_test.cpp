@@ -1,10 +1,10 @@
 // Moments, the closed-form smallest eigenvalue and the cheap normal against Eigen's solver.
+#include "slam/segment/plane_moments.h"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
 #include <random>
-
-#include "slam/segment/plane_moments.h"
 
 namespace tessera::segment {
 namespace {

@@ -1,11 +1,12 @@
 // The options struct: validation, scaling with image size, YAML overrides.
+#include "slam/segment/segment_options.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <fstream>
 
 #include "slam/core/error.h"
-#include "slam/segment/segment_options.h"
 #include "tests/testing/test_data.h"
 
 namespace tessera::segment {

@@ -1,9 +1,10 @@
 // Super-pixels cover exactly the valid pixels on no plane, are compact and follow colour.
+#include "slam/segment/superpixels.h"
+
 #include <gtest/gtest.h>
 
 #include "slam/core/error.h"
 #include "slam/segment/frame_segmentation.h"
-#include "slam/segment/superpixels.h"
 #include "tests/segment/synthetic_scene.h"
 
 namespace tessera::segment {
@@ -21,9 +22,8 @@ struct Clutter {
     for (int v = 60; v < 420; ++v) {
       for (int u = 440; u < 560; ++u) {
         const double x = (u - 500) / 60.0;
-        depth.at<float>(v, u) =
-            static_cast<float>(1.6 - 0.25 * std::sqrt(std::max(0.0, 1 - x * x)) +
-                               0.01 * std::sin(v * 0.5));
+        depth.at<float>(v, u) = static_cast<float>(
+            1.6 - 0.25 * std::sqrt(std::max(0.0, 1 - x * x)) + 0.01 * std::sin(v * 0.5));
         // Two colours: super-pixels should not mix them.
         bgr.at<cv::Vec3b>(v, u) = v < 240 ? cv::Vec3b(20, 20, 230) : cv::Vec3b(230, 40, 20);
       }
@@ -81,8 +81,8 @@ TEST(Superpixels, AreCompactAndFollowColourEdges) {
     EXPECT_LE(box[i][3] - box[i][1], 48) << "super-pixel " << i << " is not compact";
     const int mixed = std::min(colours[i][0], colours[i][1]);
     const int size = colours[i][0] + colours[i][1];
-    EXPECT_LE(mixed, std::max(4.0, 0.1 * size)) << "super-pixel " << i << " (" << size
-                                                << " px) straddles the colour edge";
+    EXPECT_LE(mixed, std::max(4.0, 0.1 * size))
+        << "super-pixel " << i << " (" << size << " px) straddles the colour edge";
   }
   EXPECT_GT(cylinder_sps, 40);
   EXPECT_LT(cylinder_sps, 400);

@@ -28,8 +28,7 @@ TEST_P(SyntheticPlanes, FindsEveryFaceAccurately) {
   noise.seed = GetParam().seed;
   testing::degrade(r, noise);
   const PlaneExtraction pe = extractPlanes(r.depth, vga());
-  const testing::PlaneScores s =
-      testing::scorePlanes(r, scene.creases, pe.labels, pe.planes, 3000);
+  const testing::PlaneScores s = testing::scorePlanes(r, scene.creases, pe.labels, pe.planes, 3000);
   SCOPED_TRACE(scene.name + ": " + s.describe());
   ASSERT_FALSE(s.faces.empty());
   EXPECT_GE(s.recall, 0.95);
@@ -69,13 +68,11 @@ TEST_P(SyntheticPlanes, FindsEveryFaceAccurately) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Scenes, SyntheticPlanes,
-                         ::testing::Values(Case{testing::roomCorner, 1},
-                                           Case{testing::roomCorner, 7},
-                                           Case{testing::boxOnFloor, 2},
-                                           Case{testing::boxOnFloor, 8},
-                                           Case{testing::twoParallelPlanes, 3},
-                                           Case{testing::tiltedPlane, 4}));
+INSTANTIATE_TEST_SUITE_P(
+    Scenes, SyntheticPlanes,
+    ::testing::Values(Case{testing::roomCorner, 1}, Case{testing::roomCorner, 7},
+                      Case{testing::boxOnFloor, 2}, Case{testing::boxOnFloor, 8},
+                      Case{testing::twoParallelPlanes, 3}, Case{testing::tiltedPlane, 4}));
 
 TEST(SyntheticPlanes, NoiseFreeFitsAreExact) {
   const Scene scene = testing::boxOnFloor();

@@ -1,9 +1,8 @@
 #include "tests/segment/synthetic_scene.h"
 
-#include <opencv2/imgproc.hpp>
-
 #include <cmath>
 #include <limits>
+#include <opencv2/imgproc.hpp>
 #include <random>
 
 namespace tessera::segment::testing {
@@ -91,13 +90,12 @@ void degrade(Rendering& r, const KinectNoise& k) {
       if (z <= 0) continue;
       const double sigma = k.a + k.b * (z - 0.4) * (z - 0.4);
       const double noisy = z + sigma * gauss(rng);
-      const double disparity = std::round(k.focal_baseline / noisy * k.disparity_steps) /
-                               k.disparity_steps;
+      const double disparity =
+          std::round(k.focal_baseline / noisy * k.disparity_steps) / k.disparity_steps;
       z = static_cast<float>(k.focal_baseline / disparity);
     }
   }
-  std::uniform_int_distribution<int> pu(0, r.depth.cols - 1), pv(0, r.depth.rows - 1),
-      pr(3, 8);
+  std::uniform_int_distribution<int> pu(0, r.depth.cols - 1), pv(0, r.depth.rows - 1), pr(3, 8);
   for (int i = 0; i < k.holes; ++i) {
     const cv::Point c(pu(rng), pv(rng));
     const int radius = pr(rng);

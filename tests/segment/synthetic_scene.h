@@ -2,9 +2,8 @@
 // Analytic test scenes for the segmentation tests: rectangles ray-cast into a depth image with
 // the ground-truth face of every pixel, and a Kinect-like degradation (noise that grows with the
 // square of the depth, disparity quantisation, holes), all seeded.
-#include <opencv2/core.hpp>
-
 #include <cstdint>
+#include <opencv2/core.hpp>
 #include <string>
 #include <vector>
 

@@ -1,0 +1,167 @@
+// End-to-end checks of `tessera segment`: files written, JSON consistent with itself, overlay
+// decodable, clear errors for bad arguments.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "tests/segment/synthetic_scene.h"
+#include "tests/testing/test_data.h"
+
+namespace tessera::segment {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CliRun {
+  int code;
+  std::string out;  // stdout + stderr
+};
+
+CliRun run(const std::string& args) {
+  const std::string cmd = std::string(TESSERA_CLI) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  CliRun r{-1, ""};
+  if (!p) return r;
+  std::array<char, 4096> buf{};
+  while (fgets(buf.data(), buf.size(), p)) r.out += buf.data();
+  const int status = pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+// A two-frame TUM-layout sequence of the box scene (16-bit depth at 5000 units per metre; no
+// intrinsics file, so the reader's default VGA preset, which the rendering uses too).
+std::string writeSyntheticSequence() {
+  const std::string dir = tessera::testing::makeTempDir("cli-segment-seq");
+  fs::create_directories(dir + "/rgb");
+  fs::create_directories(dir + "/depth");
+  std::ofstream rgb_list(dir + "/rgb.txt"), depth_list(dir + "/depth.txt");
+  for (int i = 0; i < 2; ++i) {
+    testing::Rendering r =
+        testing::render(testing::boxOnFloor(), core::Intrinsics::preset("tum-ros-default"));
+    testing::KinectNoise noise;
+    noise.seed = 20 + i;
+    testing::degrade(r, noise);
+    cv::Mat raw;
+    r.depth.convertTo(raw, CV_16UC1, 5000.0);
+    cv::Mat bgr(r.depth.size(), CV_8UC3);
+    for (int v = 0; v < bgr.rows; ++v) {
+      for (int u = 0; u < bgr.cols; ++u) {
+        const int f = r.face_ids.at<int>(v, u);
+        bgr.at<cv::Vec3b>(v, u) = cv::Vec3b(40 * (f + 2) % 256, 90, 30 * (f + 3) % 256);
+      }
+    }
+    const std::string name = std::to_string(i) + ".png";
+    cv::imwrite(dir + "/rgb/" + name, bgr);
+    cv::imwrite(dir + "/depth/" + name, raw);
+    rgb_list << 1.0 + i / 30.0 << " rgb/" << name << "\n";
+    depth_list << 1.0 + i / 30.0 << " depth/" << name << "\n";
+  }
+  return dir;
+}
+
+void checkFrameJson(const std::string& path) {
+  std::ifstream in(path);
+  ASSERT_TRUE(in) << path;
+  const nlohmann::json j = nlohmann::json::parse(in);
+  const auto& planes = j.at("planes");
+  ASSERT_GE(planes.size(), 3u);
+  long planar = 0;
+  for (const auto& p : planes) {
+    const auto n = p.at("normal"), c = p.at("centroid");
+    const double norm = std::sqrt(n[0].get<double>() * n[0].get<double>() +
+                                  n[1].get<double>() * n[1].get<double>() +
+                                  n[2].get<double>() * n[2].get<double>());
+    EXPECT_NEAR(norm, 1.0, 1e-9);
+    const double nc = n[0].get<double>() * c[0].get<double>() +
+                      n[1].get<double>() * c[1].get<double>() +
+                      n[2].get<double>() * c[2].get<double>();
+    EXPECT_LT(nc, 0.0) << "normal toward the camera";
+    EXPECT_NEAR(p.at("d").get<double>(), -nc, 1e-9);
+    planar += p.at("pixels").get<long>();
+  }
+  EXPECT_EQ(planar, j.at("planar_pixels").get<long>());
+  long sp_pixels = 0;
+  std::size_t i = 0;
+  for (const auto& sp : j.at("superpixels")) {
+    EXPECT_EQ(sp.at("id").get<std::size_t>(), i);
+    EXPECT_EQ(sp.at("segment").get<std::size_t>(), planes.size() + i);
+    sp_pixels += sp.at("pixels").get<long>();
+    ++i;
+  }
+  EXPECT_EQ(planar + sp_pixels, j.at("valid_pixels").get<long>());
+  for (const char* g : {"plane_graph", "superpixel_graph"}) {
+    for (const auto& e : j.at(g)) {
+      EXPECT_LT(e.at("a").get<int>(), e.at("b").get<int>());
+      EXPECT_GT(e.at("border").get<int>(), 0);
+    }
+  }
+  EXPECT_GT(j.at("timings_ms").at("total").get<double>(), 0.0);
+}
+
+TEST(CliSegment, WritesOverlayAndJsonPerFrame) {
+  const std::string seq = writeSyntheticSequence();
+  const std::string out = tessera::testing::makeTempDir("cli-segment-out");
+  const CliRun r = run("segment " + seq + " --out " + out);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("frame 1:"), std::string::npos) << r.out;
+  for (const char* stem : {"000000", "000001"}) {
+    checkFrameJson(out + "/" + stem + ".json");
+    const cv::Mat png = cv::imread(out + "/" + stem + ".png", cv::IMREAD_UNCHANGED);
+    ASSERT_FALSE(png.empty());
+    EXPECT_EQ(png.cols, 640);
+    EXPECT_EQ(png.rows, 480);
+    EXPECT_EQ(png.type(), CV_8UC3);
+  }
+  std::ifstream in(out + "/summary.json");
+  const nlohmann::json s = nlohmann::json::parse(in);
+  EXPECT_EQ(s.at("frames").size(), 2u);
+  EXPECT_GE(s.at("mean").at("planes").get<double>(), 3.0);
+  // No temporary files are left behind.
+  for (const auto& e : fs::directory_iterator(out)) {
+    EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << e.path();
+  }
+}
+
+TEST(CliSegment, FrameRangeAndBadArguments) {
+  const std::string seq = writeSyntheticSequence();
+  const std::string out = tessera::testing::makeTempDir("cli-segment-range");
+  const CliRun one = run("segment " + seq + " --out " + out + " --frames 1:2 --no-overlay");
+  ASSERT_EQ(one.code, 0) << one.out;
+  EXPECT_TRUE(fs::exists(out + "/000001.json"));
+  EXPECT_FALSE(fs::exists(out + "/000000.json"));
+  EXPECT_FALSE(fs::exists(out + "/000001.png"));
+
+  const CliRun bad = run("segment " + seq + " --out " + out + " --frames 2:x");
+  EXPECT_EQ(bad.code, 1);
+  EXPECT_NE(bad.out.find("--frames '2:x'"), std::string::npos) << bad.out;
+  const CliRun empty = run("segment " + seq + " --out " + out + " --frames 5:9");
+  EXPECT_EQ(empty.code, 1);
+  EXPECT_NE(empty.out.find("selects no frame"), std::string::npos) << empty.out;
+  const CliRun missing = run("segment " + seq + "/nope --out " + out);
+  EXPECT_EQ(missing.code, 1);
+  EXPECT_NE(missing.out.find("nope"), std::string::npos) << missing.out;
+  const std::string yaml = out + "/opts.yaml";
+  std::ofstream(yaml) << "block_sise: 8\n";
+  const CliRun typo = run("segment " + seq + " --out " + out + " --options " + yaml);
+  EXPECT_EQ(typo.code, 1);
+  EXPECT_NE(typo.out.find("block_sise"), std::string::npos) << typo.out;
+  EXPECT_NE(run("segment " + seq).code, 0) << "--out is required";
+}
+
+TEST(CliSegment, CabinetKeyframes) {
+  TESSERA_REQUIRE_DATA(seq, "tum-fr3-cabinet-keyframes");
+  const std::string out = tessera::testing::makeTempDir("cli-segment-cabinet");
+  const CliRun r = run("segment " + seq + " --out " + out + " --frames 10:12");
+  ASSERT_EQ(r.code, 0) << r.out;
+  checkFrameJson(out + "/000010.json");
+  checkFrameJson(out + "/000011.json");
+}
+
+}  // namespace
+}  // namespace tessera::segment
