@@ -66,6 +66,10 @@ class MaskedSlic {
       }
     });
     // Features of the masked SLIC pixels, listed in raster order with per-row offsets.
+    std::size_t masked = 0;
+    for (const CellSums& c : sums_) masked += c.n > 0;
+    for (auto* vec : {&px_, &py_, &pz_, &p0_, &p1_, &p2_}) vec->reserve(masked);
+    index_.reserve(masked);
     row_start_.assign(h_ + 1, 0);
     for (int y = 0; y < h_; ++y) {
       row_start_[y] = static_cast<int>(index_.size());
@@ -294,8 +298,6 @@ SuperpixelSegmentation computeSuperpixels(const cv::Mat& bgr, const OrganizedClo
   const int f = o.superpixel_downsample, lw = slic.width();
   int count = 0;
   for (int l : low) count = std::max(count, l + 1);
-  std::vector<int> low_col(W);
-  for (int u = 0; u < W; ++u) low_col[u] = u / f;
 
   // Full-resolution labels: a masked pixel takes its SLIC pixel's label.
   forEachRowChunk(H, o.parallel, [&](int, int v0, int v1) {
@@ -304,9 +306,14 @@ SuperpixelSegmentation computeSuperpixels(const cv::Mat& bgr, const OrganizedClo
       const int* pl = plane_labels.ptr<int>(v);
       const int* lrow = low.data() + static_cast<std::size_t>(v / f) * lw;
       int* out_row = out.labels.ptr<int>(v);
-      for (int u = 0; u < W; ++u) {
-        const int l = lrow[low_col[u]];
-        out_row[u] = l >= 0 && pl[u] < 0 && z[u] > 0.0f ? l : -1;
+      for (int x = 0, u0 = 0; x < lw; ++x, u0 += f) {
+        const int l = lrow[x];
+        const int u1 = std::min(W, u0 + f);
+        if (l < 0) {  // the common case: the whole SLIC pixel is on a plane or invalid
+          std::fill(out_row + u0, out_row + u1, -1);
+          continue;
+        }
+        for (int u = u0; u < u1; ++u) out_row[u] = pl[u] < 0 && z[u] > 0.0f ? l : -1;
       }
     }
   });
