@@ -458,10 +458,11 @@ Scene sitting() {
 }
 
 Scene walking() {
-  Scene s = office("walking",
-                   "TUM fr3 walking_xyz-like: two people walk back and forth and around the desk "
-                   "in front of a slowly moving camera in a static planar office",
-                   111, 24.0);
+  Scene s = office(
+      "walking",
+      "TUM fr3 walking_xyz-like: two people walk to and fro across the view and past the desk "
+      "in front of a slowly moving camera in a static planar office",
+      111, 24.0);
   s.camera.path = xyzCamera(s.duration);
   Person a = person("walker-a", 1.8, "#8c2d19", "#1f2a44");
   a.path = facing({{0, -0.45, -1.8, 1},

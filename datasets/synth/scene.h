@@ -65,6 +65,8 @@ struct TextureSpec {
 struct Room {
   /// Extent along x, y and height along z, metres.
   core::Vec3 size{10.0, 8.0, 3.0};
+  /// Floor and ceiling textures, each mapped once over the whole surface (no repetition).
+  /// Concrete: the warehouse default; presets use carpet for offices.
   TextureSpec floor{"concrete"};
   TextureSpec ceiling{"ceiling"};
   /// Walls at x = +size.x/2 (east), x = -size.x/2 (west), y = +size.y/2 (north), y = -size.y/2
@@ -78,6 +80,7 @@ struct Room {
 /// Static furniture: cabinets, shelves, tables and static box piles are all boxes (part of the
 /// static background, instance id 0, one planar surface id per face).
 struct FurnitureBox {
+  /// Unique name (reports, plausibility messages, scene.json surface owners).
   std::string name;
   /// Edge lengths along the box's own x, y (after yaw) and z, metres.
   core::Vec3 size{1.0, 0.5, 2.0};
@@ -85,11 +88,13 @@ struct FurnitureBox {
   core::Vec3 position{0.0, 0.0, 0.0};
   /// Rotation about world z, degrees.
   double yaw_deg = 0.0;
+  /// Printed over the box's six faces (each face its own cell of an atlas).
   TextureSpec texture{"wood"};
 };
 
 /// A poster (or sign, whiteboard, window blind): a textured quad 5 mm in front of a wall.
 struct Poster {
+  /// Unique name.
   std::string name;
   /// east, west, north or south (see Room).
   std::string wall = "north";
@@ -101,6 +106,7 @@ struct Poster {
   /// Width and height, metres.
   double width = 0.6;
   double height = 0.8;
+  /// Mapped once over the quad, upright.
   TextureSpec texture{"poster"};
 };
 
@@ -113,23 +119,28 @@ struct StackBox {
   double dy = 0.0;
   /// Twist about z relative to the stack, degrees.
   double yaw_deg = 0.0;
+  /// Cardboard by default: each box gets its own labels and tape.
   TextureSpec texture{"cardboard"};
 };
 
 /// A moving planar rigid object: boxes stacked bottom to top, each resting on the one below.
 /// Its pose (objects/<id>.txt) has its origin at the centre of the stack's base on the floor.
 struct PlanarObject {
+  /// Unique, required (people refer to it in `pushes`).
   std::string name;
+  /// Bottom to top; at least one.
   std::vector<StackBox> boxes;
   /// Trajectory of the base centre and heading.
   std::vector<Waypoint> path;
-  /// The object exists (is drawn, has poses) only for t in [t_begin, t_end], seconds.
+  /// The object exists (is drawn, has poses) only for t in [t_begin, t_end], seconds; the
+  /// default is always (appearing and disappearing objects set these).
   double t_begin = 0.0;
   double t_end = std::numeric_limits<double>::infinity();
 };
 
 /// A person: articulated capsules and ellipsoids (non-planar, surface id 0).
 struct Person {
+  /// Unique name.
   std::string name;
   /// Standing height, metres; the body proportions scale with it.
   double height = 1.75;
@@ -145,10 +156,12 @@ struct Person {
   /// Amplitude of gestures (arms, head, torso) when standing or sitting, 0 = still, 1 = lively
   /// conversation.
   double gesture = 1.0;
+  /// Clothes, tiled over the limbs (0.5 m per repeat); trousers dark blue by default.
   TextureSpec shirt{"fabric"};
   TextureSpec trousers{"fabric", 0, "#30354a"};
   /// Skin colour "#rrggbb"; empty = chosen from the seed.
   std::string skin;
+  /// Exists only for t in [t_begin, t_end] (a pusher exists while its object does).
   double t_begin = 0.0;
   double t_end = std::numeric_limits<double>::infinity();
 };
@@ -183,13 +196,17 @@ struct Scene {
   std::optional<core::Intrinsics> intrinsics;
   /// false: write the ideal renders (exact depth, no noise, no holes).
   bool sensor_enabled = true;
+  /// The Kinect-like sensor model's options (sensor_model.h), all effects on by default.
   SensorOptions sensor;
   /// Drift of the odometry prior written to prior/drift-<value>.txt, m/s (paper: 0.07).
   double prior_drift = 0.07;
   Room room;
+  /// Static background (instance 0, planar faces with surface ids).
   std::vector<FurnitureBox> furniture;
   std::vector<Poster> posters;
+  /// Moving planar rigid objects: instance ids 1..N in this order.
   std::vector<PlanarObject> objects;
+  /// People: instance ids N + 1.. in this order.
   std::vector<Person> people;
   CameraRig camera;
 };
