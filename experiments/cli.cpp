@@ -16,6 +16,7 @@ int runCli(int argc, char** argv) {
   registerInfoCommand(app);
   registerSynthCommand(app);
   registerSegmentCommand(app);
+  registerAugmentCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -19,5 +19,7 @@ void registerEvalObjectsCommand(CLI::App& eval);
 void registerSynthCommand(CLI::App& app);
 /// `segment SEQ_DIR --out DIR`: stage 1 per frame (cli_segment.cpp).
 void registerSegmentCommand(CLI::App& app);
+/// `augment SEQ_DIR --out DIR`: objects rendered into a real sequence (cli_augment.cpp).
+void registerAugmentCommand(CLI::App& app);
 
 }  // namespace tessera::experiments
