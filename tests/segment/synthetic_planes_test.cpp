@@ -17,6 +17,10 @@ core::Intrinsics vga() { return core::Intrinsics{}; }  // 525 525 319.5 239.5, 6
 struct Case {
   Scene (*make)();
   std::uint32_t seed;
+  // gtest would otherwise print the struct's bytes, padding included.
+  friend void PrintTo(const Case& c, std::ostream* os) {
+    *os << c.make().name << ", seed " << c.seed;
+  }
 };
 
 class SyntheticPlanes : public ::testing::TestWithParam<Case> {};
