@@ -55,46 +55,41 @@ bool hasDiscontinuity(const cv::Mat& z, int u0, int u1, int v0, int v1, const Se
   return jump != 0;
 }
 
-// Moments of a block's valid points, accumulated in float relative to the block's centre pixel
-// (or its first valid one): ~100 points of similar size lose no precision. They are shifted to
-// the origin in double afterwards, so that blocks can be summed over the whole image. `dense`
-// blocks (no invalid pixel, the usual case) skip the validity test.
-template <bool kDense>
-PlaneMoments blockMoments(const OrganizedCloud& cloud, int u0, int u1, int v0, int v1) {
-  cv::Vec3f origin = cloud.at((u0 + u1) / 2, (v0 + v1) / 2);
-  for (int v = v0; v < v1 && !(origin[2] > 0.0f); ++v) {
-    const cv::Vec3f* p = cloud.xyz.ptr<cv::Vec3f>(v);
-    for (int u = u0; u < u1; ++u) {
-      if (p[u][2] > 0.0f) {
-        origin = p[u];
-        break;
-      }
-    }
-  }
-  const float ox = origin[0], oy = origin[1], oz = origin[2];
-  float cnt = 0, ax = 0, ay = 0, az = 0, axx = 0, axy = 0, axz = 0, ayy = 0, ayz = 0, azz = 0;
+// Moments of a block's valid points from the z image alone: with x = kx[u] z and y = ky[v] z,
+// every second moment is a per-row sum of z, z^2, kx z, kx z^2 or kx^2 z^2 times a power of the
+// row's ky. Five contiguous sums per pixel instead of ten on interleaved points, and invalid
+// pixels (z = 0) contribute nothing by themselves. Double precision, so that the covariance
+// (second moment minus squared mean) keeps its ~1e-6 m^2 digits at z ~ 3 m.
+PlaneMoments blockMoments(const OrganizedCloud& cloud, int u0, int u1, int v0, int v1,
+                          int valid) {
+  const float* kx = cloud.ray_x.data();
+  double sx = 0, sy = 0, sz = 0, sxx = 0, sxy = 0, sxz = 0, syy = 0, syz = 0, szz = 0;
   for (int v = v0; v < v1; ++v) {
-    const cv::Vec3f* p = cloud.xyz.ptr<cv::Vec3f>(v);
+    const float* zr = cloud.z.ptr<float>(v);
+    double z1 = 0, z2 = 0, kz1 = 0, kz2 = 0, kkz2 = 0;
     for (int u = u0; u < u1; ++u) {
-      if (!kDense && !(p[u][2] > 0.0f)) continue;
-      const float x = p[u][0] - ox, y = p[u][1] - oy, dz = p[u][2] - oz;
-      cnt += 1;
-      ax += x, ay += y, az += dz;
-      axx += x * x, axy += x * y, axz += x * dz, ayy += y * y, ayz += y * dz, azz += dz * dz;
+      const double z = zr[u], kz = static_cast<double>(kx[u]) * z;
+      z1 += z;
+      z2 += z * z;
+      kz1 += kz;
+      kz2 += kz * z;
+      kkz2 += kz * kz;
     }
+    const double ky = cloud.ray_y[v];
+    sx += kz1;
+    sy += ky * z1;
+    sz += z1;
+    sxx += kkz2;
+    sxy += ky * kz2;
+    sxz += kz2;
+    syy += ky * ky * z2;
+    syz += ky * z2;
+    szz += z2;
   }
   PlaneMoments m;
-  const double n = cnt, X = ox, Y = oy, Z = oz;
-  m.n = n;
-  m.sx = ax + n * X;
-  m.sy = ay + n * Y;
-  m.sz = az + n * Z;
-  m.sxx = axx + 2.0 * X * ax + n * X * X;
-  m.syy = ayy + 2.0 * Y * ay + n * Y * Y;
-  m.szz = azz + 2.0 * Z * az + n * Z * Z;
-  m.sxy = axy + X * ay + Y * ax + n * X * Y;
-  m.sxz = axz + X * az + Z * ax + n * X * Z;
-  m.syz = ayz + Y * az + Z * ay + n * Y * Z;
+  m.n = valid;
+  m.sx = sx, m.sy = sy, m.sz = sz;
+  m.sxx = sxx, m.sxy = sxy, m.sxz = sxz, m.syy = syy, m.syz = syz, m.szz = szz;
   return m;
 }
 
@@ -133,8 +128,7 @@ BlockGrid initBlocks(const OrganizedCloud& cloud, const SegmentOptions& o) {
               g.status[b] = BlockStatus::kDiscontinuous;
               continue;
             }
-            const PlaneMoments m = invalid == 0 ? blockMoments<true>(cloud, u0, u1, v0, v1)
-                                                : blockMoments<false>(cloud, u0, u1, v0, v1);
+            const PlaneMoments m = blockMoments(cloud, u0, u1, v0, v1, area - invalid);
             const double z = m.sz / m.n;
             const double mse = m.planeMse();
             if (mse > mseThreshold(z, o.mse_sigma, o.mse_eps_init)) {

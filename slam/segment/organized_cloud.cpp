@@ -26,7 +26,10 @@ OrganizedCloud backProjectDepth(const cv::Mat& depth, const core::Intrinsics& K,
   cloud.xyz.create(depth.rows, depth.cols, CV_32FC3);
   cloud.z.create(depth.rows, depth.cols, CV_32FC1);
   // Per-column and per-row ray slopes: back-projection becomes two multiplies per pixel.
-  std::vector<float> kx(depth.cols), ky(depth.rows);
+  std::vector<float>& kx = cloud.ray_x;
+  std::vector<float>& ky = cloud.ray_y;
+  kx.resize(depth.cols);
+  ky.resize(depth.rows);
   for (int u = 0; u < depth.cols; ++u) kx[u] = static_cast<float>((u - K.cx) / K.fx);
   for (int v = 0; v < depth.rows; ++v) ky[v] = static_cast<float>((v - K.cy) / K.fy);
 

@@ -2,6 +2,7 @@
 // The organized point cloud of a depth image: one camera-frame 3D point per pixel, in the pixel
 // grid, which is what makes PEAC-style block fitting and image-space adjacency cheap.
 #include <opencv2/core.hpp>
+#include <vector>
 
 #include "slam/core/intrinsics.h"
 
@@ -13,6 +14,8 @@ struct OrganizedCloud {
   cv::Mat xyz;
   /// CV_32FC1: the z channel alone (0 = invalid), contiguous for the depth-only tests.
   cv::Mat z;
+  /// Ray slopes: x = ray_x[u] z, y = ray_y[v] z ((u - cx) / fx and (v - cy) / fy).
+  std::vector<float> ray_x, ray_y;
   int valid_pixels = 0;  ///< pixels with z > 0
 
   int width() const { return xyz.cols; }
