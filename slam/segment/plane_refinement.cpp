@@ -132,6 +132,23 @@ RefinedLabels refinePlaneLabels(const OrganizedCloud& cloud, const BlockGrid& g,
             std::sort(cand.begin(), cand.begin() + nc);
             const float sigma = static_cast<float>(o.refine_sigma);
             const float eps = static_cast<float>(o.refine_eps);
+            if (nc == 1 && cand[0] == k) {
+              // Fast path, the common boundary block: its own plane is the only candidate, so
+              // the distance test decides alone (see the trusted case below).
+              const RegionPlane& pl = planes[k];
+              for (int v = v0; v < v1; ++v) {
+                const cv::Vec3f* p = cloud.xyz.ptr<cv::Vec3f>(v);
+                int* l = out.labels.ptr<int>(v);
+                for (int u = u0; u < u1; ++u) {
+                  const float z = p[u][2];
+                  if (z > 0.0f && pl.distance(p[u]) < sigma * z * z + eps) {
+                    l[u] = k;
+                    acc[k].add(p[u][0], p[u][1], z);
+                  }
+                }
+              }
+              continue;
+            }
             for (int v = v0; v < v1; ++v) {
               const cv::Vec3f* p = cloud.xyz.ptr<cv::Vec3f>(v);
               int* l = out.labels.ptr<int>(v);

@@ -1,8 +1,8 @@
 // Stage 1 (planes, super-pixels, graphs) on real VGA frames of the three shared data folders,
 // against PCL's OrganizedMultiPlaneSegmentation (with IntegralImageNormalEstimation) and
 // OpenCV's rgbd::RgbdPlane (with RgbdNormals) on the same frames, in the same run.
-// Counters: median ms per stage over the iterations (the time column is the mean), planes found
-// and the share of valid pixels they cover. Run: build/bin/bench_segment
+// Counters: median ms per stage over the iterations (the time column is the mean), the fastest
+// total, planes found and the share of valid pixels they cover. Run: build/bin/bench_segment
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -73,6 +73,10 @@ struct Samples {
   int n = 0;
   void report(benchmark::State& state, const char* extra_name = nullptr) const {
     for (const auto& [name, v] : ms) state.counters[name + "_ms"] = median(v);
+    // The machine is shared: the fastest iteration shows the cost without contention.
+    if (const auto it = ms.find("total"); it != ms.end() && !it->second.empty()) {
+      state.counters["total_min_ms"] = *std::min_element(it->second.begin(), it->second.end());
+    }
     state.counters["planes"] = n ? planes / n : 0;
     state.counters["covered"] = n ? covered / n : 0;
     if (extra_name) state.counters[extra_name] = n ? extra / n : 0;
@@ -186,19 +190,22 @@ void BM_PclOrganizedMultiPlane(benchmark::State& state, const std::string& folde
 void BM_OpenCvRgbdPlane(benchmark::State& state, const std::string& folder) {
   const auto* fs = framesOrSkip(state, folder);
   if (!fs) return;
+  // One normals object per sequence (same intrinsics for all frames): it precomputes per-pixel
+  // data on first use, which a real pipeline pays once.
+  const Frame& f0 = fs->front();
+  const cv::Matx33d K(f0.K.fx, 0, f0.K.cx, 0, f0.K.fy, f0.K.cy, 0, 0, 1);
+  cv::rgbd::RgbdNormals ne(f0.depth.rows, f0.depth.cols, CV_32F, K, 5,
+                           cv::rgbd::RgbdNormals::RGBD_NORMALS_METHOD_FALS);
+  cv::rgbd::RgbdPlane plane;
   Samples s;
   std::size_t i = 0;
   for (auto _ : state) {
     const Frame& f = (*fs)[i++ % fs->size()];
-    const cv::Matx33d K(f.K.fx, 0, f.K.cx, 0, f.K.fy, f.K.cy, 0, 0, 1);
     Stopwatch sw;
     cv::Mat points, normals, mask, coefficients;
     cv::rgbd::depthTo3d(f.depth, K, points);
-    cv::rgbd::RgbdNormals ne(f.depth.rows, f.depth.cols, CV_32F, K, 5,
-                             cv::rgbd::RgbdNormals::RGBD_NORMALS_METHOD_FALS);
     ne(points, normals);
     const double normals_ms = sw.lap();
-    cv::rgbd::RgbdPlane plane;
     plane(points, normals, mask, coefficients);
     const double planes_ms = sw.lap();
     benchmark::DoNotOptimize(mask.data);
