@@ -30,3 +30,8 @@ if(PCL_FOUND)
 else()
   message(STATUS "bench_segment: PCL not found, its comparison is left out")
 endif()
+
+add_executable(bench_motion bench_motion.cpp ${PROJECT_SOURCE_DIR}/tests/motion/multibody_scene.cpp
+               ${PROJECT_SOURCE_DIR}/tests/motion/synthetic_planes.cpp)
+target_link_libraries(bench_motion PRIVATE tessera_motion tessera_render benchmark::benchmark)
+tessera_target_warnings(bench_motion)

@@ -1,0 +1,76 @@
+#include "slam/motion/merge_scores.h"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
+
+namespace tessera::motion {
+
+core::SE3 sharedMotion(const PlaneMotion& mi, const PlaneMotion& mj) {
+  // own_T_j = exp(d) own_T_i; minimise x^T H_i x + (x - d)^T H_j (x - d). A relative ridge
+  // keeps the solve defined when neither plane constrains some dof (two bare plane terms).
+  const core::Vec6 d = (mj.own_T * mi.own_T.inverse()).log();
+  core::Mat6 H = mi.own_information + mj.own_information;
+  H.diagonal().array() += 1e-9 * (H.trace() + 1.0);
+  const core::Vec6 x = H.ldlt().solve(mj.own_information * d);
+  return core::SE3::exp(x) * mi.own_T;
+}
+
+core::SE3 sharedMotion(const std::vector<int>& planes, const std::vector<PlaneMotion>& m) {
+  const core::SE3& ref = m[planes.front()].own_T;
+  const core::SE3 ref_inv = ref.inverse();
+  core::Mat6 H = core::Mat6::Zero();
+  core::Vec6 g = core::Vec6::Zero();
+  for (int i : planes) {
+    H += m[i].own_information;
+    g += m[i].own_information * (m[i].own_T * ref_inv).log();
+  }
+  H.diagonal().array() += 1e-9 * (H.trace() + 1.0);
+  return core::SE3::exp(H.ldlt().solve(g)) * ref;
+}
+
+double groupDiscrepancy(const std::vector<int>& a, const std::vector<int>& b,
+                        const std::vector<PlaneObservation>& obs, const std::vector<PlaneMotion>& m,
+                        const PlaneMotionOptions& opt) {
+  auto cost = [&](const std::vector<int>& planes, const core::SE3& T) {
+    double e = 0.0;
+    for (int i : planes) e += planeCost(obs[i], T, opt);
+    return e;
+  };
+  std::vector<int> ab = a;
+  ab.insert(ab.end(), b.begin(), b.end());
+  return cost(ab, sharedMotion(ab, m)) - cost(a, sharedMotion(a, m)) - cost(b, sharedMotion(b, m));
+}
+
+MotionDiscrepancy motionDiscrepancy(const PlaneObservation& oi, const PlaneMotion& mi,
+                                    const PlaneObservation& oj, const PlaneMotion& mj,
+                                    const PlaneMotionOptions& opt) {
+  MotionDiscrepancy d;
+  d.side_i = planeCost(oi, mj.T, opt) - mi.own_cost;
+  d.side_j = planeCost(oj, mi.T, opt) - mj.own_cost;
+  d.used_j = !(!oi.measured() && oj.measured());
+  d.used_i = !(!oj.measured() && oi.measured());
+  d.cross = (d.used_i ? d.side_i : 0.0) + (d.used_j ? d.side_j : 0.0);
+  d.shared_motion = sharedMotion(mi, mj);
+  d.shared = planeCost(oi, d.shared_motion, opt) - mi.own_cost +
+             planeCost(oj, d.shared_motion, opt) - mj.own_cost;
+  d.f = std::min(d.cross, d.shared);
+  return d;
+}
+
+double mergeScore(double f, const MultimotionOptions& opt) {
+  const double a = opt.lambda_2 - opt.lambda_1 * f;
+  if (opt.tau <= 0.0) return a > 0.0 ? 1.0 : (a < 0.0 ? 0.0 : 0.5);
+  const double x = a / opt.tau;
+  // Stable on both tails.
+  if (x >= 0.0) return 1.0 / (1.0 + std::exp(-x));
+  const double e = std::exp(x);
+  return e / (1.0 + e);
+}
+
+double edgeObjective(double b, double f, const MultimotionOptions& opt) {
+  auto xlogx = [](double x) { return x > 0.0 ? x * std::log(x) : 0.0; };
+  return b * (opt.lambda_1 * f - opt.lambda_2) + opt.tau * (xlogx(b) + xlogx(1.0 - b));
+}
+
+}  // namespace tessera::motion

@@ -1,0 +1,204 @@
+#include "slam/motion/multimotion.h"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <opencv2/core/utility.hpp>
+
+#include "slam/core/error.h"
+
+namespace tessera::motion {
+
+namespace {
+
+class Stopwatch {
+ public:
+  double lap() {
+    const auto now = std::chrono::steady_clock::now();
+    const double ms = std::chrono::duration<double, std::milli>(now - start_).count();
+    start_ = now;
+    return ms;
+  }
+
+ private:
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+};
+
+// Runs body(i) for i in [0, n), over cv::parallel_for_ when asked. Every call writes only its
+// own outputs, so the schedule cannot change the result.
+template <typename F>
+void forEach(int n, bool parallel, const F& body) {
+  if (parallel && n > 1) {
+    cv::parallel_for_(cv::Range(0, n), [&](const cv::Range& r) {
+      for (int i = r.start; i < r.end; ++i) body(i);
+    });
+  } else {
+    for (int i = 0; i < n; ++i) body(i);
+  }
+}
+
+struct Incidence {
+  int neighbour;
+  int edge;
+};
+
+}  // namespace
+
+MultimotionResult segmentMultimotion(const std::vector<PlaneObservation>& obs,
+                                     const segment::RegionGraph& graph,
+                                     const MultimotionOptions& opt,
+                                     const std::optional<core::SE3>& motion_prior) {
+  opt.validate();
+  Stopwatch total, watch;
+  const int P = static_cast<int>(obs.size());
+  if (graph.nodes != P) {
+    throw core::ParameterError(fmt::format(
+        "segmentMultimotion: the plane graph has {} nodes for {} observations", graph.nodes, P));
+  }
+  const int E = static_cast<int>(graph.edges.size());
+  std::vector<std::vector<Incidence>> incident(P);
+  for (int e = 0; e < E; ++e) {
+    const segment::RegionEdge& g = graph.edges[e];
+    if (g.a < 0 || g.b < 0 || g.a >= P || g.b >= P || g.a == g.b) {
+      throw core::ParameterError(
+          fmt::format("segmentMultimotion: edge {} ({}, {}) is invalid", e, g.a, g.b));
+    }
+    incident[g.a].push_back({g.b, e});
+    incident[g.b].push_back({g.a, e});
+  }
+
+  MultimotionResult out;
+  out.merge_threshold = opt.merge_threshold;
+  // First T-step: b = 0, every plane alone from T = I.
+  out.planes = estimatePlaneMotions(obs, opt.plane, motion_prior, opt.parallel);
+  out.t_steps = 1;
+  out.timings.plane_motion_ms = watch.lap();
+
+  out.edges.resize(E);
+  for (int e = 0; e < E; ++e) {
+    out.edges[e].a = graph.edges[e].a;
+    out.edges[e].b = graph.edges[e].b;
+    out.edges[e].border = graph.edges[e].border;
+  }
+  const MotionPrior prior = weakMotionPrior(opt.plane, motion_prior.value_or(core::SE3()));
+  std::vector<double> b_used(E, 0.0);  // the b of the last T-step
+  for (;;) {
+    // b-step.
+    double max_change = 0.0;
+    for (PlaneEdgeScore& s : out.edges) {
+      s.f = motionDiscrepancy(obs[s.a], out.planes[s.a], obs[s.b], out.planes[s.b], opt.plane).f;
+      s.score = mergeScore(s.f, opt);
+    }
+    for (int e = 0; e < E; ++e)
+      max_change = std::max(max_change, std::abs(out.edges[e].score - b_used[e]));
+    if (out.t_steps >= opt.max_iterations || !(max_change > opt.b_tolerance)) break;
+    // T-step: only planes with a changed edge have a changed objective.
+    forEach(P, opt.parallel, [&](int i) {
+      bool changed = false;
+      for (const Incidence& n : incident[i]) {
+        changed |= std::abs(out.edges[n.edge].score - b_used[n.edge]) > opt.b_tolerance;
+      }
+      if (!changed) return;
+      std::vector<WeightedObservation> terms{{&obs[i], 1.0}};
+      for (const Incidence& n : incident[i]) {
+        const double w = opt.lambda_1 * out.edges[n.edge].score;
+        if (w >= opt.min_coupling) terms.push_back({&obs[n.neighbour], w});
+      }
+      PlaneMotion& m = out.planes[i];
+      const MotionSolve s =
+          solveMotion(terms, m.T, obs[i].measured() ? nullptr : &prior, opt.plane);
+      m.T = s.T;
+      m.cost = planeCost(obs[i], s.T, opt.plane);
+      m.solver_iterations += s.iterations;
+    });
+    for (int e = 0; e < E; ++e) b_used[e] = out.edges[e].score;
+    ++out.t_steps;
+  }
+  out.timings.joint_ms = watch.lap();
+
+  std::vector<bool> measured(P);
+  for (int i = 0; i < P; ++i) measured[i] = obs[i].measured();
+  MergeCheck check;
+  if (opt.check_unions) {
+    check = [&](const std::vector<int>& a, const std::vector<int>& b) {
+      return mergeScore(groupDiscrepancy(a, b, obs, out.planes, opt.plane), opt) >
+             opt.merge_threshold;
+    };
+  }
+  PlaneGrouping grouping =
+      groupPlanes(P, out.edges, measured, opt.merge_threshold, opt.weak_plane_margin, check);
+  out.body_of_plane = std::move(grouping.body_of_plane);
+  const int M = static_cast<int>(grouping.bodies.size());
+  out.bodies.resize(M);
+  for (int m = 0; m < M; ++m) out.bodies[m].planes = std::move(grouping.bodies[m]);
+  out.timings.grouping_ms = watch.lap();
+
+  forEach(M, opt.parallel, [&](int m) {
+    RigidBody& body = out.bodies[m];
+    std::vector<const PlaneObservation*> planes;
+    int start = body.planes.front();  // the body's first measured plane starts the fallback
+    for (int i : body.planes) {
+      planes.push_back(&obs[i]);
+      if (!obs[start].measured() && obs[i].measured()) start = i;
+    }
+    body.prior = estimateRigidBodyPrior(planes, out.planes[start].T, prior,
+                                        bodySeed(opt.prior.seed, m), opt.prior, opt.plane);
+  });
+  out.timings.priors_ms = watch.lap();
+  out.timings.total_ms = total.lap();
+  return out;
+}
+
+MultimotionResult segmentMultimotion(
+    const segment::FrameSegmentation& prev, const segment::FrameSegmentation& cur,
+    const FrameFeatures& prev_features, const FrameFeatures& cur_features,
+    const std::vector<KeypointMatch>& matches, const PlaneAssociation& association,
+    const MultimotionOptions& opt, const std::optional<core::SE3>& motion_prior) {
+  Stopwatch watch;
+  const core::Mat3 R = motion_prior ? motion_prior->rotation() : core::Mat3::Identity();
+  const std::vector<PlaneObservation> obs = buildPlaneObservations(
+      prev, cur, prev_features, cur_features, matches, association, opt.plane, R);
+  const double build_ms = watch.lap();
+  MultimotionResult r = segmentMultimotion(obs, cur.plane_graph, opt, motion_prior);
+  r.timings.observations_ms = build_ms;
+  r.timings.total_ms += build_ms;
+  return r;
+}
+
+std::string MultimotionResult::summary() const {
+  int counts[3] = {0, 0, 0};
+  for (const PlaneMotion& p : planes) ++counts[static_cast<int>(p.status)];
+  int merged = 0;
+  for (const PlaneEdgeScore& e : edges) merged += e.score > merge_threshold;
+  std::string s = fmt::format(
+      "multimotion: {} planes ({} measured, {} plane+prior, {} unknown), {} edges ({} with b > "
+      "0.9), {} bodies, {} T-steps\n",
+      planes.size(), counts[0], counts[1], counts[2], edges.size(), merged, bodies.size(), t_steps);
+  for (std::size_t m = 0; m < bodies.size(); ++m) {
+    const RigidBody& b = bodies[m];
+    std::string list;
+    for (std::size_t k = 0; k < b.planes.size(); ++k) {
+      list += (k ? "," : "") + std::to_string(b.planes[k]);
+    }
+    const core::Vec3 t = b.prior.T.translation();
+    const double deg = core::rotationAngle(b.prior.T.rotation()) * 180.0 / M_PI;
+    const core::Mat6& C = b.prior.covariance;
+    const double sigma_t = std::sqrt(C(0, 0) + C(1, 1) + C(2, 2));
+    const double sigma_r = std::sqrt(C(3, 3) + C(4, 4) + C(5, 5)) * 180.0 / M_PI;
+    s += fmt::format(
+        "  body {}: planes [{}], t = [{:.4f} {:.4f} {:.4f}] m, rot {:.3f} deg, inliers {}/{} "
+        "({:.0f} %), sigma {:.2f} mm / {:.3f} deg{}\n",
+        m, list, t.x(), t.y(), t.z(), deg, b.prior.inliers, b.prior.keypoints,
+        100.0 * b.prior.inlier_ratio, 1000.0 * sigma_t, sigma_r,
+        b.prior.reliable ? "" : ", UNRELIABLE");
+  }
+  s += fmt::format(
+      "  timings: {:.2f} ms (observations {:.2f}, planes {:.2f}, joint {:.2f}, grouping {:.2f}, "
+      "priors {:.2f})",
+      timings.total_ms, timings.observations_ms, timings.plane_motion_ms, timings.joint_ms,
+      timings.grouping_ms, timings.priors_ms);
+  return s;
+}
+
+}  // namespace tessera::motion

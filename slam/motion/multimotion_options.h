@@ -1,0 +1,133 @@
+#pragma once
+// Parameters of stages 3-4 (per-plane motion, eq. 2; multimotion segmentation into rigid bodies,
+// eq. 3; the RANSAC motion prior of every body): the options struct of the stage with its two
+// parts. All costs are in chi-square units: a keypoint residual is whitened by its depth-noise
+// covariance, so one 1-sigma 3D error costs 1 (Ceres' own cost is half of these numbers).
+// docs/motion.md explains how the defaults were chosen and what they separate.
+#include <cstdint>
+
+namespace tessera::motion {
+
+/// The per-plane cost e_i(T) of eq. 2 and its Ceres solve.
+struct PlaneMotionOptions {
+  /// Huber threshold on the whitened 3D keypoint residual ||x_prev - T x_cur||_Sigma (unitless,
+  /// in standard deviations): sqrt(7.815) = 2.796, the 95 % chi-square bound for 3 dof that
+  /// ORB-SLAM2 uses for 3D points. Inliers cost their chi-square, outliers grow only linearly.
+  double huber_delta = 2.796;
+  /// lambda_h of eq. 2: weight of ||q(Pi_i) - q(T^-T Pi_i')||^2, per rad^2 (angles) and per m^2
+  /// (distance). 1e4 = 1 / 0.01^2: a plane discrepancy of 0.01 rad (0.57 deg) or 1 cm costs as
+  /// much as one 1-sigma keypoint coordinate. That is the accuracy of a segmented plane's
+  /// parameters across frames (border pixels, depth bias), not their much smaller formal
+  /// variance, so the plane term helps planes with few keypoints without overruling many
+  /// keypoints that see an in-plane motion the plane term is blind to.
+  double lambda_h = 1e4;
+  /// A plane's motion counts as measured with at least this many keypoint matches (3: the
+  /// minimum for a rigid fit). Fewer, or a degenerate spread, and the plane gets the fallback of
+  /// PlaneMotionStatus (plane term plus a weak motion prior).
+  int min_matches = 3;
+  /// ... and when the current keypoints spread at least this far across the plane, metres: the
+  /// second principal standard deviation of their positions. 2 cm rejects (near) collinear sets
+  /// whose rotation about their line is unobservable.
+  double min_spread = 0.02;
+  /// Use only matches whose previous keypoint lies on the associated previous plane i' (the
+  /// paper's chi_ii'). Drops matches of keypoints that changed segment at plane borders, which
+  /// are mostly silhouette corners that are not points of any one rigid body. Matches of planes
+  /// without an associated previous plane are always kept.
+  bool require_associated_plane = true;
+  /// The plane term is used only when the association's Jaccard index of the two masks is at
+  /// least this. Below it the segments are not the same extent of surface (split or merged
+  /// between the frames, e.g. two coplanar faces of adjacent boxes fused into one plane in one
+  /// frame: seen at J = 0.47 in the benchmark scene, against 0.7-0.98 for true matches), and
+  /// their parameters differ by more than the plane term's 1 cm / 0.6 deg, which biased a far,
+  /// keypoint-poor face by 15 cm. The keypoint matches are kept.
+  double min_plane_term_jaccard = 0.6;
+  /// Standard deviation of the weak motion prior on translation, metres, for planes whose
+  /// motion is not measured (plane term alone fixes only 3 of 6 dof). 5 cm is about what a
+  /// robot or a pushed box moves in one 30 Hz frame: it fills the unobservable dof without
+  /// competing with any measurement.
+  double prior_sigma_translation = 0.05;
+  /// Same for rotation, degrees per frame (3 deg/frame = 90 deg/s, a fast turn).
+  double prior_sigma_rotation_deg = 3.0;
+  /// Levenberg-Marquardt iterations per solve (Ceres). The problems have 6 unknowns and start
+  /// within a few cm / deg of the optimum; 20 is never reached in the tests (typical: 3-6).
+  int max_iterations = 20;
+  /// Ceres' relative function tolerance. 1e-8 lets the solve get to well below 0.1 mm / 0.01 deg.
+  double function_tolerance = 1e-8;
+};
+
+/// RANSAC of every rigid body's egocentric motion prior xi~_m on all its keypoint matches.
+struct RigidBodyPriorOptions {
+  /// A match is an inlier when its whitened squared residual is below this (chi-square, 3 dof):
+  /// 11.34 = 99 %. The threshold in metres is thus sqrt(11.34) = 3.4 depth-noise standard
+  /// deviations of the two keypoints: about 2.5 cm at 1.5 m, 6 cm at 3 m.
+  double inlier_chi2 = 11.34;
+  /// Probability that at least one all-inlier minimal sample was drawn; sets the adaptive
+  /// number of iterations log(1 - p) / log(1 - w^3) for the current inlier ratio w.
+  double confidence = 0.999;
+  /// Iterations are at least this (a few samples cost microseconds and protect against a lucky
+  /// first sample that stops the adaptive count too early) ...
+  int min_iterations = 16;
+  /// ... and at most this: enough for 30 % inliers at 99.9 % confidence (253 samples).
+  int max_iterations = 300;
+  /// Samples whose three current points are closer than this to each other or to collinear
+  /// (triangle height) are rejected, metres: the 3-point fit would amplify noise.
+  double min_sample_spread = 0.03;
+  /// A body's prior is "reliable" with at least this many inliers (6: twice the minimal sample,
+  /// so the refinement is over-determined).
+  int min_inliers = 6;
+  /// Refinement rounds on the inliers: solve eq. 2 over the inliers plus the body's plane terms,
+  /// re-select inliers at the refined motion, repeat. 2 rounds settle the inlier set.
+  int refine_rounds = 2;
+  /// Seed of the samplers: body m uses a generator seeded from (seed, m), so the result does not
+  /// depend on which thread handles which body.
+  std::uint64_t seed = 0x7e55e7a;
+};
+
+struct MultimotionOptions {
+  PlaneMotionOptions plane;
+  RigidBodyPriorOptions prior;
+  /// lambda_1 of eq. 3: weight of the pairwise motion discrepancy f(T_i, T_j). 1 keeps f in the
+  /// same chi-square units as e_i, so in the T-step a merged neighbour's data count fully (a
+  /// joint fit) and lambda_2 is directly a threshold on f.
+  double lambda_1 = 1.0;
+  /// lambda_2 of eq. 3: reward per merged edge, i.e. the f at which b = 1/2. 30: above the 99.9 %
+  /// quantile of the likelihood-ratio statistic of two planes with one motion (chi-square, 6
+  /// dof: 22.5) and far below the f of two box faces moving 1 cm or 0.5 deg apart (~100-1000).
+  double lambda_2 = 30.0;
+  /// tau, temperature of the entropy regulariser of b (same units as f): b_ij =
+  /// sigmoid((lambda_2 - lambda_1 f_ij) / tau). 3 gives b > 0.9 for f < 23.4 and b < 0.1 for
+  /// f > 36.6: soft enough that the T-step couples plausible pairs before they are certain, sharp
+  /// compared with the gap between one and two motions. tau = 0 is the hard 0/1 solution.
+  double tau = 3.0;
+  /// Planes i, j merge into one rigid body when b_ij exceeds this (the paper: 0.9).
+  double merge_threshold = 0.9;
+  /// Test every union of the connected components: two groups of planes become one body only if
+  /// the b of the two whole groups (groupDiscrepancy) also exceeds merge_threshold. Without it a
+  /// single edge of a plane with few keypoints that passed by chance chains a moving box to the
+  /// floor (seen in the rendered tests: a 16-match face of a box moving 1 cm); with it the test
+  /// has the power of all the group's keypoints. false = the paper's plain components.
+  bool check_unions = true;
+  /// A plane whose motion is not measured joins the body of its best merged neighbour only if
+  /// that body's f is lower than every other candidate body's by at least this (chi-square
+  /// units; f is -2 log-likelihood, so 2 ln 9 = 4.39 is odds of 9:1, the confidence of b > 0.9).
+  /// A bare floor patch between boxes that slide on the floor fits every box's motion equally
+  /// (f = 0 to all): it stays a body of its own (unreliable) instead of joining one at random.
+  double weak_plane_margin = 4.39;
+  /// T-steps of the alternation (the first with b = 0 is the per-plane solve of eq. 2). It stops
+  /// earlier when no b changes by more than `b_tolerance`. 4: b settles in 2-3 in the tests.
+  int max_iterations = 4;
+  /// See max_iterations; also, a plane whose edges' b all changed less than this keeps its T.
+  double b_tolerance = 1e-3;
+  /// Neighbour terms with lambda_1 b_ij below this are left out of the T-step (their effect on
+  /// T_i is below 1e-3 of one keypoint of the neighbour): saves Ceres work on separated pairs.
+  double min_coupling = 1e-3;
+  /// Solve the planes of a T-step (and the bodies' RANSAC) with cv::parallel_for_. Each solve
+  /// is single-threaded and writes only its own slot: bit-identical results for any thread
+  /// count. false for profiling the single-core cost.
+  bool parallel = true;
+
+  /// Throws core::ParameterError naming the first invalid field.
+  void validate() const;
+};
+
+}  // namespace tessera::motion
