@@ -16,7 +16,7 @@
 #include "experiments/json_output.h"
 #include "slam/core/atomic_file.h"
 #include "slam/core/error.h"
-#include "slam/segment/frame_segmentation.h"
+#include "slam/segment/frame_segmenter.h"
 #include "slam/segment/segmentation_overlay.h"
 
 namespace tessera::experiments {
@@ -139,11 +139,12 @@ void runSegment(const SegmentArgs& a) {
   core::ensureDirectory(a.out);
   nlohmann::ordered_json summary_frames = nlohmann::ordered_json::array();
   double planes = 0, share = 0, sps = 0, ms = 0;
+  segment::FrameSegmenter segmenter(opt);  // buffers reused from frame to frame
+  segment::FrameSegmentation s;
   for (std::size_t i = first; i < last; ++i) {
     const datasets::TumFrame f = seq.loadFrame(i);
-    segment::FrameSegmentation s;
     try {
-      s = segment::segmentFrame(f.rgb, f.depth, seq.intrinsics().K, opt);
+      segmenter.segment(f.rgb, f.depth, seq.intrinsics().K, s);
     } catch (const core::ParameterError& e) {
       throw core::InputError(seq.frame(i).depth_path + ": frame " + std::to_string(i), e.what());
     }

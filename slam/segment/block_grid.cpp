@@ -60,8 +60,7 @@ bool hasDiscontinuity(const cv::Mat& z, int u0, int u1, int v0, int v1, const Se
 // row's ky. Five contiguous sums per pixel instead of ten on interleaved points, and invalid
 // pixels (z = 0) contribute nothing by themselves. Double precision, so that the covariance
 // (second moment minus squared mean) keeps its ~1e-6 m^2 digits at z ~ 3 m.
-PlaneMoments blockMoments(const OrganizedCloud& cloud, int u0, int u1, int v0, int v1,
-                          int valid) {
+PlaneMoments blockMoments(const OrganizedCloud& cloud, int u0, int u1, int v0, int v1, int valid) {
   const float* kx = cloud.ray_x.data();
   double sx = 0, sy = 0, sz = 0, sxx = 0, sxy = 0, sxz = 0, syy = 0, syz = 0, szz = 0;
   for (int v = v0; v < v1; ++v) {
@@ -97,6 +96,11 @@ PlaneMoments blockMoments(const OrganizedCloud& cloud, int u0, int u1, int v0, i
 
 BlockGrid initBlocks(const OrganizedCloud& cloud, const SegmentOptions& o) {
   BlockGrid g;
+  initBlocks(cloud, o, g);
+  return g;
+}
+
+void initBlocks(const OrganizedCloud& cloud, const SegmentOptions& o, BlockGrid& g) {
   const int w = cloud.width(), h = cloud.height();
   g.block_size = std::min({o.blockSizeFor(w), w, h});
   g.cols = std::max(1, w / g.block_size);
@@ -142,7 +146,6 @@ BlockGrid initBlocks(const OrganizedCloud& cloud, const SegmentOptions& o) {
         }
       },
       1);
-  return g;
 }
 
 }  // namespace tessera::segment

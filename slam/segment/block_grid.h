@@ -36,5 +36,7 @@ struct BlockGrid {
 /// Fits every block of the cloud. Throws nothing for degenerate content (an all-invalid cloud
 /// gives only kMissingDepth blocks).
 BlockGrid initBlocks(const OrganizedCloud& cloud, const SegmentOptions& options);
+/// The same into `out`, reusing its buffers.
+void initBlocks(const OrganizedCloud& cloud, const SegmentOptions& options, BlockGrid& out);
 
 }  // namespace tessera::segment

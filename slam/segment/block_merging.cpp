@@ -10,12 +10,7 @@ namespace tessera::segment {
 
 namespace {
 
-// A candidate merge of the regions containing blocks a and b, keyed by the MSE of their union
-// when it was queued.
-struct Candidate {
-  float mse;
-  int a, b;
-};
+using Candidate = MergeCandidate;
 
 // A popped candidate whose true key grew by less than this factor is merged without going back
 // to the heap: regions grow a little between queueing and popping, and re-queueing every such
@@ -41,8 +36,15 @@ struct Later {
 // at a fraction of its cost: the eager version spent 10x more time in heap operations.
 class Clusterer {
  public:
-  Clusterer(const BlockGrid& grid, const SegmentOptions& o)
-      : grid_(grid), o_(o), merge_cos_(cosDeg(o.merge_max_angle_deg)) {}
+  Clusterer(const BlockGrid& grid, const SegmentOptions& o, MergeScratch& s)
+      : grid_(grid),
+        o_(o),
+        merge_cos_(cosDeg(o.merge_max_angle_deg)),
+        m_(s.moments),
+        normal_(s.normals),
+        normal_stale_(s.stale),
+        parent_(s.parent),
+        heap_storage_(s.heap) {}
 
   BlockClustering run(int min_pixels) {
     BlockClustering out;
@@ -59,7 +61,8 @@ class Clusterer {
       ++out.initial_nodes;
     }
     // Block graph: 4-neighbours whose normals agree within the depth-dependent init angle.
-    std::vector<Candidate> initial;
+    std::vector<Candidate>& initial = heap_storage_;
+    initial.clear();
     for (int by = 0; by < grid_.rows; ++by) {
       for (int bx = 0; bx < grid_.cols; ++bx) {
         const int a = grid_.index(bx, by);
@@ -76,18 +79,28 @@ class Clusterer {
         }
       }
     }
-    std::priority_queue<Candidate, std::vector<Candidate>, Later> heap(Later{}, std::move(initial));
-    while (!heap.empty()) {
-      const Candidate c = heap.top();
-      heap.pop();
+    // A binary heap over the scratch vector (std::priority_queue would own a copy).
+    std::make_heap(initial.begin(), initial.end(), Later{});
+    auto pop = [&] {
+      std::pop_heap(initial.begin(), initial.end(), Later{});
+      const Candidate c = initial.back();
+      initial.pop_back();
+      return c;
+    };
+    auto push = [&](const Candidate& c) {
+      initial.push_back(c);
+      std::push_heap(initial.begin(), initial.end(), Later{});
+    };
+    while (!initial.empty()) {
+      const Candidate c = pop();
       int ra = find(c.a), rb = find(c.b);
       if (ra == rb) continue;
       if (ra > rb) std::swap(ra, rb);
       double mse;
       if (!acceptable(ra, rb, mse)) continue;
       const float key = static_cast<float>(mse);
-      if (key > kRekeySlack * c.mse && !heap.empty() && key > heap.top().mse) {
-        heap.push({key, ra, rb});
+      if (key > kRekeySlack * c.mse && !initial.empty() && key > initial.front().mse) {
+        push({key, ra, rb});
         continue;
       }
       // The smaller id survives, so numbering does not depend on the merge order's details.
@@ -145,16 +158,19 @@ class Clusterer {
   const BlockGrid& grid_;
   const SegmentOptions& o_;
   const double merge_cos_;
-  std::vector<PlaneMoments> m_;     // per root: moments of the region
-  std::vector<core::Vec3> normal_;  // per root: plane normal, toward the camera
-  std::vector<std::uint8_t> normal_stale_;
-  std::vector<int> parent_;  // union-find over blocks
+  std::vector<PlaneMoments>& m_;  // per root: moments of the region
+  std::vector<core::Vec3>& normal_;
+  std::vector<std::uint8_t>& normal_stale_;
+  std::vector<int>& parent_;  // union-find over blocks
+  std::vector<Candidate>& heap_storage_;
 };
 
 }  // namespace
 
-BlockClustering clusterBlocks(const BlockGrid& grid, int min_pixels, const SegmentOptions& o) {
-  return Clusterer(grid, o).run(min_pixels);
+BlockClustering clusterBlocks(const BlockGrid& grid, int min_pixels, const SegmentOptions& o,
+                              MergeScratch* scratch) {
+  MergeScratch local;
+  return Clusterer(grid, o, scratch ? *scratch : local).run(min_pixels);
 }
 
 }  // namespace tessera::segment

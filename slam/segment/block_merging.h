@@ -2,6 +2,7 @@
 // PEAC's agglomerative hierarchical clustering of the block graph: repeatedly merge the pair of
 // adjacent regions whose union has the smallest plane-fit MSE, as long as that MSE is below the
 // depth-dependent threshold and the two normals agree. Regions with enough pixels are planes.
+#include <cstdint>
 #include <vector>
 
 #include "slam/segment/block_grid.h"
@@ -22,6 +23,23 @@ struct BlockClustering {
   int merges = 0;         ///< merges performed
 };
 
-BlockClustering clusterBlocks(const BlockGrid& grid, int min_pixels, const SegmentOptions& o);
+/// A candidate merge of the regions containing blocks a and b, keyed by the MSE of their union
+/// when it was queued (m^2).
+struct MergeCandidate {
+  float mse;
+  int a, b;
+};
+
+/// Buffers of clusterBlocks, kept by a caller that runs it every frame.
+struct MergeScratch {
+  std::vector<PlaneMoments> moments;  ///< per root: moments of the region
+  std::vector<core::Vec3> normals;    ///< per root: plane normal, toward the camera
+  std::vector<std::uint8_t> stale;    ///< per root: normal needs a re-fit
+  std::vector<int> parent;            ///< union-find over blocks
+  std::vector<MergeCandidate> heap;
+};
+
+BlockClustering clusterBlocks(const BlockGrid& grid, int min_pixels, const SegmentOptions& o,
+                              MergeScratch* scratch = nullptr);
 
 }  // namespace tessera::segment

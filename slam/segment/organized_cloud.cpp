@@ -11,6 +11,13 @@
 namespace tessera::segment {
 
 OrganizedCloud backProjectDepth(const cv::Mat& depth, const core::Intrinsics& K, bool parallel) {
+  OrganizedCloud cloud;
+  backProjectDepth(depth, K, parallel, cloud);
+  return cloud;
+}
+
+void backProjectDepth(const cv::Mat& depth, const core::Intrinsics& K, bool parallel,
+                      OrganizedCloud& cloud) {
   if (!K.isValid()) throw core::ParameterError("segment: invalid intrinsics");
   if (depth.empty()) throw core::ParameterError("segment: empty depth image");
   if (depth.type() != CV_32FC1) {
@@ -22,7 +29,6 @@ OrganizedCloud backProjectDepth(const cv::Mat& depth, const core::Intrinsics& K,
                                std::to_string(depth.rows) + " but the intrinsics are for " +
                                std::to_string(K.width) + "x" + std::to_string(K.height));
   }
-  OrganizedCloud cloud;
   cloud.xyz.create(depth.rows, depth.cols, CV_32FC3);
   cloud.z.create(depth.rows, depth.cols, CV_32FC1);
   // Per-column and per-row ray slopes: back-projection becomes two multiplies per pixel.
@@ -55,8 +61,8 @@ OrganizedCloud backProjectDepth(const cv::Mat& depth, const core::Intrinsics& K,
     }
     valid_per_chunk[chunk] = valid;
   });
+  cloud.valid_pixels = 0;
   for (int c : valid_per_chunk) cloud.valid_pixels += c;
-  return cloud;
 }
 
 }  // namespace tessera::segment

@@ -30,5 +30,10 @@ struct OrganizedCloud {
 /// intrinsics' width x height, or the intrinsics are invalid.
 OrganizedCloud backProjectDepth(const cv::Mat& depth, const core::Intrinsics& K,
                                 bool parallel = true);
+/// The same into `out`, reusing its buffers when the size is unchanged (a per-frame pipeline
+/// then allocates nothing: fresh multi-megabyte buffers cost more in page faults than the
+/// back-projection itself).
+void backProjectDepth(const cv::Mat& depth, const core::Intrinsics& K, bool parallel,
+                      OrganizedCloud& out);
 
 }  // namespace tessera::segment

@@ -36,31 +36,46 @@ PlaneExtraction extractPlanes(const cv::Mat& depth, const core::Intrinsics& K,
 }
 
 PlaneExtraction extractPlanes(const OrganizedCloud& cloud, const SegmentOptions& o) {
-  o.validate();
   PlaneExtraction r;
+  PlaneExtractor(o).extract(cloud, r);
+  return r;
+}
+
+PlaneExtractor::PlaneExtractor(const SegmentOptions& options) : options_(options) {
+  options_.validate();
+}
+
+void PlaneExtractor::extract(const OrganizedCloud& cloud, PlaneExtraction& r) {
+  const SegmentOptions& o = options_;
   Stopwatch sw;
   const int w = cloud.width(), h = cloud.height();
   const int min_pixels = o.minPlanePixelsFor(w, h);
+  r.planes.clear();
+  r.timings = PlaneTimings{};
   r.valid_pixels = cloud.valid_pixels;
+  r.planar_pixels = 0;
 
-  const BlockGrid grid = initBlocks(cloud, o);
-  r.blocks = grid.cols * grid.rows;
+  initBlocks(cloud, o, grid_);
+  r.blocks = grid_.cols * grid_.rows;
   r.timings.blocks_ms = sw.lap();
 
-  const BlockClustering clustering = clusterBlocks(grid, min_pixels, o);
+  const BlockClustering clustering = clusterBlocks(grid_, min_pixels, o, &merge_);
   r.accepted_blocks = clustering.initial_nodes;
   r.merges = clustering.merges;
   r.timings.merge_ms = sw.lap();
 
-  RefinedLabels refined = refinePlaneLabels(cloud, grid, clustering, o);
-  growPlanes(cloud, refined, o);
-  absorbPlaneFragments(cloud, grid, refined, o.planeFragmentMaxPixelsFor(w, h));
-  r.planes = finalizePlanes(refined, min_pixels, o.parallel);
-  r.labels = refined.labels;
+  // The refinement writes straight into the caller's label image (reused across frames when the
+  // caller passes the same `r`), not into a buffer of ours that a later call would overwrite.
+  refined_.labels = r.labels;
+  refinePlaneLabels(cloud, grid_, clustering, o, refined_);
+  growPlanes(cloud, refined_, o, &growth_);
+  absorbPlaneFragments(cloud, grid_, refined_, o.planeFragmentMaxPixelsFor(w, h), &fragments_);
+  r.planes = finalizePlanes(refined_, min_pixels, o.parallel);
+  r.labels = refined_.labels;
+  refined_.labels.release();
   for (const Plane& p : r.planes) r.planar_pixels += p.pixels;
   r.timings.refine_ms = sw.lap();
   r.timings.total_ms = r.timings.blocks_ms + r.timings.merge_ms + r.timings.refine_ms;
-  return r;
 }
 
 }  // namespace tessera::segment

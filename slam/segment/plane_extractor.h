@@ -15,8 +15,13 @@
 #include <vector>
 
 #include "slam/core/intrinsics.h"
+#include "slam/segment/block_grid.h"
+#include "slam/segment/block_merging.h"
 #include "slam/segment/organized_cloud.h"
 #include "slam/segment/plane.h"
+#include "slam/segment/plane_fragments.h"
+#include "slam/segment/plane_growing.h"
+#include "slam/segment/plane_refinement.h"
 #include "slam/segment/segment_options.h"
 
 namespace tessera::segment {
@@ -48,6 +53,27 @@ struct PlaneExtraction {
   /// One line: "N planes, X % of valid pixels, t ms (cloud ..., blocks ..., merge ..., refine
   /// ...)".
   std::string summary() const;
+};
+
+/// The extractor as an object that keeps its working buffers (blocks, merge heap, refinement
+/// and growth scratch) across frames: a per-frame pipeline then allocates nothing large, which
+/// on this machine saves more time in page faults than some of the stages take.
+class PlaneExtractor {
+ public:
+  /// Throws core::ParameterError for invalid options.
+  explicit PlaneExtractor(const SegmentOptions& options = {});
+  /// Extracts the planes of `cloud` into `out`; out.labels is reused when its size is unchanged
+  /// (pass the same `out` every frame). out.timings.cloud_ms is left at 0.
+  void extract(const OrganizedCloud& cloud, PlaneExtraction& out);
+  const SegmentOptions& options() const { return options_; }
+
+ private:
+  SegmentOptions options_;
+  BlockGrid grid_;
+  MergeScratch merge_;
+  RefinedLabels refined_;
+  GrowthScratch growth_;
+  FragmentScratch fragments_;
 };
 
 /// From a depth image (CV_32FC1, metres, 0/NaN/inf = invalid). Throws core::ParameterError for a

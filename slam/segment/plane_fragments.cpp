@@ -7,7 +7,9 @@
 namespace tessera::segment {
 
 int absorbPlaneFragments(const OrganizedCloud& cloud, const BlockGrid& grid, RefinedLabels& refined,
-                         int max_pixels) {
+                         int max_pixels, FragmentScratch* scratch) {
+  FragmentScratch local;
+  FragmentScratch& sc = scratch ? *scratch : local;
   if (max_pixels <= 0) return 0;
   const int w = cloud.width(), h = cloud.height();
   cv::Mat& labels = refined.labels;
@@ -22,13 +24,15 @@ int absorbPlaneFragments(const OrganizedCloud& cloud, const BlockGrid& grid, Ref
     return refined.near_plane[block_row[v] * grid.cols + block_col[u]] != 0;
   };
   auto valid = [&](int u, int v) { return cloud.z.ptr<float>(v)[u] > 0.0f; };
-  cv::Mat piece_of(h, w, CV_32SC1, cv::Scalar(0));  // 0 = not visited, else piece id
-  std::vector<std::pair<int, int>> piece, stack;
+  std::vector<int>& piece_of = sc.piece_of;  // 0 = not visited, else piece id
+  piece_of.assign(static_cast<std::size_t>(w) * h, 0);
+  std::vector<std::pair<int, int>>& piece = sc.piece;
+  std::vector<std::pair<int, int>>& stack = sc.stack;
   int next_piece = 0, absorbed = 0;
   for (int v = 0; v < h; ++v) {
     const int* lrow = labels.ptr<int>(v);
     const float* zrow = cloud.z.ptr<float>(v);
-    int* prow = piece_of.ptr<int>(v);
+    int* prow = piece_of.data() + static_cast<std::size_t>(v) * w;
     for (int u = 0; u < w; ++u) {
       if (lrow[u] >= 0 || !(zrow[u] > 0.0f) || prow[u]) continue;
       const int id = ++next_piece;
@@ -51,7 +55,7 @@ int absorbPlaneFragments(const OrganizedCloud& cloud, const BlockGrid& grid, Ref
         for (const auto& [nx, ny] : nbr) {
           if (nx < 0 || ny < 0 || nx >= w || ny >= h || !valid(nx, ny)) continue;
           const int l = labels.ptr<int>(ny)[nx];
-          int& p = piece_of.ptr<int>(ny)[nx];
+          int& p = piece_of[static_cast<std::size_t>(ny) * w + nx];
           if (l >= 0) {
             if (plane == -1) plane = l;
             if (plane != l) enclosed = false;

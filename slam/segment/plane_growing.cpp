@@ -5,7 +5,10 @@
 
 namespace tessera::segment {
 
-int growPlanes(const OrganizedCloud& cloud, RefinedLabels& refined, const SegmentOptions& o) {
+int growPlanes(const OrganizedCloud& cloud, RefinedLabels& refined, const SegmentOptions& o,
+               GrowthScratch* scratch) {
+  GrowthScratch local;
+  GrowthScratch& sc = scratch ? *scratch : local;
   const int w = cloud.width(), h = cloud.height();
   cv::Mat& labels = refined.labels;
   const float sigma = static_cast<float>(o.refine_sigma);
@@ -14,7 +17,8 @@ int growPlanes(const OrganizedCloud& cloud, RefinedLabels& refined, const Segmen
   const float sin2_max = sin_max * sin_max;
   const TangentStencil stencil = TangentStencil::from(o, w);
   // The last plane a pixel failed for: a frontier touches the same pixel from up to four sides.
-  std::vector<int> failed(static_cast<std::size_t>(w) * h, -1);
+  std::vector<int>& failed = sc.failed;
+  failed.assign(static_cast<std::size_t>(w) * h, -1);
 
   // Raw indexing (the images are continuous): the seed scan visits every pixel.
   int* lab = reinterpret_cast<int*>(labels.data);
@@ -24,7 +28,8 @@ int growPlanes(const OrganizedCloud& cloud, RefinedLabels& refined, const Segmen
   // Seeds: the labelled 4-neighbours of the unlabelled valid pixels, in raster order of those
   // (a labelled pixel may enter twice; the second visit finds nothing left to test). Scanning
   // the unlabelled pixels is cheaper than scanning the labelled ones, which are most.
-  std::vector<int> queue;
+  std::vector<int>& queue = sc.queue;
+  queue.clear();
   for (int v = 0; v < h; ++v) {
     for (int u = 0; u < w; ++u) {
       const int i = v * w + u;

@@ -66,10 +66,18 @@ bool LocalTangents::consistentWith(float nx, float ny, float nz, float sin2_max)
 
 RefinedLabels refinePlaneLabels(const OrganizedCloud& cloud, const BlockGrid& g,
                                 const BlockClustering& clustering, const SegmentOptions& o) {
+  RefinedLabels out;
+  refinePlaneLabels(cloud, g, clustering, o, out);
+  return out;
+}
+
+void refinePlaneLabels(const OrganizedCloud& cloud, const BlockGrid& g,
+                       const BlockClustering& clustering, const SegmentOptions& o,
+                       RefinedLabels& out) {
   const int w = cloud.width(), h = cloud.height();
   const int count = static_cast<int>(clustering.regions.size());
-  RefinedLabels out;
   out.labels.create(h, w, CV_32SC1);
+  out.planes.clear();
   out.planes.reserve(count);
   for (const PlaneMoments& m : clustering.regions) {
     const PlaneFit f = fitPlane(m);
@@ -205,7 +213,6 @@ RefinedLabels refinePlaneLabels(const OrganizedCloud& cloud, const BlockGrid& g,
   for (const auto& row : partial) {
     for (int k = 0; k < count; ++k) out.moments[k] += row[k];
   }
-  return out;
 }
 
 std::vector<Plane> finalizePlanes(RefinedLabels& refined, int min_pixels, bool parallel) {

@@ -40,6 +40,10 @@ struct RefinedLabels {
 
 RefinedLabels refinePlaneLabels(const OrganizedCloud& cloud, const BlockGrid& grid,
                                 const BlockClustering& clustering, const SegmentOptions& o);
+/// The same into `out`, reusing its buffers.
+void refinePlaneLabels(const OrganizedCloud& cloud, const BlockGrid& grid,
+                       const BlockClustering& clustering, const SegmentOptions& o,
+                       RefinedLabels& out);
 
 /// Fits one plane per region on its refined pixels, drops regions with fewer than min_pixels
 /// pixels, renumbers the rest by size (largest first; ties by old index) and rewrites

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 
 #include "slam/core/error.h"
 
@@ -10,9 +11,39 @@ namespace tessera::segment {
 namespace {
 
 // Collects border pairs per unordered label pair, then reduces each pair's gaps to a median.
+struct Pair {
+  int edge;
+  float gap;
+  float depth;
+};
+
+}  // namespace
+
+struct GraphScratch::Buffers {
+  std::vector<std::vector<std::pair<int, int>>> first;
+  std::vector<std::pair<int, int>> ends;
+  std::vector<Pair> pairs;
+  std::vector<int> offset, fill;
+  std::vector<float> gaps;
+  std::vector<double> depth_sum;
+};
+
+GraphScratch::GraphScratch() : buffers(std::make_unique<Buffers>()) {}
+GraphScratch::~GraphScratch() = default;
+GraphScratch::GraphScratch(GraphScratch&&) noexcept = default;
+GraphScratch& GraphScratch::operator=(GraphScratch&&) noexcept = default;
+
+namespace {
+
 class EdgeCollector {
  public:
-  explicit EdgeCollector(int nodes) : first_(nodes) {}
+  EdgeCollector(int nodes, GraphScratch::Buffers& b)
+      : first_(b.first), ends_(b.ends), pairs_(b.pairs), b_(b) {
+    if (static_cast<int>(first_.size()) < nodes) first_.resize(nodes);
+    for (int i = 0; i < nodes; ++i) first_[i].clear();
+    ends_.clear();
+    pairs_.clear();
+  }
 
   void add(int a, int b, float gap, float depth) {
     if (a > b) std::swap(a, b);
@@ -23,12 +54,16 @@ class EdgeCollector {
   std::vector<RegionEdge> finish() {
     const int ne = static_cast<int>(ends_.size());
     // Counting sort of the pairs by edge id, then a median per contiguous run.
-    std::vector<int> offset(ne + 1, 0);
+    std::vector<int>& offset = b_.offset;
+    offset.assign(ne + 1, 0);
     for (const Pair& p : pairs_) ++offset[p.edge + 1];
     for (int e = 0; e < ne; ++e) offset[e + 1] += offset[e];
-    std::vector<float> gaps(pairs_.size());
-    std::vector<double> depth_sum(ne, 0.0);
-    std::vector<int> fill(offset.begin(), offset.end() - 1);
+    std::vector<float>& gaps = b_.gaps;
+    gaps.resize(pairs_.size());
+    std::vector<double>& depth_sum = b_.depth_sum;
+    depth_sum.assign(ne, 0.0);
+    std::vector<int>& fill = b_.fill;
+    fill.assign(offset.begin(), offset.end() - 1);
     for (const Pair& p : pairs_) {
       gaps[fill[p.edge]++] = p.gap;
       depth_sum[p.edge] += p.depth;
@@ -52,12 +87,6 @@ class EdgeCollector {
   }
 
  private:
-  struct Pair {
-    int edge;
-    float gap;
-    float depth;
-  };
-
   // Each node keeps the (neighbour, edge id) list of its larger neighbours: a few entries, so a
   // linear search beats hashing.
   int edgeId(int a, int b) {
@@ -70,9 +99,10 @@ class EdgeCollector {
     return id;
   }
 
-  std::vector<std::vector<std::pair<int, int>>> first_;
-  std::vector<std::pair<int, int>> ends_;
-  std::vector<Pair> pairs_;
+  std::vector<std::vector<std::pair<int, int>>>& first_;
+  std::vector<std::pair<int, int>>& ends_;
+  std::vector<Pair>& pairs_;
+  GraphScratch::Buffers& b_;
 };
 
 float distance3(const cv::Vec3f& p, const cv::Vec3f& q) {
@@ -108,11 +138,12 @@ const RegionEdge* RegionGraph::find(int a, int b) const {
 }
 
 RegionGraph buildPlaneGraph(const cv::Mat& labels, int num_planes, const OrganizedCloud& cloud,
-                            const SegmentOptions& o) {
+                            const SegmentOptions& o, GraphScratch* scratch) {
   checkLabels(labels, cloud);
   const int w = labels.cols, h = labels.rows;
   const int gap = o.planeGraphGapFor(w);
-  EdgeCollector col(num_planes);
+  GraphScratch local;
+  EdgeCollector col(num_planes, *(scratch ? scratch : &local)->buffers);
   auto pair = [&](int a, int u, int v, int uu, int vv) {
     const cv::Vec3f& p = cloud.at(u, v);
     const cv::Vec3f& q = cloud.at(uu, vv);
@@ -156,10 +187,11 @@ RegionGraph buildPlaneGraph(const cv::Mat& labels, int num_planes, const Organiz
 }
 
 RegionGraph buildSuperpixelGraph(const cv::Mat& labels, int num_superpixels,
-                                 const OrganizedCloud& cloud) {
+                                 const OrganizedCloud& cloud, GraphScratch* scratch) {
   checkLabels(labels, cloud);
   const int w = labels.cols, h = labels.rows;
-  EdgeCollector col(num_superpixels);
+  GraphScratch local;
+  EdgeCollector col(num_superpixels, *(scratch ? scratch : &local)->buffers);
   for (int v = 0; v < h; ++v) {
     const int* l = labels.ptr<int>(v);
     const int* below = v + 1 < h ? labels.ptr<int>(v + 1) : nullptr;

@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <memory>
 
 #include "slam/core/error.h"
 #include "slam/segment/row_chunks.h"
@@ -30,11 +31,52 @@ struct Centres {
   }
 };
 
+}  // namespace
+
+// Every buffer of one run, kept across frames by a SuperpixelScratch.
+struct SuperpixelScratch::Buffers {
+  std::vector<CellSums> sums;
+  std::vector<int> index, row_start, cell, label, lo_col, lo_row;
+  std::vector<float> best, px, py, pz, p0, p1, p2;
+  Centres centres;
+  std::vector<double> acc;
+  std::vector<int> dense_label, low, piece, stack;  // connectivity step
+  std::vector<std::array<double, 9>> stats;
+};
+
+SuperpixelScratch::SuperpixelScratch() : buffers(std::make_unique<Buffers>()) {}
+SuperpixelScratch::~SuperpixelScratch() = default;
+SuperpixelScratch::SuperpixelScratch(SuperpixelScratch&&) noexcept = default;
+SuperpixelScratch& SuperpixelScratch::operator=(SuperpixelScratch&&) noexcept = default;
+
+namespace {
+
 class MaskedSlic {
  public:
   MaskedSlic(const cv::Mat& bgr, const OrganizedCloud& cloud, const cv::Mat& plane_labels,
-             const SegmentOptions& o)
-      : o_(o), f_(o.superpixel_downsample) {
+             const SegmentOptions& o, SuperpixelScratch::Buffers& buf)
+      : o_(o),
+        f_(o.superpixel_downsample),
+        sums_(buf.sums),
+        index_(buf.index),
+        row_start_(buf.row_start),
+        cell_(buf.cell),
+        label_(buf.label),
+        lo_col_(buf.lo_col),
+        lo_row_(buf.lo_row),
+        best_(buf.best),
+        px_(buf.px),
+        py_(buf.py),
+        pz_(buf.pz),
+        p0_(buf.p0),
+        p1_(buf.p1),
+        p2_(buf.p2),
+        centres_(buf.centres),
+        acc_(buf.acc),
+        lab_(buf.dense_label),
+        out_(buf.low),
+        piece_(buf.piece),
+        stack_(buf.stack) {
     const int W = cloud.width(), H = cloud.height();
     w_ = (W + f_ - 1) / f_;
     h_ = (H + f_ - 1) / f_;
@@ -68,7 +110,11 @@ class MaskedSlic {
     // Features of the masked SLIC pixels, listed in raster order with per-row offsets.
     std::size_t masked = 0;
     for (const CellSums& c : sums_) masked += c.n > 0;
-    for (auto* vec : {&px_, &py_, &pz_, &p0_, &p1_, &p2_}) vec->reserve(masked);
+    for (auto* vec : {&px_, &py_, &pz_, &p0_, &p1_, &p2_}) {
+      vec->clear();
+      vec->reserve(masked);
+    }
+    index_.clear();
     index_.reserve(masked);
     row_start_.assign(h_ + 1, 0);
     for (int y = 0; y < h_; ++y) {
@@ -94,7 +140,7 @@ class MaskedSlic {
   }
 
   // Labels at the SLIC resolution (-1 outside the mask), connected and compact.
-  std::vector<int> run() {
+  const std::vector<int>& run() {
     const int n = static_cast<int>(index_.size());
     cell_.resize(n);
     for (int i = 0; i < n; ++i) cell_[i] = cellOf(px_[i], py_[i]);
@@ -144,7 +190,8 @@ class MaskedSlic {
   // its assigned pixels afterwards. A centre that owns nothing keeps its previous value.
   void recompute(const std::vector<int>& owner) {
     const std::size_t nc = static_cast<std::size_t>(gx_) * gy_;
-    std::vector<double> acc(nc * 7, 0.0);
+    std::vector<double>& acc = acc_;
+    acc.assign(nc * 7, 0.0);
     for (std::size_t i = 0; i < owner.size(); ++i) {
       double* a = &acc[owner[i] * 7];
       a[0] += 1, a[1] += px_[i], a[2] += py_[i], a[3] += p0_[i], a[4] += p1_[i], a[5] += p2_[i],
@@ -222,13 +269,16 @@ class MaskedSlic {
   // SLIC's connectivity step: split every label into 4-connected pieces; a piece smaller than
   // the minimum joins the finished piece it touches first (in flood order), so the result
   // depends only on the labels. Final labels are compact, in raster order of first appearance.
-  std::vector<int> enforceConnectivity() {
+  const std::vector<int>& enforceConnectivity() {
     const int min_size = static_cast<int>(std::lround(o_.superpixel_min_fraction * step_ * step_));
     // Dense maps at the SLIC resolution: SLIC label and final label per pixel.
-    std::vector<int> lab(static_cast<std::size_t>(w_) * h_, -1);
+    std::vector<int>& lab = lab_;
+    lab.assign(static_cast<std::size_t>(w_) * h_, -1);
     for (std::size_t i = 0; i < index_.size(); ++i) lab[index_[i]] = label_[i];
-    std::vector<int> out(lab.size(), -1);
-    std::vector<int> piece, stack;
+    std::vector<int>& out = out_;
+    out.assign(lab.size(), -1);
+    std::vector<int>& piece = piece_;
+    std::vector<int>& stack = stack_;
     int next = 0;
     for (int seed : index_) {
       if (out[seed] >= 0) continue;
@@ -269,18 +319,30 @@ class MaskedSlic {
   float step_ = 8;
   int gx_ = 1, gy_ = 1;
   bool use_color_ = false;
-  std::vector<CellSums> sums_;
-  // Masked SLIC pixels (raster order): dense index, features, grid cell and current label.
-  std::vector<int> index_, row_start_, cell_, label_, lo_col_, lo_row_;
-  std::vector<float> best_;  // assignment scratch: best distance per pixel
-  std::vector<float> px_, py_, pz_, p0_, p1_, p2_;
-  Centres centres_;
+  std::vector<CellSums>& sums_;
+  // Masked SLIC pixels (raster order): dense index, per-row offsets, grid cell, current label,
+  // first candidate cell column, per SLIC row its first candidate cell row.
+  std::vector<int>&index_, &row_start_, &cell_, &label_, &lo_col_, &lo_row_;
+  std::vector<float>& best_;  // assignment scratch: best distance per pixel
+  std::vector<float>&px_, &py_, &pz_, &p0_, &p1_, &p2_;  // features
+  Centres& centres_;
+  std::vector<double>& acc_;
+  std::vector<int>&lab_, &out_, &piece_, &stack_;
 };
 
 }  // namespace
 
 SuperpixelSegmentation computeSuperpixels(const cv::Mat& bgr, const OrganizedCloud& cloud,
                                           const cv::Mat& plane_labels, const SegmentOptions& o) {
+  SuperpixelSegmentation out;
+  SuperpixelScratch scratch;
+  computeSuperpixels(bgr, cloud, plane_labels, o, out, scratch);
+  return out;
+}
+
+void computeSuperpixels(const cv::Mat& bgr, const OrganizedCloud& cloud,
+                        const cv::Mat& plane_labels, const SegmentOptions& o,
+                        SuperpixelSegmentation& out, SuperpixelScratch& scratch) {
   o.validate();
   const int W = cloud.width(), H = cloud.height();
   if (plane_labels.type() != CV_32SC1 || plane_labels.size() != cloud.xyz.size()) {
@@ -291,10 +353,10 @@ SuperpixelSegmentation computeSuperpixels(const cv::Mat& bgr, const OrganizedClo
                                std::to_string(W) + "x" + std::to_string(H) + "), got " +
                                std::to_string(bgr.cols) + "x" + std::to_string(bgr.rows));
   }
-  SuperpixelSegmentation out;
   out.labels.create(H, W, CV_32SC1);
-  MaskedSlic slic(bgr, cloud, plane_labels, o);
-  const std::vector<int> low = slic.run();
+  SuperpixelScratch::Buffers& buffers = *scratch.buffers;
+  MaskedSlic slic(bgr, cloud, plane_labels, o, buffers);
+  const std::vector<int>& low = slic.run();
   const int f = o.superpixel_downsample, lw = slic.width();
   int count = 0;
   for (int l : low) count = std::max(count, l + 1);
@@ -318,7 +380,8 @@ SuperpixelSegmentation computeSuperpixels(const cv::Mat& bgr, const OrganizedClo
     }
   });
   // Statistics from the SLIC pixels' sums (which cover exactly the masked pixels).
-  std::vector<std::array<double, 9>> acc(count, std::array<double, 9>{});
+  std::vector<std::array<double, 9>>& acc = buffers.stats;
+  acc.assign(count, std::array<double, 9>{});
   const std::vector<CellSums>& sums = slic.sums();
   for (std::size_t i = 0; i < low.size(); ++i) {
     if (low[i] < 0) continue;
@@ -338,7 +401,6 @@ SuperpixelSegmentation computeSuperpixels(const cv::Mat& bgr, const OrganizedClo
     sp.image_centroid = Eigen::Vector2d(a[4], a[5]) * inv;
     sp.mean_bgr = cv::Vec3d(a[6], a[7], a[8]) * inv;
   }
-  return out;
 }
 
 }  // namespace tessera::segment

@@ -8,6 +8,7 @@
 // cannot be restricted to a mask and cost more than the whole ~2 ms budget of this step; running
 // SLIC on the masked pixels only, at half resolution, does 4-10x less work.
 #include <Eigen/Core>
+#include <memory>
 #include <opencv2/core.hpp>
 #include <vector>
 
@@ -35,8 +36,22 @@ struct SuperpixelSegmentation {
 /// Super-pixels of the pixels with valid depth in `cloud` and a negative `plane_labels` value.
 /// `bgr` is CV_8UC3 of the same size, or empty for depth-only super-pixels. Throws
 /// core::ParameterError for mismatched sizes or types.
+/// Buffers of computeSuperpixels (opaque), kept by a caller that runs it every frame.
+struct SuperpixelScratch {
+  SuperpixelScratch();
+  ~SuperpixelScratch();
+  SuperpixelScratch(SuperpixelScratch&&) noexcept;
+  SuperpixelScratch& operator=(SuperpixelScratch&&) noexcept;
+  struct Buffers;
+  std::unique_ptr<Buffers> buffers;
+};
+
 SuperpixelSegmentation computeSuperpixels(const cv::Mat& bgr, const OrganizedCloud& cloud,
                                           const cv::Mat& plane_labels,
                                           const SegmentOptions& options);
+/// The same into `out`, reusing its label image and the scratch buffers.
+void computeSuperpixels(const cv::Mat& bgr, const OrganizedCloud& cloud,
+                        const cv::Mat& plane_labels, const SegmentOptions& options,
+                        SuperpixelSegmentation& out, SuperpixelScratch& scratch);
 
 }  // namespace tessera::segment

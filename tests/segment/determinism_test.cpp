@@ -6,6 +6,7 @@
 #include <opencv2/core.hpp>
 
 #include "slam/segment/frame_segmentation.h"
+#include "slam/segment/frame_segmenter.h"
 #include "tests/segment/synthetic_scene.h"
 
 namespace tessera::segment {
@@ -86,6 +87,33 @@ TEST_F(SegmentDeterminism, SameBitsForAnyThreadCount) {
   expectIdentical(one, two);
   expectIdentical(one, eight);
   expectIdentical(one, none);
+}
+
+TEST_F(SegmentDeterminism, ReusedSegmenterKeepsNoStateBetweenFrames) {
+  // Frames of different content and size through one segmenter and one output: each result
+  // equals a fresh segmentFrame() of that frame (buffers are reused, nothing else carries over).
+  testing::Rendering corner = testing::render(testing::roomCorner(), K_);
+  testing::degrade(corner, {});
+  const core::Intrinsics qvga = K_.scaled(0.5);
+  testing::Rendering small = testing::render(testing::twoParallelPlanes(), qvga);
+  const cv::Mat empty_depth(K_.height, K_.width, CV_32FC1, cv::Scalar(0));
+  FrameSegmenter segmenter;
+  FrameSegmentation out;
+  for (int round = 0; round < 2; ++round) {
+    segmenter.segment(bgr_, depth_, K_, out);
+    expectIdentical(out, segmentFrame(bgr_, depth_, K_));
+    segmenter.segment(cv::Mat(), corner.depth, K_, out);
+    expectIdentical(out, segmentFrame(cv::Mat(), corner.depth, K_));
+    segmenter.segment(cv::Mat(), small.depth, qvga, out);
+    expectIdentical(out, segmentFrame(cv::Mat(), small.depth, qvga));
+    segmenter.segment(cv::Mat(), empty_depth, K_, out);
+    expectIdentical(out, segmentFrame(cv::Mat(), empty_depth, K_));
+  }
+  // The output keeps its label buffer when the size does not change.
+  segmenter.segment(bgr_, depth_, K_, out);
+  const uchar* data = out.segment_labels.data;
+  segmenter.segment(cv::Mat(), corner.depth, K_, out);
+  EXPECT_EQ(out.segment_labels.data, data);
 }
 
 }  // namespace
