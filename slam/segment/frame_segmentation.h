@@ -53,7 +53,8 @@ struct FrameSegmentation {
   std::string summary() const;
 };
 
-/// Segments one frame. `bgr` is CV_8UC3 (OpenCV's BGR order, as datasets::TumFrame) or empty
+/// Segments one frame. Every call allocates its working buffers afresh (~15 MB at VGA); a
+/// per-frame pipeline keeps a FrameSegmenter (frame_segmenter.h) instead, which reuses them. `bgr` is CV_8UC3 (OpenCV's BGR order, as datasets::TumFrame) or empty
 /// (depth-only super-pixels); `depth` CV_32FC1 in metres with 0/NaN/inf = invalid. Throws
 /// core::ParameterError on wrong types, sizes that disagree with each other or the intrinsics,
 /// or invalid options.

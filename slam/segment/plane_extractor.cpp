@@ -69,7 +69,10 @@ void PlaneExtractor::extract(const OrganizedCloud& cloud, PlaneExtraction& r) {
   refined_.labels = r.labels;
   refinePlaneLabels(cloud, grid_, clustering, o, refined_);
   growPlanes(cloud, refined_, o, &growth_);
+  // Growth and speck absorption run one after the other: one per-pixel buffer serves both.
+  fragments_.piece_of.swap(growth_.failed);
   absorbPlaneFragments(cloud, grid_, refined_, o.planeFragmentMaxPixelsFor(w, h), &fragments_);
+  fragments_.piece_of.swap(growth_.failed);
   r.planes = finalizePlanes(refined_, min_pixels, o.parallel);
   r.labels = refined_.labels;
   refined_.labels.release();

@@ -87,19 +87,50 @@ class MaskedSlic {
 
     // One pass over the full-resolution image: sums over the masked children only, so neither
     // plane pixels nor invalid depth leak into a super-pixel's colour, depth or statistics.
-    sums_.assign(static_cast<std::size_t>(w_) * h_, CellSums{});
     std::vector<int> low_col(W);
     for (int u = 0; u < W; ++u) low_col[u] = u / f_;
-    // Parallel over SLIC rows: each writes only its own row of sums, children in fixed order.
+    auto masked = [&](const int* pl, const float* z, int u) { return pl[u] < 0 && z[u] > 0.0f; };
+    // Pass 1: which SLIC pixels have a masked child (parallel over SLIC rows, each writes only
+    // its own row). Pass 2 numbers them in raster order, so the sums and features are compact
+    // (a quarter of the SLIC image is typical, not all of it).
+    std::vector<int>& dense = lab_;  // reused by the connectivity step later
+    dense.assign(static_cast<std::size_t>(w_) * h_, -1);
+    forEachRowChunk(h_, o.parallel, [&](int, int y0, int y1) {
+      for (int v = y0 * f_; v < std::min(H, y1 * f_); ++v) {
+        const int* pl = plane_labels.ptr<int>(v);
+        const float* z = cloud.z.ptr<float>(v);
+        int* row = dense.data() + static_cast<std::size_t>(v / f_) * w_;
+        for (int u = 0; u < W; ++u) {
+          if (masked(pl, z, u)) row[low_col[u]] = 0;
+        }
+      }
+    });
+    index_.clear();
+    row_start_.assign(h_ + 1, 0);
+    for (int y = 0; y < h_; ++y) {
+      row_start_[y] = static_cast<int>(index_.size());
+      for (int x = 0; x < w_; ++x) {
+        const int i = y * w_ + x;
+        if (dense[i] < 0) continue;
+        dense[i] = static_cast<int>(index_.size());
+        index_.push_back(i);
+      }
+    }
+    // Pass 3: sums over the masked children only, so neither plane pixels nor invalid depth leak
+    // into a super-pixel's colour, depth or statistics (parallel over SLIC rows, children in
+    // fixed order).
+    const std::size_t n = index_.size();
+    sums_.assign(n, CellSums{});
     forEachRowChunk(h_, o.parallel, [&](int, int y0, int y1) {
       for (int v = y0 * f_; v < std::min(H, y1 * f_); ++v) {
         const cv::Vec3f* p = cloud.xyz.ptr<cv::Vec3f>(v);
+        const float* z = cloud.z.ptr<float>(v);
         const int* pl = plane_labels.ptr<int>(v);
         const cv::Vec3b* c = use_color_ ? bgr.ptr<cv::Vec3b>(v) : nullptr;
-        CellSums* row = sums_.data() + static_cast<std::size_t>(v / f_) * w_;
+        const int* row = dense.data() + static_cast<std::size_t>(v / f_) * w_;
         for (int u = 0; u < W; ++u) {
-          if (pl[u] >= 0 || !(p[u][2] > 0.0f)) continue;
-          CellSums& s = row[low_col[u]];
+          if (!masked(pl, z, u)) continue;
+          CellSums& s = sums_[row[low_col[u]]];
           s.n += 1;
           s.x += p[u][0], s.y += p[u][1], s.z += p[u][2];
           s.u += u, s.v += v;
@@ -107,34 +138,21 @@ class MaskedSlic {
         }
       }
     });
-    // Features of the masked SLIC pixels, listed in raster order with per-row offsets.
-    std::size_t masked = 0;
-    for (const CellSums& c : sums_) masked += c.n > 0;
-    for (auto* vec : {&px_, &py_, &pz_, &p0_, &p1_, &p2_}) {
-      vec->clear();
-      vec->reserve(masked);
-    }
-    index_.clear();
-    index_.reserve(masked);
-    row_start_.assign(h_ + 1, 0);
-    for (int y = 0; y < h_; ++y) {
-      row_start_[y] = static_cast<int>(index_.size());
-      for (int x = 0; x < w_; ++x) {
-        const CellSums& s = sums_[static_cast<std::size_t>(y) * w_ + x];
-        if (s.n == 0) continue;
-        const float inv = 1.0f / s.n;
-        index_.push_back(y * w_ + x);
-        px_.push_back(static_cast<float>(x));
-        py_.push_back(static_cast<float>(y));
-        pz_.push_back(s.z * inv);
-        // ITU-R 601 luma and chroma (0..255): a cheap linear opponent space. CIELAB's
-        // perceptual uniformity is not worth its conversion cost at 16 px granularity.
-        const float b = s.b * inv, g = s.g * inv, r = s.r * inv;
-        const float luma = 0.299f * r + 0.587f * g + 0.114f * b;
-        p0_.push_back(luma);
-        p1_.push_back(128.0f + 0.564f * (b - luma));
-        p2_.push_back(128.0f + 0.713f * (r - luma));
-      }
+    // Features of the masked SLIC pixels, in the same raster order.
+    for (auto* vec : {&px_, &py_, &pz_, &p0_, &p1_, &p2_}) vec->resize(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      const CellSums& s = sums_[k];
+      const float inv = 1.0f / s.n;
+      px_[k] = static_cast<float>(index_[k] % w_);
+      py_[k] = static_cast<float>(index_[k] / w_);
+      pz_[k] = s.z * inv;
+      // ITU-R 601 luma and chroma (0..255): a cheap linear opponent space. CIELAB's perceptual
+      // uniformity is not worth its conversion cost at 16 px granularity.
+      const float b = s.b * inv, g = s.g * inv, r = s.r * inv;
+      const float luma = 0.299f * r + 0.587f * g + 0.114f * b;
+      p0_[k] = luma;
+      p1_[k] = 128.0f + 0.564f * (b - luma);
+      p2_[k] = 128.0f + 0.713f * (r - luma);
     }
     row_start_[h_] = static_cast<int>(index_.size());
   }
@@ -165,7 +183,9 @@ class MaskedSlic {
     return enforceConnectivity();
   }
 
+  // Sums per masked SLIC pixel, in the order of index() (dense positions in the SLIC image).
   const std::vector<CellSums>& sums() const { return sums_; }
+  const std::vector<int>& index() const { return index_; }
   int width() const { return w_; }
 
  private:
@@ -383,10 +403,10 @@ void computeSuperpixels(const cv::Mat& bgr, const OrganizedCloud& cloud,
   std::vector<std::array<double, 9>>& acc = buffers.stats;
   acc.assign(count, std::array<double, 9>{});
   const std::vector<CellSums>& sums = slic.sums();
-  for (std::size_t i = 0; i < low.size(); ++i) {
-    if (low[i] < 0) continue;
-    const CellSums& s = sums[i];
-    std::array<double, 9>& a = acc[low[i]];
+  const std::vector<int>& index = slic.index();
+  for (std::size_t k = 0; k < index.size(); ++k) {
+    const CellSums& s = sums[k];
+    std::array<double, 9>& a = acc[low[index[k]]];
     a[0] += s.n, a[1] += s.x, a[2] += s.y, a[3] += s.z, a[4] += s.u, a[5] += s.v, a[6] += s.b,
         a[7] += s.g, a[8] += s.r;
   }

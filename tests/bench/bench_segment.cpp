@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "datasets/tum_sequence.h"
-#include "slam/segment/frame_segmentation.h"
+#include "slam/segment/frame_segmenter.h"
 #include "slam/segment/stopwatch.h"
 
 #ifdef TESSERA_HAVE_OPENCV_RGBD
@@ -98,12 +98,14 @@ void BM_TesseraSegment(benchmark::State& state, const std::string& folder) {
   if (!fs) return;
   const int threads = cv::getNumThreads();
   cv::setNumThreads(static_cast<int>(state.range(0)));
+  // Steady state of a per-frame pipeline: one segmenter and one output, buffers reused.
+  tessera::segment::FrameSegmenter segmenter;
+  tessera::segment::FrameSegmentation r;
   Samples s;
   std::size_t i = 0;
   for (auto _ : state) {
     const Frame& f = (*fs)[i++ % fs->size()];
-    const tessera::segment::FrameSegmentation r =
-        tessera::segment::segmentFrame(f.bgr, f.depth, f.K);
+    segmenter.segment(f.bgr, f.depth, f.K, r);
     benchmark::DoNotOptimize(r.segment_labels.data);
     s.ms["planes"].push_back(r.timings.planes.total_ms);
     s.ms["superpixels"].push_back(r.timings.superpixels_ms);
