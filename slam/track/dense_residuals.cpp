@@ -1,0 +1,256 @@
+#include "slam/track/dense_residuals.h"
+
+#include <algorithm>
+#include <array>
+#include <limits>
+#include <opencv2/core/utility.hpp>
+
+namespace tessera::track {
+
+namespace {
+
+// Fixed stripe count: independent of the thread count, so the reduction order never changes.
+constexpr int kStripes = 16;
+
+struct Warp {
+  float r[9];
+  float t[3];
+  float fx, fy, cx, cy;
+  int w, h;
+  Warp(const core::SE3& T, const core::Intrinsics& K, int width, int height) {
+    const core::Mat3& R = T.rotation();
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) r[3 * i + j] = static_cast<float>(R(i, j));
+      t[i] = static_cast<float>(T.translation()(i));
+    }
+    fx = static_cast<float>(K.fx);
+    fy = static_cast<float>(K.fy);
+    cx = static_cast<float>(K.cx);
+    cy = static_cast<float>(K.cy);
+    w = width;
+    h = height;
+  }
+};
+
+struct PixelEval {
+  bool has_I = false, has_D = false;
+  float rho_I = 0, rho_D = 0;  // weighted residuals
+  float J_I[6], J_D[6];        // their Jacobians w.r.t. the left perturbation [v; w]
+};
+
+inline float bilinear(const cv::Mat& m, int u0, int v0, float a, float b) {
+  const float* p0 = m.ptr<float>(v0) + u0;
+  const float* p1 = m.ptr<float>(v0 + 1) + u0;
+  return (1 - b) * ((1 - a) * p0[0] + a * p0[1]) + b * ((1 - a) * p1[0] + a * p1[1]);
+}
+
+inline void jacobian(const float q[3], const float g[3], float J[6], float scale) {
+  J[0] = scale * g[0];
+  J[1] = scale * g[1];
+  J[2] = scale * g[2];
+  J[3] = scale * (q[1] * g[2] - q[2] * g[1]);
+  J[4] = scale * (q[2] * g[0] - q[0] * g[2]);
+  J[5] = scale * (q[0] * g[1] - q[1] * g[0]);
+}
+
+// Residuals (and Jacobians when `jac`) of pixel k at the warp.
+inline void evalPixel(const LevelPixels& px, int k, const Warp& W, const PyramidLevel& prev,
+                      float alpha, float merge_abs, float merge_rel, bool jac, PixelEval& e) {
+  e.has_I = e.has_D = false;
+  const float x = px.x[k], y = px.y[k], z = px.z[k];
+  const float q[3] = {W.r[0] * x + W.r[1] * y + W.r[2] * z + W.t[0],
+                      W.r[3] * x + W.r[4] * y + W.r[5] * z + W.t[1],
+                      W.r[6] * x + W.r[7] * y + W.r[8] * z + W.t[2]};
+  if (!(q[2] > 1e-3f)) return;
+  const float iz = 1.0f / q[2];
+  const float u = W.fx * q[0] * iz + W.cx, v = W.fy * q[1] * iz + W.cy;
+  if (!(u >= 0.0f && v >= 0.0f && u < static_cast<float>(W.w - 1) &&
+        v < static_cast<float>(W.h - 1))) {
+    return;
+  }
+  const int u0 = static_cast<int>(u), v0 = static_cast<int>(v);
+  const float a = u - static_cast<float>(u0), b = v - static_cast<float>(v0);
+
+  const float I = bilinear(prev.grey, u0, v0, a, b);
+  const float wI = alpha * px.w_I[k];
+  e.rho_I = wI * (I - px.intensity[k]);
+  e.has_I = true;
+  if (jac) {
+    const float gx = bilinear(prev.grey_dx, u0, v0, a, b);
+    const float gy = bilinear(prev.grey_dy, u0, v0, a, b);
+    const float g[3] = {gx * W.fx * iz, gy * W.fy * iz,
+                        -(gx * W.fx * q[0] + gy * W.fy * q[1]) * iz * iz};
+    jacobian(q, g, e.J_I, wI);
+  }
+
+  const float* d0 = prev.depth.ptr<float>(v0) + u0;
+  const float* d1 = prev.depth.ptr<float>(v0 + 1) + u0;
+  const float s0 = d0[0], s1 = d0[1], s2 = d1[0], s3 = d1[1];
+  if (s0 <= 0.0f || s1 <= 0.0f || s2 <= 0.0f || s3 <= 0.0f) return;
+  const float lo = std::min(std::min(s0, s1), std::min(s2, s3));
+  const float hi = std::max(std::max(s0, s1), std::max(s2, s3));
+  if (hi - lo > merge_abs + merge_rel * lo) return;  // no interpolation across an occlusion
+  const float D = (1 - b) * ((1 - a) * s0 + a * s1) + b * ((1 - a) * s2 + a * s3);
+  const float wD = px.w_D[k];
+  e.rho_D = wD * (D - q[2]);
+  e.has_D = true;
+  if (jac) {
+    const float dx = bilinear(prev.depth_dx, u0, v0, a, b);
+    const float dy = bilinear(prev.depth_dy, u0, v0, a, b);
+    const float g[3] = {dx * W.fx * iz, dy * W.fy * iz,
+                        -(dx * W.fx * q[0] + dy * W.fy * q[1]) * iz * iz - 1.0f};
+    jacobian(q, g, e.J_D, wD);
+  }
+}
+
+struct Accumulator {
+  std::array<double, 21> H{};
+  std::array<double, 6> g{};
+  double energy = 0;
+  int pixels = 0;
+  void add(const float J[6], double w, double rho) {
+    int n = 0;
+    for (int i = 0; i < 6; ++i) {
+      const double wi = w * J[i];
+      g[static_cast<size_t>(i)] += wi * rho;
+      for (int j = i; j < 6; ++j) H[static_cast<size_t>(n++)] += wi * J[j];
+    }
+  }
+};
+
+template <typename Body>
+void forStripes(int n, Body body) {
+  cv::parallel_for_(cv::Range(0, kStripes), [&](const cv::Range& r) {
+    for (int s = r.start; s < r.end; ++s) {
+      const int begin = static_cast<int>(static_cast<long long>(n) * s / kStripes);
+      const int end = static_cast<int>(static_cast<long long>(n) * (s + 1) / kStripes);
+      body(s, begin, end);
+    }
+  });
+}
+
+}  // namespace
+
+LevelPixels collectPixels(const PyramidLevel& prev, const PyramidLevel& cur, const cv::Mat& labels,
+                          bool require_segment, const TrackOptions& o) {
+  LevelPixels px;
+  const int w = cur.depth.cols, h = cur.depth.rows;
+  const size_t cap = static_cast<size_t>(cur.valid);
+  px.x.reserve(cap);
+  px.y.reserve(cap);
+  px.z.reserve(cap);
+  px.intensity.reserve(cap);
+  px.w_I.reserve(cap);
+  px.w_D.reserve(cap);
+  px.segment.reserve(cap);
+  const core::Intrinsics& K = cur.K;
+  const double s2I = o.intensity_sigma * o.intensity_sigma;
+  for (int v = 0; v < h; ++v) {
+    const float* z = cur.depth.ptr<float>(v);
+    const float* I = cur.grey.ptr<float>(v);
+    const float* gx = cur.grey_dx.ptr<float>(v);
+    const float* gy = cur.grey_dy.ptr<float>(v);
+    const float* zx = cur.depth_dx.ptr<float>(v);
+    const float* zy = cur.depth_dy.ptr<float>(v);
+    const float* Ip = prev.grey.ptr<float>(v);
+    const float* zp = prev.depth.ptr<float>(v);
+    const int* lab = labels.empty() ? nullptr : labels.ptr<int>(v);
+    for (int u = 0; u < w; ++u) {
+      if (z[u] <= 0.0f) continue;
+      const int seg = lab ? lab[u] : -1;
+      if (require_segment && seg < 0) continue;
+      const double d = z[u];
+      const double sz =
+          o.depth_noise_a + o.depth_noise_b * (d - o.depth_noise_z0) * (d - o.depth_noise_z0);
+      const double dI = static_cast<double>(I[u]) - Ip[u];
+      const double varI = s2I + o.intensity_grad_weight * (gx[u] * gx[u] + gy[u] * gy[u]) +
+                          o.intensity_temporal_weight * dI * dI;
+      double varD = sz * sz + o.depth_grad_weight * (zx[u] * zx[u] + zy[u] * zy[u]);
+      if (zp[u] > 0.0f) {
+        const double dD = d - zp[u];
+        varD += o.depth_temporal_weight * dD * dD;
+      }
+      px.x.push_back(static_cast<float>((u - K.cx) * d / K.fx));
+      px.y.push_back(static_cast<float>((v - K.cy) * d / K.fy));
+      px.z.push_back(static_cast<float>(d));
+      px.intensity.push_back(I[u]);
+      px.w_I.push_back(static_cast<float>(1.0 / std::sqrt(varI)));
+      px.w_D.push_back(static_cast<float>(1.0 / std::sqrt(varD)));
+      px.segment.push_back(seg);
+    }
+  }
+  return px;
+}
+
+void computeResiduals(const LevelPixels& px, const PyramidLevel& prev, const core::SE3& T,
+                      const TrackOptions& o, Residuals& out) {
+  const int n = px.size();
+  out.photometric.assign(static_cast<size_t>(n), std::numeric_limits<float>::quiet_NaN());
+  out.geometric.assign(static_cast<size_t>(n), std::numeric_limits<float>::quiet_NaN());
+  const Warp W(T, prev.K, prev.depth.cols, prev.depth.rows);
+  const float alpha = static_cast<float>(o.photometric_weight);
+  const float ma = static_cast<float>(o.depth_merge_abs),
+              mr = static_cast<float>(o.depth_merge_rel);
+  forStripes(n, [&](int, int begin, int end) {
+    PixelEval e;
+    for (int k = begin; k < end; ++k) {
+      evalPixel(px, k, W, prev, alpha, ma, mr, false, e);
+      if (e.has_I) out.photometric[static_cast<size_t>(k)] = e.rho_I;
+      if (e.has_D) out.geometric[static_cast<size_t>(k)] = e.rho_D;
+    }
+  });
+}
+
+NormalEquations normalEquations(const LevelPixels& px, const PyramidLevel& prev, const core::SE3& T,
+                                double c, const std::vector<double>& gamma, const TrackOptions& o) {
+  const int n = px.size();
+  std::array<Accumulator, kStripes> acc;
+  const Warp W(T, prev.K, prev.depth.cols, prev.depth.rows);
+  const float alpha = static_cast<float>(o.photometric_weight);
+  const float ma = static_cast<float>(o.depth_merge_abs),
+              mr = static_cast<float>(o.depth_merge_rel);
+  const double ic2 = 1.0 / (c * c);
+  forStripes(n, [&](int s, int begin, int end) {
+    Accumulator& a = acc[static_cast<size_t>(s)];
+    PixelEval e;
+    for (int k = begin; k < end; ++k) {
+      const int seg = px.segment[static_cast<size_t>(k)];
+      const double gk = seg >= 0 && !gamma.empty() ? gamma[static_cast<size_t>(seg)] : 1.0;
+      if (gk <= 0.0) continue;
+      evalPixel(px, k, W, prev, alpha, ma, mr, true, e);
+      if (!e.has_I && !e.has_D) continue;
+      ++a.pixels;
+      if (e.has_I) {
+        const double r = e.rho_I;
+        a.add(e.J_I, gk / (1.0 + r * r * ic2), r);
+        a.energy += gk * cauchy(r, c);
+      }
+      if (e.has_D) {
+        const double r = e.rho_D;
+        a.add(e.J_D, gk / (1.0 + r * r * ic2), r);
+        a.energy += gk * cauchy(r, c);
+      }
+    }
+  });
+  NormalEquations ne;
+  Accumulator total;
+  for (const Accumulator& a : acc) {
+    for (size_t i = 0; i < 21; ++i) total.H[i] += a.H[i];
+    for (size_t i = 0; i < 6; ++i) total.g[i] += a.g[i];
+    total.energy += a.energy;
+    total.pixels += a.pixels;
+  }
+  const double inv = n > 0 ? 1.0 / n : 0.0;
+  int m = 0;
+  for (int i = 0; i < 6; ++i) {
+    ne.g(i) = total.g[static_cast<size_t>(i)] * inv;
+    for (int j = i; j < 6; ++j) {
+      ne.H(i, j) = ne.H(j, i) = total.H[static_cast<size_t>(m++)] * inv;
+    }
+  }
+  ne.energy = total.energy * inv;
+  ne.residual_pixels = total.pixels;
+  return ne;
+}
+
+}  // namespace tessera::track

@@ -1,0 +1,60 @@
+#pragma once
+// The R term of stage 5 (eq. 7) on one pyramid level: the current frame's valid pixels with
+// their pre-weights, warped into the previous frame by T_prev_cur, giving a photometric residual
+// r_I = I_prev(W(x)) - I_cur(x) and a geometric one r_D = D_prev(W(x)) - [T p]_z, and the
+// Gauss-Newton normal equations of the IRLS step on a left perturbation T <- exp(delta) T.
+//
+// Every pass runs over a fixed number of pixel stripes, each with its own accumulator, reduced in
+// stripe order afterwards: the sums are bitwise identical for any thread count.
+#include <cmath>
+#include <opencv2/core.hpp>
+#include <vector>
+
+#include "slam/core/se3.h"
+#include "slam/track/frame_pyramid.h"
+#include "slam/track/track_options.h"
+
+namespace tessera::track {
+
+/// The valid pixels of the current frame on one level (structure of arrays).
+struct LevelPixels {
+  std::vector<float> x, y, z;  ///< back-projected point, current camera frame, m
+  std::vector<float> intensity;
+  std::vector<float> w_I, w_D;  ///< pre-weights, 1/intensity and 1/m
+  std::vector<int> segment;     ///< segment of the current frame, -1 = none
+  int size() const { return static_cast<int>(z.size()); }
+};
+
+/// Collects the level's valid pixels. `labels` is the segment image resampled to the level
+/// (CV_32SC1) or empty (every pixel segment -1). With `require_segment`, pixels without a
+/// segment are left out (they have no gamma).
+LevelPixels collectPixels(const PyramidLevel& prev, const PyramidLevel& cur, const cv::Mat& labels,
+                          bool require_segment, const TrackOptions& o);
+
+/// Weighted residuals of every pixel at T: alpha_I w_I r_I and w_D r_D, NaN where the residual
+/// does not exist (warped outside the previous image, behind the camera, no valid depth there).
+struct Residuals {
+  std::vector<float> photometric, geometric;
+};
+void computeResiduals(const LevelPixels& px, const PyramidLevel& prev, const core::SE3& T,
+                      const TrackOptions& o, Residuals& out);
+
+/// Normal equations of the IRLS step at T with Cauchy scale c and per-pixel weights gamma
+/// (per segment; pixels with segment -1 weigh 1): energy ~ E0 + g' delta + delta' H delta / 2,
+/// with E = (1/N) sum_p gamma [F(rho_I) + F(rho_D)], N = px.size().
+struct NormalEquations {
+  core::Mat6 H = core::Mat6::Zero();
+  core::Vec6 g = core::Vec6::Zero();
+  double energy = 0;        ///< (1/N) sum gamma F at T
+  int residual_pixels = 0;  ///< pixels with at least one residual
+};
+NormalEquations normalEquations(const LevelPixels& px, const PyramidLevel& prev, const core::SE3& T,
+                                double c, const std::vector<double>& gamma, const TrackOptions& o);
+
+/// Cauchy F(r) = c^2/2 log(1 + (r/c)^2).
+inline double cauchy(double r, double c) {
+  const double q = r / c;
+  return 0.5 * c * c * std::log1p(q * q);
+}
+
+}  // namespace tessera::track

@@ -1,0 +1,200 @@
+#include "slam/track/frame_pyramid.h"
+
+#include <algorithm>
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+#include <string>
+
+#include "slam/core/error.h"
+
+namespace tessera::track {
+
+namespace {
+
+// Grey values: mean of the 2x2 block. Depth: mean of the block's valid samples that lie within
+// the merge tolerance of the nearest one (no averaging across occlusion edges).
+void halve(const cv::Mat& grey, const cv::Mat& depth, const TrackOptions& o, cv::Mat& grey_out,
+           cv::Mat& depth_out) {
+  const int w = grey.cols / 2, h = grey.rows / 2;
+  grey_out.create(h, w, CV_32FC1);
+  depth_out.create(h, w, CV_32FC1);
+  for (int v = 0; v < h; ++v) {
+    const float* g0 = grey.ptr<float>(2 * v);
+    const float* g1 = grey.ptr<float>(2 * v + 1);
+    const float* d0 = depth.ptr<float>(2 * v);
+    const float* d1 = depth.ptr<float>(2 * v + 1);
+    float* go = grey_out.ptr<float>(v);
+    float* dout = depth_out.ptr<float>(v);
+    for (int u = 0; u < w; ++u) {
+      const int a = 2 * u, b = 2 * u + 1;
+      go[u] = 0.25f * (g0[a] + g0[b] + g1[a] + g1[b]);
+      const float s[4] = {d0[a], d0[b], d1[a], d1[b]};
+      float zmin = 0.0f;
+      for (float z : s) {
+        if (z > 0.0f && (zmin == 0.0f || z < zmin)) zmin = z;
+      }
+      if (zmin == 0.0f) {
+        dout[u] = 0.0f;
+        continue;
+      }
+      const float tol = static_cast<float>(o.depth_merge_abs + o.depth_merge_rel * zmin);
+      float sum = 0.0f;
+      int n = 0;
+      for (float z : s) {
+        if (z > 0.0f && z - zmin <= tol) {
+          sum += z;
+          ++n;
+        }
+      }
+      dout[u] = sum / static_cast<float>(n);
+    }
+  }
+}
+
+void gradients(PyramidLevel& L, const TrackOptions& o) {
+  const int w = L.grey.cols, h = L.grey.rows;
+  L.grey_dx.create(h, w, CV_32FC1);
+  L.grey_dy.create(h, w, CV_32FC1);
+  L.depth_dx.create(h, w, CV_32FC1);
+  L.depth_dy.create(h, w, CV_32FC1);
+  // Depth difference of two valid neighbours, or nothing when either is invalid or they are
+  // farther apart than the merge tolerance (an occlusion edge has no meaningful derivative).
+  auto diff = [&](float a, float b, float& out) {
+    if (a <= 0.0f || b <= 0.0f) return false;
+    const float tol = static_cast<float>(o.depth_merge_abs + o.depth_merge_rel * std::min(a, b));
+    if (std::abs(a - b) > tol) return false;
+    out = a - b;
+    return true;
+  };
+  auto centralDepth = [&](float prev, float here, float next) {
+    float f = 0, b = 0;
+    const bool hf = diff(next, here, f), hb = diff(here, prev, b);
+    if (hf && hb) return 0.5f * (f + b);
+    if (hf) return f;
+    if (hb) return b;
+    return 0.0f;
+  };
+  for (int v = 0; v < h; ++v) {
+    const float* g = L.grey.ptr<float>(v);
+    const float* gu = L.grey.ptr<float>(std::max(v - 1, 0));
+    const float* gd = L.grey.ptr<float>(std::min(v + 1, h - 1));
+    const float* d = L.depth.ptr<float>(v);
+    const float* du = L.depth.ptr<float>(std::max(v - 1, 0));
+    const float* dd = L.depth.ptr<float>(std::min(v + 1, h - 1));
+    const float sy = (v == 0 || v == h - 1) ? 1.0f : 0.5f;
+    float* gx = L.grey_dx.ptr<float>(v);
+    float* gy = L.grey_dy.ptr<float>(v);
+    float* zx = L.depth_dx.ptr<float>(v);
+    float* zy = L.depth_dy.ptr<float>(v);
+    for (int u = 0; u < w; ++u) {
+      const int ul = std::max(u - 1, 0), ur = std::min(u + 1, w - 1);
+      const float sx = (u == 0 || u == w - 1) ? 1.0f : 0.5f;
+      gx[u] = sx * (g[ur] - g[ul]);
+      gy[u] = sy * (gd[u] - gu[u]);
+      if (d[u] <= 0.0f) {
+        zx[u] = zy[u] = 0.0f;
+        continue;
+      }
+      zx[u] = centralDepth(u > 0 ? d[u - 1] : 0.0f, d[u], u + 1 < w ? d[u + 1] : 0.0f);
+      zy[u] = centralDepth(v > 0 ? du[u] : 0.0f, d[u], v + 1 < h ? dd[u] : 0.0f);
+    }
+  }
+  L.valid = cv::countNonZero(L.depth > 0.0f);
+}
+
+}  // namespace
+
+FramePyramid FramePyramid::build(const cv::Mat& bgr, const cv::Mat& depth,
+                                 const core::Intrinsics& K, const TrackOptions& o) {
+  o.validate();
+  if (bgr.empty() || depth.empty()) {
+    throw core::ParameterError("FramePyramid::build: empty colour or depth image");
+  }
+  if (bgr.type() != CV_8UC3 && bgr.type() != CV_8UC1) {
+    throw core::ParameterError(
+        "FramePyramid::build: colour image must be CV_8UC3 (BGR) or CV_8UC1");
+  }
+  if (depth.type() != CV_32FC1) {
+    throw core::ParameterError("FramePyramid::build: depth must be CV_32FC1 in metres");
+  }
+  if (bgr.size() != depth.size()) {
+    throw core::ParameterError("FramePyramid::build: colour " + std::to_string(bgr.cols) + "x" +
+                               std::to_string(bgr.rows) + " and depth " +
+                               std::to_string(depth.cols) + "x" + std::to_string(depth.rows) +
+                               " differ in size");
+  }
+  if (K.width != bgr.cols || K.height != bgr.rows) {
+    throw core::ParameterError("FramePyramid::build: intrinsics are for " +
+                               std::to_string(K.width) + "x" + std::to_string(K.height) +
+                               ", the images are " + std::to_string(bgr.cols) + "x" +
+                               std::to_string(bgr.rows));
+  }
+  // Halvings to the finest level, then the pyramid; check the coarsest size first.
+  int pre = 0, w = bgr.cols, h = bgr.rows;
+  while (w > o.finest_width && w / 2 >= 8 && h / 2 >= 6) {
+    w /= 2;
+    h /= 2;
+    ++pre;
+  }
+  int wc = w, hc = h;
+  for (int l = 1; l < o.pyramid_levels; ++l) {
+    wc /= 2;
+    hc /= 2;
+  }
+  if (wc < 8 || hc < 6) {
+    throw core::ParameterError("FramePyramid::build: " + std::to_string(o.pyramid_levels) +
+                               " levels from " + std::to_string(w) + "x" + std::to_string(h) +
+                               " end below 8x6 pixels");
+  }
+
+  cv::Mat grey8, grey;
+  if (bgr.channels() == 3) {
+    cv::cvtColor(bgr, grey8, cv::COLOR_BGR2GRAY);  // ITU-R 601 weights
+  } else {
+    grey8 = bgr;
+  }
+  grey8.convertTo(grey, CV_32F, 1.0 / 255.0);
+  cv::Mat z(depth.size(), CV_32FC1);
+  const float zmin = static_cast<float>(o.min_depth), zmax = static_cast<float>(o.max_depth);
+  for (int v = 0; v < depth.rows; ++v) {
+    const float* s = depth.ptr<float>(v);
+    float* t = z.ptr<float>(v);
+    for (int u = 0; u < depth.cols; ++u) {
+      const float d = s[u];
+      t[u] = (std::isfinite(d) && d >= zmin && d <= zmax && d > 0.0f) ? d : 0.0f;
+    }
+  }
+
+  FramePyramid p;
+  p.input_size_ = bgr.size();
+  p.input_K_ = K;
+  core::Intrinsics Kl = K;
+  for (int i = 0; i < pre; ++i) {
+    cv::Mat g2, z2;
+    halve(grey, z, o, g2, z2);
+    grey = g2;
+    z = z2;
+    Kl = Kl.scaled(0.5);
+    Kl.width = grey.cols;
+    Kl.height = grey.rows;
+  }
+  p.levels_.resize(static_cast<size_t>(o.pyramid_levels));
+  for (int l = 0; l < o.pyramid_levels; ++l) {
+    PyramidLevel& L = p.levels_[static_cast<size_t>(l)];
+    if (l == 0) {
+      L.grey = grey;
+      L.depth = z;
+      L.K = Kl;
+    } else {
+      const PyramidLevel& up = p.levels_[static_cast<size_t>(l - 1)];
+      halve(up.grey, up.depth, o, L.grey, L.depth);
+      L.K = up.K.scaled(0.5);
+      L.K.width = L.grey.cols;
+      L.K.height = L.grey.rows;
+    }
+    gradients(L, o);
+  }
+  return p;
+}
+
+}  // namespace tessera::track

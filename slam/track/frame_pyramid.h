@@ -1,0 +1,47 @@
+#pragma once
+// The image pyramid of one RGB-D frame for the dense solver (stage 5): grey intensity, depth
+// and their gradients per level, with the level intrinsics. Built once per frame so that frame
+// t's pyramid is the reference of frame t+1 without rebuilding.
+#include <opencv2/core.hpp>
+#include <vector>
+
+#include "slam/core/intrinsics.h"
+#include "slam/track/track_options.h"
+
+namespace tessera::track {
+
+struct PyramidLevel {
+  cv::Mat grey;   ///< CV_32FC1 intensity in [0, 1] (ITU-R 601 luma of the colour image)
+  cv::Mat depth;  ///< CV_32FC1, metres; 0 = invalid (NaN, inf, <= 0 and out-of-range input)
+  /// Central-difference gradients per level pixel (one-sided at borders; depth gradients are 0
+  /// where no valid neighbour pair exists or across a depth discontinuity).
+  cv::Mat grey_dx, grey_dy, depth_dx, depth_dy;
+  core::Intrinsics K;  ///< of this level (Intrinsics::scaled: pixel-centre convention)
+  int valid = 0;       ///< pixels with valid depth
+};
+
+class FramePyramid {
+ public:
+  /// `bgr` CV_8UC3 (OpenCV BGR order) or CV_8UC1 grey; `depth` CV_32FC1 metres (0/NaN/inf
+  /// invalid), same size as `bgr` and K. The input is halved by 2x2 blocks while wider than
+  /// o.finest_width; level 0 is the finest, then o.pyramid_levels - 1 further halvings. Throws
+  /// core::ParameterError on wrong types, sizes that disagree, or a pyramid that would end below
+  /// 8x6 pixels.
+  static FramePyramid build(const cv::Mat& bgr, const cv::Mat& depth, const core::Intrinsics& K,
+                            const TrackOptions& o);
+
+  int levels() const { return static_cast<int>(levels_.size()); }
+  /// 0 = finest.
+  const PyramidLevel& level(int l) const { return levels_.at(static_cast<size_t>(l)); }
+  /// Size and intrinsics of the input the pyramid was built from (the segmentation's size).
+  cv::Size inputSize() const { return input_size_; }
+  const core::Intrinsics& inputIntrinsics() const { return input_K_; }
+  bool empty() const { return levels_.empty(); }
+
+ private:
+  std::vector<PyramidLevel> levels_;
+  cv::Size input_size_;
+  core::Intrinsics input_K_;
+};
+
+}  // namespace tessera::track

@@ -1,0 +1,385 @@
+#include "slam/track/joint_tracker.h"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "slam/core/error.h"
+#include "slam/segment/stopwatch.h"
+#include "slam/track/dense_residuals.h"
+#include "slam/track/gamma_step.h"
+#include "slam/track/prior_terms.h"
+
+namespace tessera::track {
+
+namespace {
+
+constexpr double kDegToRad = M_PI / 180.0;
+// Levels with fewer usable pixels than this are skipped (a 20x15 level of a mostly invalid
+// frame): six unknowns need far more than six residuals to be anything but noise.
+constexpr int kMinLevelPixels = 60;
+// Floor of the Cauchy scale, in units of the weighted residuals (sigmas): exact synthetic data
+// would otherwise give c = 0.
+constexpr double kMinCauchyScale = 1e-3;
+
+std::string sizeText(const cv::Size& s) {
+  return std::to_string(s.width) + "x" + std::to_string(s.height);
+}
+
+// The segment label image sampled at the level's pixel centres (nearest input pixel).
+cv::Mat resampleLabels(const cv::Mat& labels, int w, int h) {
+  if (labels.cols == w && labels.rows == h) return labels;
+  cv::Mat out(h, w, CV_32SC1);
+  const double sx = static_cast<double>(labels.cols) / w, sy = static_cast<double>(labels.rows) / h;
+  std::vector<int> cols(static_cast<size_t>(w));
+  for (int u = 0; u < w; ++u) {
+    cols[static_cast<size_t>(u)] = std::min(labels.cols - 1, static_cast<int>((u + 0.5) * sx));
+  }
+  for (int v = 0; v < h; ++v) {
+    const int* src = labels.ptr<int>(std::min(labels.rows - 1, static_cast<int>((v + 0.5) * sy)));
+    int* dst = out.ptr<int>(v);
+    for (int u = 0; u < w; ++u) dst[u] = src[cols[static_cast<size_t>(u)]];
+  }
+  return out;
+}
+
+void validateInput(const TrackInput& in, const TrackOptions& o) {
+  if (in.prev == nullptr || in.cur == nullptr) {
+    throw core::ParameterError(
+        "JointTracker::track: null frame pyramid (prev and cur are required)");
+  }
+  if (in.prev->empty() || in.cur->empty()) {
+    throw core::ParameterError("JointTracker::track: empty frame pyramid");
+  }
+  if (in.prev->levels() != in.cur->levels()) {
+    throw core::ParameterError("JointTracker::track: pyramids have " +
+                               std::to_string(in.prev->levels()) + " and " +
+                               std::to_string(in.cur->levels()) + " levels");
+  }
+  for (int l = 0; l < in.cur->levels(); ++l) {
+    if (in.prev->level(l).depth.size() != in.cur->level(l).depth.size()) {
+      throw core::ParameterError("JointTracker::track: level " + std::to_string(l) + " is " +
+                                 sizeText(in.prev->level(l).depth.size()) + " in prev but " +
+                                 sizeText(in.cur->level(l).depth.size()) + " in cur");
+    }
+  }
+  if (o.estimate_gamma && in.segmentation == nullptr) {
+    throw core::ParameterError(
+        "JointTracker::track: estimate_gamma needs the current frame's segmentation");
+  }
+  if (in.segmentation != nullptr) {
+    const segment::FrameSegmentation& s = *in.segmentation;
+    if (s.segment_labels.type() != CV_32SC1 || s.segment_labels.size() != in.cur->inputSize()) {
+      throw core::ParameterError(
+          "JointTracker::track: segment labels must be CV_32SC1 of the "
+          "pyramid's input size " +
+          sizeText(in.cur->inputSize()) + ", got " + sizeText(s.segment_labels.size()));
+    }
+    const SegmentPriors& p = in.priors;
+    const int P = static_cast<int>(s.planes.size());
+    if (!p.body_of_plane.empty() && static_cast<int>(p.body_of_plane.size()) != P) {
+      throw core::ParameterError("JointTracker::track: priors.body_of_plane has " +
+                                 std::to_string(p.body_of_plane.size()) + " entries for " +
+                                 std::to_string(P) + " planes");
+    }
+    for (int b : p.body_of_plane) {
+      if (b < -1 || b >= static_cast<int>(p.bodies.size())) {
+        throw core::ParameterError("JointTracker::track: priors.body_of_plane refers to body " +
+                                   std::to_string(b) + " of " + std::to_string(p.bodies.size()));
+      }
+    }
+    if (!p.plane_edge_b.empty() && p.plane_edge_b.size() != s.plane_graph.edges.size()) {
+      throw core::ParameterError("JointTracker::track: priors.plane_edge_b has " +
+                                 std::to_string(p.plane_edge_b.size()) + " entries for " +
+                                 std::to_string(s.plane_graph.edges.size()) + " plane edges");
+    }
+    for (const auto& b : p.bodies) {
+      if (!b.T.isValid(1e-4)) {
+        throw core::ParameterError("JointTracker::track: a body prior is not a valid SE(3)");
+      }
+    }
+  }
+  if (!in.initial.isValid(1e-4)) {
+    throw core::ParameterError("JointTracker::track: initial motion is not a valid SE(3)");
+  }
+  if (in.odometry && !in.odometry->isValid(1e-4)) {
+    throw core::ParameterError("JointTracker::track: odometry prior is not a valid SE(3)");
+  }
+}
+
+struct BodyTerm {
+  core::SE3 T;
+  core::Mat6 A;
+  std::vector<int> planes;
+};
+
+}  // namespace
+
+cv::Mat TrackResult::pixelGamma(const segment::FrameSegmentation& seg) const {
+  const cv::Mat& L = seg.segment_labels;
+  cv::Mat out(L.size(), CV_32FC1);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (int v = 0; v < L.rows; ++v) {
+    const int* l = L.ptr<int>(v);
+    float* o = out.ptr<float>(v);
+    for (int u = 0; u < L.cols; ++u) {
+      const int i = l[u];
+      o[u] = (i >= 0 && i < static_cast<int>(gamma.size()))
+                 ? static_cast<float>(gamma[static_cast<size_t>(i)])
+                 : nan;
+    }
+  }
+  return out;
+}
+
+JointTracker::JointTracker(const TrackOptions& options) : options_(options) { options_.validate(); }
+
+TrackResult JointTracker::track(const TrackInput& in) {
+  segment::Stopwatch total_clock, clock;
+  const TrackOptions& o = options_;
+  validateInput(in, o);
+  const FramePyramid& prev = *in.prev;
+  const FramePyramid& cur = *in.cur;
+  const int levels = cur.levels();
+  const segment::FrameSegmentation* seg = in.segmentation;
+  const int nseg = seg ? seg->numSegments() : 0;
+  const int P = seg ? static_cast<int>(seg->planes.size()) : 0;
+  const bool G = o.estimate_gamma && nseg > 0;
+
+  TrackResult res;
+  res.T_prev_cur = in.initial;
+  res.gamma.assign(static_cast<size_t>(nseg), 1.0);
+  res.timings.level_ms.assign(static_cast<size_t>(levels), 0.0);
+
+  auto fail = [&](const std::string& why) {
+    res.valid = false;
+    res.message = why;
+    res.T_prev_cur = in.odometry ? *in.odometry : in.initial;
+    res.timings.total_ms = total_clock.lap();
+    return res;
+  };
+  if (cur.level(0).valid == 0) return fail("current frame has no valid depth");
+  if (prev.level(0).valid == 0) return fail("previous frame has no valid depth");
+
+  // --- setup: labels per level, pixel shares, body priors, smoothness edges ---------------------
+  std::vector<cv::Mat> labels(static_cast<size_t>(levels));
+  if (seg) {
+    for (int l = 0; l < levels; ++l) {
+      const cv::Mat& d = cur.level(l).depth;
+      labels[static_cast<size_t>(l)] = resampleLabels(seg->segment_labels, d.cols, d.rows);
+    }
+  }
+  // n_i: the segment's share of the finest level's labelled valid pixels. Every G term is
+  // weighted by it, so the gamma step judges pixels, not segment counts, at any resolution.
+  std::vector<double> share(static_cast<size_t>(nseg), 0.0);
+  if (seg) {
+    const cv::Mat& L0 = labels[0];
+    const cv::Mat& D0 = cur.level(0).depth;
+    double n = 0;
+    for (int v = 0; v < L0.rows; ++v) {
+      const int* l = L0.ptr<int>(v);
+      const float* z = D0.ptr<float>(v);
+      for (int u = 0; u < L0.cols; ++u) {
+        if (l[u] >= 0 && l[u] < nseg && z[u] > 0.0f) {
+          share[static_cast<size_t>(l[u])] += 1.0;
+          n += 1.0;
+        }
+      }
+    }
+    if (n > 0) {
+      for (double& s : share) s /= n;
+    }
+  }
+  std::vector<BodyTerm> bodies;
+  std::vector<int> body_of_plane(static_cast<size_t>(P), -1);
+  if (G && !in.priors.body_of_plane.empty()) {
+    for (const auto& b : in.priors.bodies) {
+      bodies.push_back({b.T,
+                        bodyInformation(b.covariance, b.reliable, o.body_sigma_floor_translation,
+                                        o.body_sigma_floor_rotation_deg * kDegToRad,
+                                        o.body_sigma_unknown_translation,
+                                        o.body_sigma_unknown_rotation_deg * kDegToRad),
+                        {}});
+    }
+    for (int i = 0; i < P; ++i) {
+      const int b = in.priors.body_of_plane[static_cast<size_t>(i)];
+      body_of_plane[static_cast<size_t>(i)] = b;
+      if (b >= 0) bodies[static_cast<size_t>(b)].planes.push_back(i);
+    }
+  }
+  GammaProblem gp;
+  if (G) {
+    gp.mu = o.gamma_softness;
+    gp.share.assign(static_cast<size_t>(nseg), 0.0);
+    gp.linear.assign(static_cast<size_t>(nseg), 0.0);
+    // w_ij = lambda_r b_ij min(n_i, n_j): the pull on the smaller segment is comparable to its
+    // own data term whatever the image size.
+    const auto& pe = seg->plane_graph.edges;
+    for (size_t k = 0; k < pe.size(); ++k) {
+      const double b = in.priors.plane_edge_b.empty() ? 1.0 : in.priors.plane_edge_b[k];
+      const double w =
+          o.lambda_reg * std::clamp(b, 0.0, 1.0) *
+          std::min(share[static_cast<size_t>(pe[k].a)], share[static_cast<size_t>(pe[k].b)]);
+      if (w > 0) gp.edges.push_back({pe[k].a, pe[k].b, w});
+    }
+    for (const auto& e : seg->superpixel_graph.edges) {
+      const int a = P + e.a, b = P + e.b;
+      if (a >= nseg || b >= nseg) continue;
+      const double w =
+          o.lambda_reg * std::min(share[static_cast<size_t>(a)], share[static_cast<size_t>(b)]);
+      if (w > 0) gp.edges.push_back({a, b, w});
+    }
+  }
+  res.timings.setup_ms = clock.lap();
+
+  // --- coarse to fine --------------------------------------------------------------------------
+  core::SE3 T = in.initial;
+  std::vector<double>& gamma = res.gamma;
+  double alpha_s = 1.0, Fhat = 0.0;
+  int finest_pixels = 0;
+  Residuals r;
+  std::vector<double> seg_sum(static_cast<size_t>(nseg)), seg_cnt(static_cast<size_t>(nseg));
+  auto staticShare = [&]() {
+    if (!G) return 1.0;
+    double s = 0;
+    for (int i = 0; i < nseg; ++i) {
+      if (gamma[static_cast<size_t>(i)] >= o.static_threshold) s += share[static_cast<size_t>(i)];
+    }
+    return s;
+  };
+  bool numeric_failure = false;
+  for (int l = levels - 1; l >= 0 && !numeric_failure; --l) {
+    segment::Stopwatch level_clock;
+    const PyramidLevel& Lp = prev.level(l);
+    const PyramidLevel& Lc = cur.level(l);
+    const LevelPixels px = collectPixels(Lp, Lc, labels[static_cast<size_t>(l)], G, o);
+    if (l == 0) finest_pixels = 0;
+    if (px.size() < kMinLevelPixels) {
+      res.timings.level_ms[static_cast<size_t>(l)] = level_clock.lap();
+      continue;
+    }
+    for (int it = 0; it < o.iterations_per_level; ++it) {
+      // Residuals at the current estimate: the Cauchy scale and the per-segment evidence.
+      computeResiduals(px, Lp, T, o, r);
+      double abs_sum = 0, abs_w = 0;
+      for (int k = 0; k < px.size(); ++k) {
+        const int sgi = px.segment[static_cast<size_t>(k)];
+        const double gk = (G && sgi >= 0) ? gamma[static_cast<size_t>(sgi)] : 1.0;
+        const float a = r.photometric[static_cast<size_t>(k)],
+                    b = r.geometric[static_cast<size_t>(k)];
+        if (!std::isnan(a)) {
+          abs_sum += gk * std::abs(a);
+          abs_w += gk;
+        }
+        if (!std::isnan(b)) {
+          abs_sum += gk * std::abs(b);
+          abs_w += gk;
+        }
+      }
+      // c from the static-weighted residuals: the xi step's inliers are the static pixels.
+      const double c =
+          std::max(kMinCauchyScale, o.cauchy_c_factor * (abs_w > 0 ? abs_sum / abs_w : 0));
+      std::fill(seg_sum.begin(), seg_sum.end(), 0.0);
+      std::fill(seg_cnt.begin(), seg_cnt.end(), 0.0);
+      double F_sum = 0;
+      int F_n = 0;
+      for (int k = 0; k < px.size(); ++k) {
+        const float a = r.photometric[static_cast<size_t>(k)],
+                    b = r.geometric[static_cast<size_t>(k)];
+        if (std::isnan(a) && std::isnan(b)) continue;
+        const double F =
+            (std::isnan(a) ? 0.0 : cauchy(a, c)) + (std::isnan(b) ? 0.0 : cauchy(b, c));
+        F_sum += F;
+        ++F_n;
+        const int sgi = px.segment[static_cast<size_t>(k)];
+        if (sgi >= 0 && sgi < nseg) {
+          seg_sum[static_cast<size_t>(sgi)] += F;
+          seg_cnt[static_cast<size_t>(sgi)] += 1.0;
+        }
+      }
+      // F^: the frame's mean robust residual per pixel (all pixels, unweighted, as StaticFusion's
+      // threshold), the unit of every G and H term.
+      Fhat = std::max(F_n > 0 ? F_sum / F_n : 0.0, cauchy(kMinCauchyScale, kMinCauchyScale));
+
+      if (G) {
+        // Linear coefficient per segment, in units of F^ per pixel share.
+        std::vector<double> rho_p(static_cast<size_t>(P), 0.0);
+        for (const BodyTerm& b : bodies) {
+          const core::Vec6 e = twistDifference(T, b.T);
+          const double rp = std::log1p(e.dot(b.A * e) / o.prior_chi2);
+          for (int i : b.planes) rho_p[static_cast<size_t>(i)] = rp;
+        }
+        for (int i = 0; i < nseg; ++i) {
+          const size_t k = static_cast<size_t>(i);
+          if (seg_cnt[k] > 0) {
+            gp.share[k] = share[k];
+            gp.linear[k] = seg_sum[k] / seg_cnt[k] / Fhat - o.lambda_np * o.kb +
+                           (i < P ? o.lambda_p * rho_p[k] : 0.0);
+          } else {
+            gp.share[k] = 0.0;  // no evidence on this level: follows its neighbours
+            gp.linear[k] = 0.0;
+          }
+        }
+        gamma = solveGammaGaussSeidel(gp, gamma, o.gamma_max_sweeps, o.gamma_tolerance);
+        alpha_s = staticShare();
+      }
+
+      // IRLS Gauss-Newton on xi_c with gamma fixed.
+      for (int k = 0; k < o.max_irls_iterations; ++k) {
+        NormalEquations ne = normalEquations(px, Lp, T, c, G ? gamma : std::vector<double>(), o);
+        if (l == 0) finest_pixels = ne.residual_pixels;
+        core::Mat6 H = ne.H;
+        core::Vec6 g = ne.g;
+        for (const BodyTerm& b : bodies) {
+          double kb = 0;
+          for (int i : b.planes) {
+            kb += o.lambda_p * Fhat * share[static_cast<size_t>(i)] * gamma[static_cast<size_t>(i)];
+          }
+          addMahalanobisCauchy(T, b.T, b.A, o.prior_chi2, kb, H, g);
+        }
+        if (in.odometry) {
+          addScaledHuber(T, *in.odometry, o.prior_translation_scale,
+                         o.prior_rotation_scale_deg * kDegToRad, o.prior_huber,
+                         o.lambda_prior * (1.0 - alpha_s) * Fhat, H, g);
+        }
+        if (ne.residual_pixels < 6) break;
+        // A relative 1e-9 diagonal keeps an exactly rank-deficient system (a single plane seen
+        // frontally) solvable without changing well-posed solutions measurably.
+        for (int i = 0; i < 6; ++i) H(i, i) += 1e-9 * H.trace() / 6.0 + 1e-15;
+        const core::Vec6 delta = -Eigen::LDLT<core::Mat6>(H).solve(g);
+        if (!delta.allFinite()) {
+          numeric_failure = true;
+          break;
+        }
+        T = core::SE3::exp(delta) * T;
+        ++res.gauss_newton_iterations;
+        if (delta.head<3>().norm() < o.convergence_translation &&
+            delta.tail<3>().norm() < o.convergence_rotation) {
+          break;
+        }
+      }
+    }
+    res.timings.level_ms[static_cast<size_t>(l)] = level_clock.lap();
+  }
+  res.timings.solve_ms = clock.lap();
+
+  alpha_s = staticShare();
+  res.static_share = alpha_s;
+  res.prior_weight = in.odometry ? o.lambda_prior * (1.0 - alpha_s) : 0.0;
+  const PyramidLevel& L0 = cur.level(0);
+  const int need = std::max(200, static_cast<int>(o.min_valid_share * L0.depth.total()));
+  if (numeric_failure) {
+    fail("the Gauss-Newton system became singular or non-finite");
+  } else if (finest_pixels < need) {
+    fail("only " + std::to_string(finest_pixels) + " valid residual pixels at the finest level (" +
+         std::to_string(need) + " needed)");
+  } else {
+    res.T_prev_cur = T;
+  }
+  res.timings.total_ms = total_clock.lap();
+  return res;
+}
+
+}  // namespace tessera::track

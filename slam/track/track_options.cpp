@@ -1,0 +1,206 @@
+#include "slam/track/track_options.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <functional>
+#include <map>
+
+#include "slam/core/error.h"
+
+namespace tessera::track {
+
+// Every field once: (type, name). fromYaml, fromJson, toJson and operator== all use this list,
+// so a new field cannot be forgotten by one of them.
+#define TESSERA_TRACK_OPTION_FIELDS(X)       \
+  X(int, pyramid_levels)                     \
+  X(int, finest_width)                       \
+  X(double, depth_merge_abs)                 \
+  X(double, depth_merge_rel)                 \
+  X(double, min_depth)                       \
+  X(double, max_depth)                       \
+  X(int, iterations_per_level)               \
+  X(int, max_irls_iterations)                \
+  X(double, convergence_translation)         \
+  X(double, convergence_rotation)            \
+  X(double, min_valid_share)                 \
+  X(double, cauchy_c_factor)                 \
+  X(double, photometric_weight)              \
+  X(double, intensity_sigma)                 \
+  X(double, intensity_grad_weight)           \
+  X(double, depth_grad_weight)               \
+  X(double, intensity_temporal_weight)       \
+  X(double, depth_temporal_weight)           \
+  X(double, depth_noise_a)                   \
+  X(double, depth_noise_b)                   \
+  X(double, depth_noise_z0)                  \
+  X(bool, estimate_gamma)                    \
+  X(double, static_threshold)                \
+  X(double, kb)                              \
+  X(double, lambda_np)                       \
+  X(double, lambda_reg)                      \
+  X(double, gamma_softness)                  \
+  X(int, gamma_max_sweeps)                   \
+  X(double, gamma_tolerance)                 \
+  X(double, lambda_p)                        \
+  X(double, prior_chi2)                      \
+  X(double, body_sigma_floor_translation)    \
+  X(double, body_sigma_floor_rotation_deg)   \
+  X(double, body_sigma_unknown_translation)  \
+  X(double, body_sigma_unknown_rotation_deg) \
+  X(double, lambda_prior)                    \
+  X(double, prior_translation_scale)         \
+  X(double, prior_rotation_scale_deg)        \
+  X(double, prior_huber)
+
+namespace {
+
+void require(bool ok, const char* field, const char* what) {
+  if (!ok) throw core::ParameterError(std::string("TrackOptions.") + field + " " + what);
+}
+bool positive(double v) { return std::isfinite(v) && v > 0.0; }
+bool nonNegative(double v) { return std::isfinite(v) && v >= 0.0; }
+
+using YamlSetter = std::function<void(TrackOptions&, const YAML::Node&)>;
+using JsonSetter = std::function<void(TrackOptions&, const nlohmann::json&)>;
+
+const std::map<std::string, YamlSetter>& yamlSetters() {
+  static const std::map<std::string, YamlSetter> m = {
+#define X(type, name) {#name, [](TrackOptions& o, const YAML::Node& n) { o.name = n.as<type>(); }},
+      TESSERA_TRACK_OPTION_FIELDS(X)
+#undef X
+  };
+  return m;
+}
+
+const std::map<std::string, JsonSetter>& jsonSetters() {
+  static const std::map<std::string, JsonSetter> m = {
+#define X(type, name) \
+  {#name, [](TrackOptions& o, const nlohmann::json& n) { o.name = n.get<type>(); }},
+      TESSERA_TRACK_OPTION_FIELDS(X)
+#undef X
+  };
+  return m;
+}
+
+}  // namespace
+
+void TrackOptions::validate() const {
+  require(pyramid_levels >= 1 && pyramid_levels <= 8, "pyramid_levels", "must be in [1, 8]");
+  require(finest_width >= 16, "finest_width", "must be >= 16 px");
+  require(nonNegative(depth_merge_abs), "depth_merge_abs", "must be non-negative");
+  require(nonNegative(depth_merge_rel), "depth_merge_rel", "must be non-negative");
+  require(nonNegative(min_depth), "min_depth", "must be non-negative");
+  require(positive(max_depth) && max_depth > min_depth, "max_depth", "must exceed min_depth");
+  require(iterations_per_level >= 1, "iterations_per_level", "must be >= 1");
+  require(max_irls_iterations >= 1, "max_irls_iterations", "must be >= 1");
+  require(nonNegative(convergence_translation), "convergence_translation", "must be non-negative");
+  require(nonNegative(convergence_rotation), "convergence_rotation", "must be non-negative");
+  require(std::isfinite(min_valid_share) && min_valid_share >= 0.0 && min_valid_share < 1.0,
+          "min_valid_share", "must be in [0, 1)");
+  require(positive(cauchy_c_factor), "cauchy_c_factor", "must be positive");
+  require(nonNegative(photometric_weight), "photometric_weight", "must be non-negative");
+  require(positive(intensity_sigma), "intensity_sigma", "must be positive");
+  require(nonNegative(intensity_grad_weight), "intensity_grad_weight", "must be non-negative");
+  require(nonNegative(depth_grad_weight), "depth_grad_weight", "must be non-negative");
+  require(nonNegative(intensity_temporal_weight), "intensity_temporal_weight",
+          "must be non-negative");
+  require(nonNegative(depth_temporal_weight), "depth_temporal_weight", "must be non-negative");
+  require(positive(depth_noise_a), "depth_noise_a", "must be positive");
+  require(nonNegative(depth_noise_b), "depth_noise_b", "must be non-negative");
+  require(std::isfinite(depth_noise_z0), "depth_noise_z0", "must be finite");
+  require(std::isfinite(static_threshold) && static_threshold > 0.0 && static_threshold < 1.0,
+          "static_threshold", "must be in (0, 1)");
+  require(positive(kb), "kb", "must be positive");
+  require(nonNegative(lambda_np), "lambda_np", "must be non-negative");
+  require(nonNegative(lambda_reg), "lambda_reg", "must be non-negative");
+  require(positive(gamma_softness), "gamma_softness",
+          "must be positive (it makes the gamma step strictly convex)");
+  require(gamma_max_sweeps >= 1, "gamma_max_sweeps", "must be >= 1");
+  require(nonNegative(gamma_tolerance), "gamma_tolerance", "must be non-negative");
+  require(nonNegative(lambda_p), "lambda_p", "must be non-negative");
+  require(positive(prior_chi2), "prior_chi2", "must be positive");
+  require(positive(body_sigma_floor_translation), "body_sigma_floor_translation",
+          "must be positive");
+  require(positive(body_sigma_floor_rotation_deg), "body_sigma_floor_rotation_deg",
+          "must be positive");
+  require(positive(body_sigma_unknown_translation), "body_sigma_unknown_translation",
+          "must be positive");
+  require(positive(body_sigma_unknown_rotation_deg), "body_sigma_unknown_rotation_deg",
+          "must be positive");
+  require(nonNegative(lambda_prior), "lambda_prior", "must be non-negative");
+  require(positive(prior_translation_scale), "prior_translation_scale", "must be positive");
+  require(positive(prior_rotation_scale_deg), "prior_rotation_scale_deg", "must be positive");
+  require(positive(prior_huber), "prior_huber", "must be positive");
+}
+
+TrackOptions TrackOptions::fromYaml(const std::string& path) {
+  TrackOptions o;
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::Exception& e) {
+    throw core::InputError(path, std::string("cannot read YAML: ") + e.what());
+  }
+  if (root.IsNull()) return o;
+  if (!root.IsMap()) throw core::InputError(path, "expected a map of TrackOptions fields");
+  for (const auto& kv : root) {
+    const std::string key = kv.first.as<std::string>();
+    const auto it = yamlSetters().find(key);
+    if (it == yamlSetters().end()) {
+      throw core::InputError(path, "unknown TrackOptions field '" + key + "'");
+    }
+    try {
+      it->second(o, kv.second);
+    } catch (const YAML::Exception& e) {
+      throw core::InputError(path, "bad value for '" + key + "': " + e.what());
+    }
+  }
+  try {
+    o.validate();
+  } catch (const core::ParameterError& e) {
+    throw core::InputError(path, e.what());
+  }
+  return o;
+}
+
+TrackOptions TrackOptions::fromJson(const nlohmann::json& j, const std::string& where) {
+  TrackOptions o;
+  if (j.is_null()) return o;
+  if (!j.is_object()) throw core::InputError(where, "expected an object of TrackOptions fields");
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    const auto s = jsonSetters().find(it.key());
+    if (s == jsonSetters().end()) {
+      throw core::InputError(where, "unknown TrackOptions field '" + it.key() + "'");
+    }
+    try {
+      s->second(o, it.value());
+    } catch (const nlohmann::json::exception& e) {
+      throw core::InputError(where, "bad value for '" + it.key() + "': " + e.what());
+    }
+  }
+  try {
+    o.validate();
+  } catch (const core::ParameterError& e) {
+    throw core::InputError(where, e.what());
+  }
+  return o;
+}
+
+nlohmann::json TrackOptions::toJson() const {
+  nlohmann::json j;
+#define X(type, name) j[#name] = name;
+  TESSERA_TRACK_OPTION_FIELDS(X)
+#undef X
+  return j;
+}
+
+bool operator==(const TrackOptions& a, const TrackOptions& b) {
+#define X(type, name) \
+  if (a.name != b.name) return false;
+  TESSERA_TRACK_OPTION_FIELDS(X)
+#undef X
+  return true;
+}
+
+}  // namespace tessera::track

@@ -1,0 +1,132 @@
+#pragma once
+// Parameters of stage 5 (METHOD.md eq. 4-8), the joint camera tracking and static/dynamic
+// segmentation: the one options struct of the stage. Starting values are StaticFusion's QVGA
+// settings (Scona et al., ICRA 2018) where it has an equivalent; docs/track.md lists how every
+// term is normalised so that the defaults carry across image sizes and sequences.
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace tessera::track {
+
+struct TrackOptions {
+  // --- pyramid -------------------------------------------------------------------------------
+  /// Pyramid levels (StaticFusion: 5 at QVGA, 320x240 -> 20x15). The coarsest level must keep
+  /// at least 8x6 pixels.
+  int pyramid_levels = 5;
+  /// Width of the finest level, px: the input is halved by 2x2 blocks while it is wider than
+  /// this (VGA -> QVGA), as the paper runs the dense solver at 320x240.
+  int finest_width = 320;
+  /// 2x2 depth reduction: samples farther than this (m, plus depth_merge_rel x depth) from the
+  /// nearest valid sample of the block are dropped, so that levels never average across an
+  /// occlusion edge (a foreground/background mean is a surface that does not exist).
+  double depth_merge_abs = 0.02;
+  double depth_merge_rel = 0.03;
+  /// Depth range used by the solver, m (Kinect-class sensors: nothing valid below ~0.4 m; beyond
+  /// ~6 m the axial noise exceeds 7 cm and the samples only add noise).
+  double min_depth = 0.3;
+  double max_depth = 6.0;
+
+  // --- solver schedule -----------------------------------------------------------------------
+  /// Alternations (gamma step, then IRLS Gauss-Newton on xi_c) per level (StaticFusion: 3).
+  int iterations_per_level = 3;
+  /// Gauss-Newton iterations per xi step, each re-warping and re-weighting (StaticFusion: up to 6
+  /// IRLS iterations).
+  int max_irls_iterations = 6;
+  /// An xi step stops when the update is below both, m and rad (0.01 mm / 0.0006 deg: far
+  /// below what one QVGA pixel resolves, so further iterations change nothing measurable).
+  double convergence_translation = 1e-5;
+  double convergence_rotation = 1e-5;
+  /// The solve is not trusted (valid = false) when fewer valid residual pixels than this share
+  /// of the finest level remain (or fewer than 200 pixels): a 6-DoF dense fit on a few hundred
+  /// pixels of one surface is degenerate.
+  double min_valid_share = 0.02;
+
+  // --- R: residuals (eq. 7) ------------------------------------------------------------------
+  /// Cauchy scale c = cauchy_c_factor x mean |weighted residual| over both residual types,
+  /// recomputed at every alternation (StaticFusion: 0.5).
+  double cauchy_c_factor = 0.5;
+  /// alpha_I: weight of the photometric residual against the geometric one (StaticFusion: 0.15).
+  double photometric_weight = 0.15;
+  /// Pre-weights w = 1 / sqrt(sigma^2 + k_grad |grad|^2 + k_temporal (cur - prev)^2) at each
+  /// current pixel (StaticFusion style): noisy depth (core::DepthNoiseModel sigma_z), edges and
+  /// strong temporal change count less. Intensity noise sigma_I on [0, 1] grey: 0.02 ~ 5 grey
+  /// levels (sensor noise plus JPEG-free 8-bit quantisation and auto-exposure flicker).
+  double intensity_sigma = 0.02;
+  /// Gradient terms, unitless multipliers of |grad|^2 per level pixel (1: a residual at an edge
+  /// of one pixel's worth of change counts as one sigma of noise, the warp's sub-pixel error).
+  double intensity_grad_weight = 1.0;
+  double depth_grad_weight = 1.0;
+  /// Temporal terms, unitless multipliers of (cur - prev)^2 at the same pixel (1: a change as
+  /// large as the residual itself halves the weight; it marks moving things and occlusions).
+  double intensity_temporal_weight = 1.0;
+  double depth_temporal_weight = 1.0;
+  /// Axial depth noise sigma_z = a + b (z - z0)^2, m (core::DepthNoiseModel defaults, Nguyen et
+  /// al. 2012 for the Kinect v1).
+  double depth_noise_a = 0.0012;
+  double depth_noise_b = 0.0019;
+  double depth_noise_z0 = 0.4;
+
+  // --- gamma step (G_np, G_r and the well-posedness term) -------------------------------------
+  /// false: every gamma = 1, no G term (the `dense-static` variant: StaticFusion-free dense
+  /// odometry with the H prior only).
+  bool estimate_gamma = true;
+  /// A segment is static when gamma >= this (alpha_s, labels, map fusion).
+  double static_threshold = 0.5;
+  /// kb: a segment whose mean robust residual exceeds kb x the frame's mean robust residual is
+  /// pushed to dynamic (StaticFusion: 1.05 while the map is young, 1.5 afterwards; this solver
+  /// is frame to frame, so the young-map value).
+  double kb = 1.05;
+  /// lambda_np: weight of the "static reward" F(c^) (1 - gamma_i) N_i. Applied to every segment
+  /// (not only super-pixels, see docs/track.md): without it gamma = 0 minimises R + G_p.
+  double lambda_np = 1.0;
+  /// lambda_r: smoothness over E_p (times b_ij) and E_np (StaticFusion's lambda_reg 0.35).
+  double lambda_reg = 0.35;
+  /// mu: the quadratic mu N_i (gamma_i - 1/2)^2 that makes the gamma step strictly convex
+  /// (unique, soft gamma; 1: gamma = 1/2 exactly at the kb threshold, 0 at twice the excess).
+  double gamma_softness = 1.0;
+  /// Projected Gauss-Seidel sweeps of the gamma step (fixed order) and its stopping change.
+  int gamma_max_sweeps = 200;
+  double gamma_tolerance = 1e-7;
+
+  // --- G_p (eq. 8): plane body priors ----------------------------------------------------------
+  /// lambda_p: weight of gamma_i rho(d_i^2) per plane with a body prior, in units of the frame's
+  /// mean robust residual per pixel times the plane's pixel share.
+  double lambda_p = 1.0;
+  /// rho(d^2) = log(1 + d^2 / chi2) on the Mahalanobis distance d of xi_c to the body prior
+  /// (9 = 3 sigma: rho = 0.69 there, so a body 3 sigma off adds ~70 % of a typical residual).
+  double prior_chi2 = 9.0;
+  /// Standard-deviation floors added to the body covariance, m and deg: RANSAC covariances of
+  /// 100+ ORB points are often sub-millimetre, which would make a 2 mm disagreement "10 sigma";
+  /// 1 cm / 0.5 deg is the accuracy of a frame-to-frame ORB body fit at 2-4 m.
+  double body_sigma_floor_translation = 0.01;
+  double body_sigma_floor_rotation_deg = 0.5;
+  /// Sigmas used instead when a body has no covariance (all zero) or is not `reliable`, m / deg.
+  double body_sigma_unknown_translation = 0.03;
+  double body_sigma_unknown_rotation_deg = 1.5;
+
+  // --- H: odometry prior ----------------------------------------------------------------------
+  /// lambda_c of H = lambda_c (1 - alpha_s) rho_Huber(|S (xi_c - xi~_c)|^2) (StaticFusion's
+  /// lambda_prior 0.5), in units of the mean robust residual per pixel.
+  double lambda_prior = 0.5;
+  /// Scales S of the twist difference, m and deg: one frame of the paper's prior drift (7.3 cm/s,
+  /// 30 Hz -> 2.4 mm; 0.4 rad/s -> 0.76 deg), doubled so that an exact prior is not a wall.
+  double prior_translation_scale = 0.005;
+  double prior_rotation_scale_deg = 1.5;
+  /// Huber threshold on |S e| (unitless): quadratic within one scale, linear beyond.
+  double prior_huber = 1.0;
+
+  /// Throws core::ParameterError naming the field.
+  void validate() const;
+  /// Reads a YAML map of the fields above (any subset; JSON is valid YAML, so toJson().dump()
+  /// reads back). Throws core::InputError naming the file and the key on an unknown key or a bad
+  /// value, or the file when it cannot be read; validates.
+  static TrackOptions fromYaml(const std::string& path);
+  /// Every field by name (for run.json).
+  nlohmann::json toJson() const;
+  /// From the toJson form (same key rules as fromYaml; `where` names the source in errors).
+  static TrackOptions fromJson(const nlohmann::json& j, const std::string& where = "json");
+};
+
+bool operator==(const TrackOptions& a, const TrackOptions& b);
+
+}  // namespace tessera::track
