@@ -1,0 +1,364 @@
+#include "slam/system/system.h"
+
+#include <chrono>
+#include <cmath>
+#include <set>
+
+#include "slam/core/error.h"
+#include "slam/motion/feature_matching.h"
+#include "slam/motion/multimotion.h"
+#include "slam/motion/plane_association.h"
+#include "slam/motion/plane_features.h"
+#include "slam/segment/frame_segmenter.h"
+#include "slam/system/body_tracks.h"
+#include "slam/system/frame_labels.h"
+#include "slam/system/opencv_odometry.h"
+#include "slam/track/joint_tracker.h"
+
+namespace tessera::system {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double msSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+int countValidDepth(const cv::Mat& depth) {
+  int n = 0;
+  for (int v = 0; v < depth.rows; ++v) {
+    const float* d = depth.ptr<float>(v);
+    for (int u = 0; u < depth.cols; ++u) n += (std::isfinite(d[u]) && d[u] > 0.f) ? 1 : 0;
+  }
+  return n;
+}
+
+// T^k for the constant-velocity model over k frames (k = 1: T itself, exactly).
+core::SE3 power(const core::SE3& T, int k) {
+  if (k == 1) return T;
+  return core::SE3::exp(static_cast<double>(k) * T.log());
+}
+
+// The segmentation of the dense-static variant: one segment holding every valid pixel, so the
+// solver sees the same data as the other variants with a single gamma that stays 1.
+void wholeFrameSegmentation(const cv::Mat& depth, segment::FrameSegmentation& s) {
+  s.planes.clear();
+  s.superpixels.assign(1, segment::Superpixel{});
+  s.segment_labels.create(depth.size(), CV_32SC1);
+  int valid = 0;
+  for (int v = 0; v < depth.rows; ++v) {
+    const float* d = depth.ptr<float>(v);
+    int* o = s.segment_labels.ptr<int>(v);
+    for (int u = 0; u < depth.cols; ++u) {
+      const bool ok = std::isfinite(d[u]) && d[u] > 0.f;
+      o[u] = ok ? 0 : -1;
+      valid += ok ? 1 : 0;
+    }
+  }
+  s.superpixels[0].pixels = valid;
+  s.plane_graph = segment::RegionGraph{};
+  s.superpixel_graph = segment::RegionGraph{};
+  s.superpixel_graph.nodes = 1;
+  s.valid_pixels = valid;
+  s.planar_pixels = 0;
+}
+
+}  // namespace
+
+std::vector<std::pair<const char*, double>> StageTimings::named() const {
+  return {{"segment", segment},         {"features", features}, {"matching", matching},
+          {"association", association}, {"multimotion", multimotion},
+          {"pyramid", pyramid},         {"track", track},       {"labels", labels},
+          {"total", total}};
+}
+
+struct System::State {
+  core::SE3 start_pose;
+  std::size_t frames = 0;
+
+  // The reference: the last frame whose motion the estimator can start from.
+  bool has_reference = false;       // pose (and odometry) of a previous frame are known
+  bool reference_has_data = false;  // ... and its images were usable (depth)
+  core::SE3 reference_pose;
+  std::optional<core::SE3> reference_odometry;
+  int frames_since_reference = 0;
+  core::SE3 last_motion;  // per-frame motion of the last estimated step
+
+  std::unique_ptr<segment::FrameSegmenter> segmenter;
+  segment::FrameSegmentation seg_ref, seg_cur;
+  std::unique_ptr<motion::FeatureExtractor> extractor;
+  motion::FrameFeatures feat_ref;
+  cv::Mat depth_ref;
+  motion::PlaneIdTracker plane_ids;
+  BodyTrackIds body_tracks;
+  std::unique_ptr<track::JointTracker> tracker;
+  std::unique_ptr<track::FramePyramid> pyramid_ref;
+  std::unique_ptr<OpenCvOdometry> peer;
+};
+
+System::System(const SystemOptions& options, const core::Intrinsics& K,
+               const core::SE3& start_pose)
+    : options_(options.variantAdjusted()), K_(K), state_(std::make_unique<State>()) {
+  options_.validate();
+  if (!K_.isValid()) throw core::ParameterError("System: invalid intrinsics");
+  state_->start_pose = start_pose;
+  const Variant v = options_.variant;
+  if (variantSegments(v)) state_->segmenter = std::make_unique<segment::FrameSegmenter>(options_.segment);
+  if (variantUsesMultimotion(v)) {
+    state_->extractor = std::make_unique<motion::FeatureExtractor>(options_.features);
+  }
+  if (variantUsesDenseSolver(v)) state_->tracker = std::make_unique<track::JointTracker>(options_.track);
+  if (v == Variant::kOpenCvRgbd || v == Variant::kOpenCvRgbdIcp) {
+    state_->peer = std::make_unique<OpenCvOdometry>(v == Variant::kOpenCvRgbdIcp, K_, options_.opencv);
+  }
+}
+
+System::~System() = default;
+
+FrameResult System::track(const FrameInput& in) {
+  const auto t_start = Clock::now();
+  State& s = *state_;
+  const Variant variant = options_.variant;
+  FrameResult r;
+  r.stamp = in.stamp;
+  r.index = s.frames++;
+  const std::string where = "frame " + std::to_string(r.index) + " (stamp " +
+                            std::to_string(in.stamp) + ")";
+
+  if (in.bgr.type() != CV_8UC3 || in.bgr.cols != K_.width || in.bgr.rows != K_.height) {
+    throw core::ParameterError(where + ": colour must be CV_8UC3 of the intrinsics' size " +
+                               std::to_string(K_.width) + "x" + std::to_string(K_.height));
+  }
+  if (!in.depth.empty() && (in.depth.type() != CV_32FC1 || in.depth.size() != in.bgr.size())) {
+    throw core::ParameterError(where + ": depth must be CV_32FC1 of the colour image's size");
+  }
+  if (variantNeedsPrior(variant) && !in.odometry) {
+    throw core::InputError(where, "variant " + variantName(variant) +
+                                      " needs an odometry pose for every frame");
+  }
+  const cv::Mat depth = in.depth.empty() ? cv::Mat(in.bgr.size(), CV_32FC1, cv::Scalar(0.f))
+                                         : in.depth;
+  const int valid = countValidDepth(depth);
+  r.valid_depth_share = static_cast<double>(valid) / (depth.rows * depth.cols);
+  const bool depth_ok = valid > 0 && r.valid_depth_share >= options_.min_valid_depth_fraction;
+
+  // The two stand-ins for a measured motion from the reference: the odometry increment and the
+  // constant-velocity model (the last measured per-frame motion, once per elapsed frame).
+  std::optional<core::SE3> odometry_T;
+  if (in.odometry && s.reference_odometry) odometry_T = s.reference_odometry->inverse() * *in.odometry;
+  const core::SE3 velocity_T = power(s.last_motion, s.frames_since_reference + 1);
+  auto fallbackMotion = [&](const std::string& why) {
+    r.tracked = false;
+    if (odometry_T) {
+      r.fallback = why + ": odometry prior";
+      return *odometry_T;
+    }
+    r.fallback = why + ": constant velocity";
+    return velocity_T;
+  };
+  auto finish = [&](const core::SE3& T, bool becomes_reference, bool measured) {
+    r.T_prev_cur = T;
+    r.pose = s.has_reference ? s.reference_pose * T : s.start_pose;
+    if (becomes_reference) {
+      if (measured && s.has_reference) {
+        const int k = s.frames_since_reference + 1;
+        s.last_motion = k == 1 ? T : core::SE3::exp(T.log() / static_cast<double>(k));
+      }
+      s.reference_pose = r.pose;
+      s.reference_odometry = in.odometry;
+      s.frames_since_reference = 0;
+      s.has_reference = true;
+    } else {
+      if (!s.has_reference) {
+        s.reference_pose = r.pose;
+        s.reference_odometry = in.odometry;
+        s.has_reference = true;
+      } else {
+        ++s.frames_since_reference;
+      }
+    }
+    r.timings.total = msSince(t_start);
+    return r;
+  };
+
+  // ---- prior-only: the odometry itself, re-anchored at the start pose ----------------------
+  if (variant == Variant::kPriorOnly) {
+    const auto t0 = Clock::now();
+    r.labels = staticLabels(depth);
+    r.timings.labels = msSince(t0);
+    if (!s.has_reference) {
+      r.tracked = false;
+      r.fallback = "first frame";
+    }
+    s.reference_has_data = true;
+    return finish(odometry_T.value_or(core::SE3()), true, true);
+  }
+
+  if (!depth_ok) {
+    r.labels = staticLabels(depth);
+    r.labels.setTo(cv::Scalar(kLabelNoDepth));
+    if (!s.has_reference) {
+      r.tracked = false;
+      r.fallback = "first frame without valid depth";
+      return finish(core::SE3(), false, false);
+    }
+    return finish(fallbackMotion("no valid depth"), false, false);
+  }
+
+  // ---- OpenCV peers -------------------------------------------------------------------------
+  if (s.peer) {
+    auto t0 = Clock::now();
+    const std::optional<core::SE3> T = s.peer->track(in.bgr, depth);
+    r.timings.track = msSince(t0);
+    t0 = Clock::now();
+    r.labels = staticLabels(depth);
+    r.timings.labels = msSince(t0);
+    const bool had_data = s.reference_has_data;
+    s.reference_has_data = true;
+    if (!s.has_reference) {
+      r.tracked = false;
+      r.fallback = "first frame";
+      return finish(core::SE3(), true, false);
+    }
+    if (T) return finish(*T, true, true);
+    return finish(fallbackMotion(had_data ? "OpenCV odometry failed" : "no reference with depth"),
+                  true, false);
+  }
+
+  // ---- dense variants: stages 1-5 -----------------------------------------------------------
+  auto t0 = Clock::now();
+  if (s.segmenter) {
+    s.segmenter->segment(in.bgr, depth, K_, s.seg_cur);
+  } else {
+    wholeFrameSegmentation(depth, s.seg_cur);
+  }
+  r.timings.segment = msSince(t0);
+  const segment::FrameSegmentation& seg = s.seg_cur;
+  r.planes = static_cast<int>(seg.planes.size());
+  r.superpixels = static_cast<int>(seg.superpixels.size());
+
+  const bool can_estimate = s.has_reference && s.reference_has_data;
+  // The motion prior of this variant: the odometry for ours-prior, the constant-velocity model
+  // for ours (docs/run.md), none for the static-world variants.
+  std::optional<core::SE3> prior_T;
+  if (variant == Variant::kOursPrior) prior_T = odometry_T;
+  if (variant == Variant::kOurs) prior_T = velocity_T;
+
+  motion::FrameFeatures feat_cur;
+  track::SegmentPriors priors;
+  std::vector<int> body_of_plane(seg.planes.size(), -1);
+  if (s.extractor) {
+    t0 = Clock::now();
+    feat_cur = s.extractor->extract(in.bgr, depth, K_, seg);
+    r.timings.features = msSince(t0);
+    if (can_estimate) {
+      t0 = Clock::now();
+      const std::vector<motion::KeypointMatch> matches =
+          motion::matchFeatures(s.feat_ref, feat_cur, options_.matching);
+      r.timings.matching = msSince(t0);
+      t0 = Clock::now();
+      std::optional<core::SE3> T_cur_prev;
+      if (options_.association_uses_prior && prior_T) T_cur_prev = prior_T->inverse();
+      const motion::PlaneAssociation assoc = motion::associatePlanes(
+          s.seg_ref, seg, K_, options_.association, T_cur_prev, s.depth_ref);
+      s.plane_ids.update(&assoc, seg.planes.size());
+      r.timings.association = msSince(t0);
+      t0 = Clock::now();
+      const motion::MultimotionResult mm =
+          motion::segmentMultimotion(s.seg_ref, seg, s.feat_ref, feat_cur, matches, assoc,
+                                     options_.multimotion, prior_T);
+      r.timings.multimotion = msSince(t0);
+      body_of_plane = mm.body_of_plane;
+      priors.body_of_plane = mm.body_of_plane;
+      for (const motion::RigidBody& b : mm.bodies) {
+        track::SegmentPriors::Body body;
+        body.T = b.prior.T;
+        body.covariance = b.prior.covariance;
+        body.reliable = b.prior.reliable;
+        priors.bodies.push_back(body);
+      }
+      for (const motion::PlaneEdgeScore& e : mm.edges) priors.plane_edge_b.push_back(e.score);
+      r.bodies = static_cast<int>(mm.bodies.size());
+    } else {
+      s.plane_ids.update(nullptr, seg.planes.size());
+    }
+  }
+
+  t0 = Clock::now();
+  auto pyramid = std::make_unique<track::FramePyramid>(
+      track::FramePyramid::build(in.bgr, depth, K_, options_.track));
+  r.timings.pyramid = msSince(t0);
+
+  core::SE3 T;
+  bool measured = false;
+  std::vector<double> gamma(seg.numSegments(), 1.0);
+  if (can_estimate) {
+    t0 = Clock::now();
+    track::TrackInput ti;
+    ti.prev = s.pyramid_ref.get();
+    ti.cur = pyramid.get();
+    ti.segmentation = &seg;
+    ti.priors = std::move(priors);
+    if (ti.priors.body_of_plane.empty()) ti.priors.body_of_plane.assign(seg.planes.size(), -1);
+    ti.odometry = prior_T;
+    // Warm start: the prior when there is one, else the constant-velocity model.
+    ti.initial = prior_T.value_or(velocity_T);
+    const track::TrackResult tr = s.tracker->track(ti);
+    r.timings.track = msSince(t0);
+    T = tr.T_prev_cur;
+    if (tr.valid) {
+      measured = true;
+      if (options_.track.estimate_gamma) {
+        gamma = tr.gamma;
+        r.static_share = tr.static_share;
+      }
+    } else {
+      r.tracked = false;
+      r.fallback = "solver not valid (" + tr.message + "): " +
+                   (ti.odometry ? "odometry prior" : "warm start");
+    }
+  } else if (s.has_reference) {
+    T = fallbackMotion("no reference with depth");
+  } else {
+    r.tracked = false;
+    r.fallback = "first frame";
+  }
+
+  // ---- labels -------------------------------------------------------------------------------
+  t0 = Clock::now();
+  if (s.segmenter && measured && options_.track.estimate_gamma) {
+    const double thr = options_.track.static_threshold;
+    std::vector<bool> dynamic(seg.planes.size());
+    std::vector<int> pixels(seg.planes.size());
+    for (std::size_t i = 0; i < seg.planes.size(); ++i) {
+      dynamic[i] = gamma[i] < thr;
+      pixels[i] = seg.planes[i].pixels;
+    }
+    std::vector<int> ids = s.plane_ids.ids();
+    if (ids.size() != seg.planes.size()) {  // no plane ids (sf-like has no planes anyway)
+      ids.resize(seg.planes.size());
+      for (std::size_t i = 0; i < ids.size(); ++i) ids[i] = static_cast<int>(i);
+    }
+    const std::vector<int> track_of_plane = s.body_tracks.update(ids, body_of_plane, dynamic, pixels);
+    r.labels = labelsFromGamma(seg, gamma, thr, track_of_plane);
+    std::set<int> distinct;
+    for (int id : track_of_plane) {
+      if (id > 0) distinct.insert(id);
+    }
+    r.dynamic_tracks = static_cast<int>(distinct.size());
+  } else {
+    r.labels = staticLabels(depth);
+  }
+  r.timings.labels = msSince(t0);
+
+  // ---- frame t becomes the reference of t+1 -------------------------------------------------
+  std::swap(s.seg_ref, s.seg_cur);
+  s.feat_ref = std::move(feat_cur);
+  s.depth_ref = depth.clone();
+  s.pyramid_ref = std::move(pyramid);
+  s.reference_has_data = true;
+  return finish(T, true, measured);
+}
+
+}  // namespace tessera::system

@@ -1,0 +1,345 @@
+#include "slam/system/system_options.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <functional>
+#include <unistd.h>
+#include <vector>
+
+#include "slam/core/atomic_file.h"
+#include "slam/core/error.h"
+
+namespace tessera::system {
+
+namespace {
+
+// One table per options struct: field name -> (YAML setter, JSON getter). The same table serves
+// fromYaml and toJson, so a field is never readable but unrecorded or the other way round.
+template <typename O>
+struct Field {
+  std::string name;
+  std::function<void(O&, const YAML::Node&)> set;
+  std::function<nlohmann::ordered_json(const O&)> get;
+};
+
+template <typename O, typename T>
+Field<O> field(const std::string& name, T O::*member) {
+  return {name, [member](O& o, const YAML::Node& n) { o.*member = n.as<T>(); },
+          [member](const O& o) { return nlohmann::ordered_json(o.*member); }};
+}
+
+const std::vector<Field<motion::FeatureOptions>>& featureFields() {
+  using F = motion::FeatureOptions;
+  static const std::vector<Field<F>> f = {
+      field("max_features", &F::max_features),
+      field("scale_factor", &F::scale_factor),
+      field("levels", &F::levels),
+      field("fast_threshold", &F::fast_threshold),
+      field("fast_threshold_min", &F::fast_threshold_min),
+      field("grid_cols", &F::grid_cols),
+      field("grid_rows", &F::grid_rows),
+      {"noise_axial_a", [](F& o, const YAML::Node& n) { o.noise.axial_a = n.as<double>(); },
+       [](const F& o) { return nlohmann::ordered_json(o.noise.axial_a); }},
+      {"noise_axial_b", [](F& o, const YAML::Node& n) { o.noise.axial_b = n.as<double>(); },
+       [](const F& o) { return nlohmann::ordered_json(o.noise.axial_b); }},
+      {"noise_axial_z0", [](F& o, const YAML::Node& n) { o.noise.axial_z0 = n.as<double>(); },
+       [](const F& o) { return nlohmann::ordered_json(o.noise.axial_z0); }},
+      {"noise_sigma_px", [](F& o, const YAML::Node& n) { o.noise.sigma_px = n.as<double>(); },
+       [](const F& o) { return nlohmann::ordered_json(o.noise.sigma_px); }},
+  };
+  return f;
+}
+
+const std::vector<Field<motion::MatchOptions>>& matchFields() {
+  using F = motion::MatchOptions;
+  static const std::vector<Field<F>> f = {field("max_hamming", &F::max_hamming),
+                                          field("ratio", &F::ratio),
+                                          field("cross_check", &F::cross_check)};
+  return f;
+}
+
+const std::vector<Field<motion::AssociationOptions>>& associationFields() {
+  using F = motion::AssociationOptions;
+  static const std::vector<Field<F>> f = {field("max_normal_angle_deg", &F::max_normal_angle_deg),
+                                          field("max_plane_distance", &F::max_plane_distance),
+                                          field("min_jaccard", &F::min_jaccard),
+                                          field("stride", &F::stride)};
+  return f;
+}
+
+const std::vector<Field<motion::PlaneMotionOptions>>& planeMotionFields() {
+  using F = motion::PlaneMotionOptions;
+  static const std::vector<Field<F>> f = {
+      field("huber_delta", &F::huber_delta),
+      field("lambda_h", &F::lambda_h),
+      field("min_matches", &F::min_matches),
+      field("min_spread", &F::min_spread),
+      field("require_associated_plane", &F::require_associated_plane),
+      field("min_plane_term_jaccard", &F::min_plane_term_jaccard),
+      field("prior_sigma_translation", &F::prior_sigma_translation),
+      field("prior_sigma_rotation_deg", &F::prior_sigma_rotation_deg),
+      field("max_iterations", &F::max_iterations),
+      field("function_tolerance", &F::function_tolerance)};
+  return f;
+}
+
+const std::vector<Field<motion::RigidBodyPriorOptions>>& bodyPriorFields() {
+  using F = motion::RigidBodyPriorOptions;
+  static const std::vector<Field<F>> f = {field("inlier_chi2", &F::inlier_chi2),
+                                          field("confidence", &F::confidence),
+                                          field("min_iterations", &F::min_iterations),
+                                          field("max_iterations", &F::max_iterations),
+                                          field("min_sample_spread", &F::min_sample_spread),
+                                          field("min_inliers", &F::min_inliers),
+                                          field("refine_rounds", &F::refine_rounds),
+                                          field("seed", &F::seed)};
+  return f;
+}
+
+const std::vector<Field<motion::MultimotionOptions>>& multimotionFields() {
+  using F = motion::MultimotionOptions;
+  static const std::vector<Field<F>> f = {field("lambda_1", &F::lambda_1),
+                                          field("lambda_2", &F::lambda_2),
+                                          field("tau", &F::tau),
+                                          field("merge_threshold", &F::merge_threshold),
+                                          field("check_unions", &F::check_unions),
+                                          field("weak_plane_margin", &F::weak_plane_margin),
+                                          field("max_iterations", &F::max_iterations),
+                                          field("b_tolerance", &F::b_tolerance),
+                                          field("min_coupling", &F::min_coupling),
+                                          field("parallel", &F::parallel)};
+  return f;
+}
+
+const std::vector<Field<OpenCvOdometryOptions>>& opencvFields() {
+  using F = OpenCvOdometryOptions;
+  static const std::vector<Field<F>> f = {field("min_depth", &F::min_depth),
+                                          field("max_depth", &F::max_depth),
+                                          field("max_depth_diff", &F::max_depth_diff),
+                                          field("max_points_part", &F::max_points_part),
+                                          field("max_translation", &F::max_translation),
+                                          field("max_rotation_deg", &F::max_rotation_deg)};
+  return f;
+}
+
+const std::vector<Field<segment::SegmentOptions>>& segmentFields() {
+  using F = segment::SegmentOptions;
+  static const std::vector<Field<F>> f = {
+      field("block_size", &F::block_size),
+      field("block_max_invalid_fraction", &F::block_max_invalid_fraction),
+      field("discontinuity_alpha", &F::discontinuity_alpha),
+      field("discontinuity_beta", &F::discontinuity_beta),
+      field("mse_sigma", &F::mse_sigma),
+      field("mse_eps_init", &F::mse_eps_init),
+      field("mse_eps_merge", &F::mse_eps_merge),
+      field("init_angle_near_deg", &F::init_angle_near_deg),
+      field("init_angle_far_deg", &F::init_angle_far_deg),
+      field("init_depth_near", &F::init_depth_near),
+      field("init_depth_far", &F::init_depth_far),
+      field("merge_max_angle_deg", &F::merge_max_angle_deg),
+      field("min_plane_pixels", &F::min_plane_pixels),
+      field("refine_sigma", &F::refine_sigma),
+      field("refine_eps", &F::refine_eps),
+      field("refine_max_angle_deg", &F::refine_max_angle_deg),
+      field("plane_fragment_max_pixels", &F::plane_fragment_max_pixels),
+      field("refine_tangent_px_per_m", &F::refine_tangent_px_per_m),
+      field("superpixel_size", &F::superpixel_size),
+      field("superpixel_downsample", &F::superpixel_downsample),
+      field("superpixel_iterations", &F::superpixel_iterations),
+      field("superpixel_color_scale", &F::superpixel_color_scale),
+      field("superpixel_depth_scale", &F::superpixel_depth_scale),
+      field("superpixel_min_fraction", &F::superpixel_min_fraction),
+      field("plane_graph_max_pixel_gap", &F::plane_graph_max_pixel_gap),
+      field("plane_graph_gap_abs", &F::plane_graph_gap_abs),
+      field("plane_graph_gap_rel", &F::plane_graph_gap_rel),
+      field("plane_graph_min_border", &F::plane_graph_min_border),
+      field("parallel", &F::parallel)};
+  return f;
+}
+
+template <typename O>
+nlohmann::ordered_json toJsonBy(const O& o, const std::vector<Field<O>>& fields) {
+  nlohmann::ordered_json j;
+  for (const Field<O>& f : fields) j[f.name] = f.get(o);
+  return j;
+}
+
+// Applies the keys of `node` (a map) to `o`; `section` names the map in messages ("features",
+// "multimotion.plane"); keys in `skip` are handled by the caller.
+template <typename O>
+void applyBy(O& o, const YAML::Node& node, const std::vector<Field<O>>& fields,
+             const std::string& path, const std::string& section,
+             const std::vector<std::string>& skip = {}) {
+  if (!node.IsMap()) throw core::InputError(path, "'" + section + "' must be a map");
+  for (const auto& kv : node) {
+    const std::string key = kv.first.as<std::string>();
+    if (std::find(skip.begin(), skip.end(), key) != skip.end()) continue;
+    bool found = false;
+    for (const Field<O>& f : fields) {
+      if (f.name != key) continue;
+      found = true;
+      try {
+        f.set(o, kv.second);
+      } catch (const YAML::Exception& e) {
+        throw core::InputError(path, "bad value for '" + section + "." + key + "': " + e.what());
+      }
+    }
+    if (!found) {
+      std::string valid;
+      for (const Field<O>& f : fields) valid += (valid.empty() ? "" : ", ") + f.name;
+      for (const std::string& s : skip) valid += ", " + s;
+      throw core::InputError(path, "unknown key '" + section + "." + key + "' (valid: " + valid +
+                                       ")");
+    }
+  }
+}
+
+// A stage that reads its own YAML file (SegmentOptions, TrackOptions): the section is written
+// to a temporary file so the stage's own reader, with its checks, does the parsing; its error
+// message is re-worded to name the user's file and the section.
+template <typename O>
+O loadSectionWithOwnReader(const YAML::Node& node, const std::string& path,
+                           const std::string& section) {
+  if (!node.IsMap()) throw core::InputError(path, "'" + section + "' must be a map");
+  char tmpl[] = "/tmp/tessera-config-XXXXXX";
+  const int fd = mkstemp(tmpl);
+  if (fd < 0) throw core::InputError(path, "cannot create a temporary file for '" + section + "'");
+  close(fd);
+  const std::string tmp = tmpl;
+  {
+    YAML::Emitter e;
+    e << node;
+    std::ofstream out(tmp);
+    out << e.c_str() << "\n";
+  }
+  try {
+    O o = O::fromYaml(tmp);
+    std::remove(tmp.c_str());
+    return o;
+  } catch (const core::InputError& e) {
+    std::remove(tmp.c_str());
+    std::string what = e.what();
+    if (what.rfind(tmp + ": ", 0) == 0) what = what.substr(tmp.size() + 2);
+    throw core::InputError(path, "in '" + section + "': " + what);
+  }
+}
+
+}  // namespace
+
+void SystemOptions::validate() const {
+  segment.validate();
+  multimotion.validate();
+  track.validate();
+  opencv.validate();
+  if (!(min_valid_depth_fraction >= 0.0 && min_valid_depth_fraction < 1.0)) {
+    throw core::ParameterError("SystemOptions.min_valid_depth_fraction must be in [0, 1)");
+  }
+  if (features.max_features < 1 || features.levels < 1 || !(features.scale_factor > 1.0) ||
+      features.grid_cols < 1 || features.grid_rows < 1) {
+    throw core::ParameterError(
+        "SystemOptions.features: max_features, levels, grid_cols, grid_rows must be >= 1 and "
+        "scale_factor > 1");
+  }
+  if (!(matching.ratio > 0.0 && matching.ratio <= 1.0) || matching.max_hamming < 0) {
+    throw core::ParameterError("SystemOptions.matching: ratio in (0, 1], max_hamming >= 0");
+  }
+  if (!(association.max_normal_angle_deg > 0.0) || !(association.max_plane_distance > 0.0) ||
+      association.stride < 1) {
+    throw core::ParameterError(
+        "SystemOptions.association: angle and distance must be positive, stride >= 1");
+  }
+}
+
+SystemOptions SystemOptions::fromYaml(const std::string& path) {
+  SystemOptions o;
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::Exception& e) {
+    throw core::InputError(path, std::string("cannot read YAML: ") + e.what());
+  }
+  if (root.IsNull()) return o;
+  if (!root.IsMap()) throw core::InputError(path, "expected a map of SystemOptions sections");
+  for (const auto& kv : root) {
+    const std::string key = kv.first.as<std::string>();
+    const YAML::Node& v = kv.second;
+    try {
+      if (key == "variant") {
+        o.variant = parseVariant(v.as<std::string>());
+      } else if (key == "min_valid_depth_fraction") {
+        o.min_valid_depth_fraction = v.as<double>();
+      } else if (key == "association_uses_prior") {
+        o.association_uses_prior = v.as<bool>();
+      } else if (key == "segment") {
+        o.segment = loadSectionWithOwnReader<segment::SegmentOptions>(v, path, key);
+      } else if (key == "track") {
+        o.track = loadSectionWithOwnReader<track::TrackOptions>(v, path, key);
+      } else if (key == "features") {
+        applyBy(o.features, v, featureFields(), path, key);
+      } else if (key == "matching") {
+        applyBy(o.matching, v, matchFields(), path, key);
+      } else if (key == "association") {
+        applyBy(o.association, v, associationFields(), path, key);
+      } else if (key == "opencv") {
+        applyBy(o.opencv, v, opencvFields(), path, key);
+      } else if (key == "multimotion") {
+        applyBy(o.multimotion, v, multimotionFields(), path, key, {"plane", "prior"});
+        if (v["plane"]) applyBy(o.multimotion.plane, v["plane"], planeMotionFields(), path,
+                                "multimotion.plane");
+        if (v["prior"]) applyBy(o.multimotion.prior, v["prior"], bodyPriorFields(), path,
+                                "multimotion.prior");
+      } else {
+        throw core::InputError(path, "unknown key '" + key +
+                                         "' (valid: variant, min_valid_depth_fraction, "
+                                         "association_uses_prior, segment, features, matching, "
+                                         "association, multimotion, track, opencv)");
+      }
+    } catch (const YAML::Exception& e) {
+      throw core::InputError(path, "bad value for '" + key + "': " + e.what());
+    } catch (const core::ParameterError& e) {
+      throw core::InputError(path, e.what());
+    }
+  }
+  try {
+    o.validate();
+  } catch (const core::ParameterError& e) {
+    throw core::InputError(path, e.what());
+  }
+  return o;
+}
+
+SystemOptions SystemOptions::variantAdjusted() const {
+  SystemOptions o = *this;
+  if (o.variant == Variant::kDenseStatic) o.track.estimate_gamma = false;
+  if (o.variant == Variant::kSfLike) {
+    // Above the pixel count of any image up to 4K (scaled by area from VGA, it stays > 1e7 px
+    // at VGA): no plane survives, every valid pixel is a super-pixel's.
+    o.segment.min_plane_pixels = 1 << 27;
+  }
+  return o;
+}
+
+nlohmann::ordered_json SystemOptions::toJson() const {
+  const SystemOptions o = variantAdjusted();
+  nlohmann::ordered_json j;
+  j["variant"] = variantName(o.variant);
+  j["min_valid_depth_fraction"] = o.min_valid_depth_fraction;
+  j["association_uses_prior"] = o.association_uses_prior;
+  j["segment"] = toJsonBy(o.segment, segmentFields());
+  j["features"] = toJsonBy(o.features, featureFields());
+  j["matching"] = toJsonBy(o.matching, matchFields());
+  j["association"] = toJsonBy(o.association, associationFields());
+  nlohmann::ordered_json mm = toJsonBy(o.multimotion, multimotionFields());
+  mm["plane"] = toJsonBy(o.multimotion.plane, planeMotionFields());
+  mm["prior"] = toJsonBy(o.multimotion.prior, bodyPriorFields());
+  j["multimotion"] = mm;
+  j["track"] = o.track.toJson();
+  j["opencv"] = toJsonBy(o.opencv, opencvFields());
+  return j;
+}
+
+}  // namespace tessera::system
