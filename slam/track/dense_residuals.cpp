@@ -142,6 +142,8 @@ LevelPixels collectPixels(const PyramidLevel& prev, const PyramidLevel& cur, con
   px.intensity.reserve(cap);
   px.w_I.reserve(cap);
   px.w_D.reserve(cap);
+  px.evidence_I.reserve(cap);
+  px.evidence_D.reserve(cap);
   px.segment.reserve(cap);
   const core::Intrinsics& K = cur.K;
   const double s2I = o.intensity_sigma * o.intensity_sigma;
@@ -163,13 +165,16 @@ LevelPixels collectPixels(const PyramidLevel& prev, const PyramidLevel& cur, con
       const double sz =
           o.depth_noise_a + o.depth_noise_b * (d - o.depth_noise_z0) * (d - o.depth_noise_z0);
       const double dI = static_cast<double>(I[u]) - Ip[u];
-      const double varI = s2I + o.intensity_grad_weight * (gx[u] * gx[u] + gy[u] * gy[u]) +
-                          o.intensity_temporal_weight * dI * dI;
-      double varD = sz * sz + o.depth_grad_weight * (zx[u] * zx[u] + zy[u] * zy[u]);
+      const double noiseI = s2I + o.intensity_grad_weight * (gx[u] * gx[u] + gy[u] * gy[u]);
+      const double varI = noiseI + o.intensity_temporal_weight * dI * dI;
+      const double noiseD = sz * sz + o.depth_grad_weight * (zx[u] * zx[u] + zy[u] * zy[u]);
+      double varD = noiseD;
       if (zp[u] > 0.0f) {
         const double dD = d - zp[u];
         varD += o.depth_temporal_weight * dD * dD;
       }
+      px.evidence_I.push_back(static_cast<float>(std::sqrt(varI / noiseI)));
+      px.evidence_D.push_back(static_cast<float>(std::sqrt(varD / noiseD)));
       px.x.push_back(static_cast<float>((u - K.cx) * d / K.fx));
       px.y.push_back(static_cast<float>((v - K.cy) * d / K.fy));
       px.z.push_back(static_cast<float>(d));

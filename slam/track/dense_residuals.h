@@ -21,7 +21,11 @@ struct LevelPixels {
   std::vector<float> x, y, z;  ///< back-projected point, current camera frame, m
   std::vector<float> intensity;
   std::vector<float> w_I, w_D;  ///< pre-weights, 1/intensity and 1/m
-  std::vector<int> segment;     ///< segment of the current frame, -1 = none
+  /// Factors >= 1 that undo the temporal part of the pre-weights: the gamma step judges the
+  /// residuals against the sensor noise alone (a temporal down-weighting would cap exactly the
+  /// residuals of moving things at ~1 sigma and hide them).
+  std::vector<float> evidence_I, evidence_D;
+  std::vector<int> segment;  ///< segment of the current frame, -1 = none
   int size() const { return static_cast<int>(z.size()); }
 };
 

@@ -62,7 +62,7 @@ std::vector<double> solveGammaGaussSeidel(const GammaProblem& p, std::vector<dou
     for (int i = 0; i < n; ++i) {
       const size_t k = static_cast<size_t>(i);
       // dE/dgamma_i = n_i (e_i + 2 mu (gamma_i - 1/2)) + 2 sum_j w_ij (gamma_i - gamma_j) = 0
-      double num = p.share[k] * (p.mu - 0.5 * p.linear[k]);
+      double num = 0.5 * p.share[k] * (p.mu - p.linear[k]);
       double den = p.share[k] * p.mu;
       for (int a = adj.begin[k]; a < adj.begin[k + 1]; ++a) {
         const size_t m = static_cast<size_t>(a);
@@ -91,7 +91,7 @@ std::vector<double> solveGammaCholeskyClamp(const GammaProblem& p) {
     const size_t k = static_cast<size_t>(i);
     // A tiny diagonal keeps segments without evidence or edges solvable (they end at 1/2 * 0).
     t.emplace_back(i, i, p.share[k] * p.mu + 1e-12);
-    rhs(i) = p.share[k] * (p.mu - 0.5 * p.linear[k]);
+    rhs(i) = 0.5 * p.share[k] * (p.mu - p.linear[k]);
   }
   for (const auto& e : p.edges) {
     t.emplace_back(e.a, e.a, e.w);

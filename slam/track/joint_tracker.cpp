@@ -3,6 +3,8 @@
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <string>
 
@@ -261,50 +263,69 @@ TrackResult JointTracker::track(const TrackInput& in) {
       continue;
     }
     for (int it = 0; it < o.iterations_per_level; ++it) {
-      // Residuals at the current estimate: the Cauchy scale and the per-segment evidence.
+      // Residuals at the current estimate: the Cauchy scales and the per-segment evidence.
       computeResiduals(px, Lp, T, o, r);
-      double abs_sum = 0, abs_w = 0;
+      // xi step: c from the static-weighted residuals (the xi step's inliers are the static
+      // pixels). Gamma step: residuals against the sensor noise alone (evidence factors), its
+      // own scale c_e over all pixels.
+      double abs_sum = 0, abs_w = 0, ev_sum = 0, ev_n = 0;
       for (int k = 0; k < px.size(); ++k) {
-        const int sgi = px.segment[static_cast<size_t>(k)];
+        const size_t q = static_cast<size_t>(k);
+        const int sgi = px.segment[q];
         const double gk = (G && sgi >= 0) ? gamma[static_cast<size_t>(sgi)] : 1.0;
-        const float a = r.photometric[static_cast<size_t>(k)],
-                    b = r.geometric[static_cast<size_t>(k)];
+        const float a = r.photometric[q], b = r.geometric[q];
         if (!std::isnan(a)) {
           abs_sum += gk * std::abs(a);
           abs_w += gk;
+          ev_sum += std::abs(a) * px.evidence_I[q];
+          ev_n += 1;
         }
         if (!std::isnan(b)) {
           abs_sum += gk * std::abs(b);
           abs_w += gk;
+          ev_sum += std::abs(b) * px.evidence_D[q];
+          ev_n += 1;
         }
       }
-      // c from the static-weighted residuals: the xi step's inliers are the static pixels.
       const double c =
           std::max(kMinCauchyScale, o.cauchy_c_factor * (abs_w > 0 ? abs_sum / abs_w : 0));
+      const double c_e =
+          std::max(kMinCauchyScale, o.cauchy_c_factor * (ev_n > 0 ? ev_sum / ev_n : 0));
       std::fill(seg_sum.begin(), seg_sum.end(), 0.0);
       std::fill(seg_cnt.begin(), seg_cnt.end(), 0.0);
-      double F_sum = 0;
-      int F_n = 0;
+      double F_sum = 0, F_w = 0, E_sum = 0;
+      int E_n = 0;
       for (int k = 0; k < px.size(); ++k) {
-        const float a = r.photometric[static_cast<size_t>(k)],
-                    b = r.geometric[static_cast<size_t>(k)];
+        const size_t q = static_cast<size_t>(k);
+        const float a = r.photometric[q], b = r.geometric[q];
         if (std::isnan(a) && std::isnan(b)) continue;
-        const double F =
-            (std::isnan(a) ? 0.0 : cauchy(a, c)) + (std::isnan(b) ? 0.0 : cauchy(b, c));
-        F_sum += F;
-        ++F_n;
-        const int sgi = px.segment[static_cast<size_t>(k)];
+        const int sgi = px.segment[q];
+        const double gk = (G && sgi >= 0) ? gamma[static_cast<size_t>(sgi)] : 1.0;
+        F_sum += gk * ((std::isnan(a) ? 0.0 : cauchy(a, c)) + (std::isnan(b) ? 0.0 : cauchy(b, c)));
+        F_w += gk;
+        const double E = (std::isnan(a) ? 0.0 : cauchy(a * px.evidence_I[q], c_e)) +
+                         (std::isnan(b) ? 0.0 : cauchy(b * px.evidence_D[q], c_e));
+        E_sum += E;
+        ++E_n;
         if (sgi >= 0 && sgi < nseg) {
-          seg_sum[static_cast<size_t>(sgi)] += F;
+          seg_sum[static_cast<size_t>(sgi)] += E;
           seg_cnt[static_cast<size_t>(sgi)] += 1.0;
         }
       }
-      // F^: the frame's mean robust residual per pixel (all pixels, unweighted, as StaticFusion's
-      // threshold), the unit of every G and H term.
-      Fhat = std::max(F_n > 0 ? F_sum / F_n : 0.0, cauchy(kMinCauchyScale, kMinCauchyScale));
+      // F^: the mean robust residual per static-weighted pixel, the unit of the G_p and H terms
+      // in the xi step (so they scale with R). E^: the frame's mean robust evidence per pixel
+      // (all pixels, unweighted, as StaticFusion's threshold), the unit of the gamma step.
+      const double floorF = cauchy(kMinCauchyScale, kMinCauchyScale);
+      Fhat = std::max(F_w > 0 ? F_sum / F_w : 0.0, floorF);
+      // The threshold's unit never drops below the cost of residuals at the noise level (in
+      // evidence units a residual of one sigma is 1 geometric, alpha_I photometric): in a static,
+      // well-tracked frame every segment sits near the mean and would otherwise be a coin toss.
+      const double Enoise = cauchy(o.noise_floor_sigmas * o.photometric_weight, c_e) +
+                            cauchy(o.noise_floor_sigmas, c_e);
+      const double Ehat = std::max({E_n > 0 ? E_sum / E_n : 0.0, Enoise, floorF});
 
       if (G) {
-        // Linear coefficient per segment, in units of F^ per pixel share.
+        // Linear coefficient per segment, in units of E^ per pixel share.
         std::vector<double> rho_p(static_cast<size_t>(P), 0.0);
         for (const BodyTerm& b : bodies) {
           const core::Vec6 e = twistDifference(T, b.T);
@@ -315,7 +336,7 @@ TrackResult JointTracker::track(const TrackInput& in) {
           const size_t k = static_cast<size_t>(i);
           if (seg_cnt[k] > 0) {
             gp.share[k] = share[k];
-            gp.linear[k] = seg_sum[k] / seg_cnt[k] / Fhat - o.lambda_np * o.kb +
+            gp.linear[k] = seg_sum[k] / seg_cnt[k] / Ehat - o.lambda_np * o.kb +
                            (i < P ? o.lambda_p * rho_p[k] : 0.0);
           } else {
             gp.share[k] = 0.0;  // no evidence on this level: follows its neighbours
@@ -324,6 +345,14 @@ TrackResult JointTracker::track(const TrackInput& in) {
         }
         gamma = solveGammaGaussSeidel(gp, gamma, o.gamma_max_sweeps, o.gamma_tolerance);
         alpha_s = staticShare();
+        if (std::getenv("TRACK_DEBUG")) {
+          std::fprintf(stderr, "L%d it%d Ehat %.4g c_e %.3g |", l, it, Ehat, c_e);
+          for (int i = 0; i < std::min(nseg, 6); ++i)
+            std::fprintf(stderr, " [%d: e/E %.2f rho %.2f g %.2f]", i,
+                         seg_cnt[i] > 0 ? seg_sum[i] / seg_cnt[i] / Ehat : -1.0,
+                         i < P ? rho_p[i] : 0.0, gamma[i]);
+          std::fprintf(stderr, "\n");
+        }
       }
 
       // IRLS Gauss-Newton on xi_c with gamma fixed.
@@ -343,6 +372,13 @@ TrackResult JointTracker::track(const TrackInput& in) {
           addScaledHuber(T, *in.odometry, o.prior_translation_scale,
                          o.prior_rotation_scale_deg * kDegToRad, o.prior_huber,
                          o.lambda_prior * (1.0 - alpha_s) * Fhat, H, g);
+        }
+        if (std::getenv("TRACK_DEBUG") && k == 0) {
+          std::fprintf(stderr,
+                       "   L%d R diag %.3g %.3g %.3g %.3g %.3g %.3g | tot %.3g %.3g %.3g %.3g %.3g "
+                       "%.3g Fhat %.3g c %.3g\n",
+                       l, ne.H(0, 0), ne.H(1, 1), ne.H(2, 2), ne.H(3, 3), ne.H(4, 4), ne.H(5, 5),
+                       H(0, 0), H(1, 1), H(2, 2), H(3, 3), H(4, 4), H(5, 5), Fhat, c);
         }
         if (ne.residual_pixels < 6) break;
         // A relative 1e-9 diagonal keeps an exactly rank-deficient system (a single plane seen

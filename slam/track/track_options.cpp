@@ -37,6 +37,7 @@ namespace tessera::track {
   X(bool, estimate_gamma)                    \
   X(double, static_threshold)                \
   X(double, kb)                              \
+  X(double, noise_floor_sigmas)              \
   X(double, lambda_np)                       \
   X(double, lambda_reg)                      \
   X(double, gamma_softness)                  \
@@ -112,6 +113,7 @@ void TrackOptions::validate() const {
   require(std::isfinite(static_threshold) && static_threshold > 0.0 && static_threshold < 1.0,
           "static_threshold", "must be in (0, 1)");
   require(positive(kb), "kb", "must be positive");
+  require(nonNegative(noise_floor_sigmas), "noise_floor_sigmas", "must be non-negative");
   require(nonNegative(lambda_np), "lambda_np", "must be non-negative");
   require(nonNegative(lambda_reg), "lambda_reg", "must be non-negative");
   require(positive(gamma_softness), "gamma_softness",

@@ -76,6 +76,11 @@ struct TrackOptions {
   /// pushed to dynamic (StaticFusion: 1.05 while the map is young, 1.5 afterwards; this solver
   /// is frame to frame, so the young-map value).
   double kb = 1.05;
+  /// Floor of kb's reference, in noise sigmas: a segment is only judged against the frame's
+  /// mean residual when that mean exceeds the cost of residuals of this many sigmas of sensor
+  /// noise (1: the noise model's own scale). Without it a static, well-tracked frame puts every
+  /// segment at the threshold.
+  double noise_floor_sigmas = 1.0;
   /// lambda_np: weight of the "static reward" F(c^) (1 - gamma_i) N_i. Applied to every segment
   /// (not only super-pixels, see docs/track.md): without it gamma = 0 minimises R + G_p.
   double lambda_np = 1.0;
@@ -93,8 +98,9 @@ struct TrackOptions {
   /// mean robust residual per pixel times the plane's pixel share.
   double lambda_p = 1.0;
   /// rho(d^2) = log(1 + d^2 / chi2) on the Mahalanobis distance d of xi_c to the body prior
-  /// (9 = 3 sigma: rho = 0.69 there, so a body 3 sigma off adds ~70 % of a typical residual).
-  double prior_chi2 = 9.0;
+  /// (4 = 2 sigma: rho = 0.69 at 2 sigma, 1.6 at 4 sigma, so a body 3-4 sigma off the camera
+  /// outweighs a segment's residual being merely average; 0.2 at 1 sigma).
+  double prior_chi2 = 4.0;
   /// Standard-deviation floors added to the body covariance, m and deg: RANSAC covariances of
   /// 100+ ORB points are often sub-millimetre, which would make a 2 mm disagreement "10 sigma";
   /// 1 cm / 0.5 deg is the accuracy of a frame-to-frame ORB body fit at 2-4 m.
@@ -108,9 +114,12 @@ struct TrackOptions {
   /// lambda_c of H = lambda_c (1 - alpha_s) rho_Huber(|S (xi_c - xi~_c)|^2) (StaticFusion's
   /// lambda_prior 0.5), in units of the mean robust residual per pixel.
   double lambda_prior = 0.5;
-  /// Scales S of the twist difference, m and deg: one frame of the paper's prior drift (7.3 cm/s,
-  /// 30 Hz -> 2.4 mm; 0.4 rad/s -> 0.76 deg), doubled so that an exact prior is not a wall.
-  double prior_translation_scale = 0.005;
+  /// Scales S of the twist difference, m and deg. One frame of the paper's prior drift is
+  /// 2.4 mm and 0.76 deg (7.3 cm/s and 0.4 rad/s at 30 Hz); the scales are ~4 and ~2 times that,
+  /// so the prior decides what the static pixels leave open but does not pull a well-observed
+  /// motion by millimetres (with 5 mm, a 6 mm-off prior moved a correct solve by 4 mm on the
+  /// rendered big-box pair).
+  double prior_translation_scale = 0.01;
   double prior_rotation_scale_deg = 1.5;
   /// Huber threshold on |S e| (unitless): quadratic within one scale, linear beyond.
   double prior_huber = 1.0;

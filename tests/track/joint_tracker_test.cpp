@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <opencv2/core/utility.hpp>
 
 #include "slam/core/error.h"
@@ -15,6 +16,11 @@ using core::Vec3;
 using core::Vec6;
 using testing::rotationErrorDeg;
 using testing::translationError;
+
+TrackOptions tuned() {
+  const char* y = std::getenv("TRACK_OPTIONS_YAML");
+  return y ? TrackOptions::fromYaml(y) : TrackOptions();
+}
 
 render::Renderer& sharedRenderer() {
   static render::Renderer r;
@@ -78,7 +84,7 @@ TEST(JointTracker, StaticSceneDenseStaticRecoversTheCameraMotion) {
 
 TEST(JointTracker, StaticSceneJointKeepsEverythingStatic) {
   const testing::TrackCase& c = staticCase();
-  JointTracker tracker;
+  JointTracker tracker(tuned());
   const TrackResult r = tracker.track(c.input());
   const SE3 truth = c.pair.cameraMotion();
   ASSERT_TRUE(r.valid) << r.message;
@@ -89,7 +95,7 @@ TEST(JointTracker, StaticSceneJointKeepsEverythingStatic) {
   EXPECT_GT(c.meanGamma(r, 1), 0.9) << report(c, r);
 }
 
-TEST(JointTracker, DISABLED_BigMovingBoxWithPriors) {
+TEST(JointTracker, BigMovingBoxWithPriors) {
   const testing::TrackCase& c = bigBoxCase();
   ASSERT_GT(c.dynamic_share, 0.5);
   TrackInput in = c.input();
@@ -97,7 +103,7 @@ TEST(JointTracker, DISABLED_BigMovingBoxWithPriors) {
   const SE3 truth = c.pair.cameraMotion();
   in.odometry = SE3::exp((Vec6() << 0.004, 0.003, -0.003, 0.003, -0.004, 0.002).finished()) * truth;
   in.initial = *in.odometry;
-  JointTracker tracker;
+  JointTracker tracker(tuned());
   const TrackResult r = tracker.track(in);
   ASSERT_TRUE(r.valid) << r.message;
   EXPECT_LT(translationError(r.T_prev_cur, truth), 0.003) << report(c, r);
@@ -112,12 +118,12 @@ TEST(JointTracker, DISABLED_BigMovingBoxWithPriors) {
   }
 }
 
-TEST(JointTracker, DISABLED_BigMovingBoxWithoutPriors) {
+TEST(JointTracker, BigMovingBoxWithoutPriors) {
   const testing::TrackCase& c = bigBoxCase();
   TrackInput in = c.input();
   const SE3 truth = c.pair.cameraMotion();
   in.initial = SE3::exp((Vec6() << 0.004, 0.003, -0.003, 0.003, -0.004, 0.002).finished()) * truth;
-  JointTracker tracker;
+  JointTracker tracker(tuned());
   const TrackResult r = tracker.track(in);
   std::cout << "without priors: " << report(c, r);
 }

@@ -68,6 +68,11 @@ track::SegmentPriors TrackCase::priors(double dt, double dr, double sigma_t,
     p.bodies.push_back(body);
   }
   for (size_t i = 0; i < seg.planes.size(); ++i) p.body_of_plane.push_back(gt_body[i]);
+  // Stage 4's b_ij: 1 between planes of one body, 0 across bodies.
+  for (const auto& e : seg.plane_graph.edges) {
+    p.plane_edge_b.push_back(
+        gt_body[static_cast<size_t>(e.a)] == gt_body[static_cast<size_t>(e.b)] ? 1.0 : 0.0);
+  }
   return p;
 }
 
