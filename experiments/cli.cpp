@@ -17,6 +17,7 @@ int runCli(int argc, char** argv) {
   registerSynthCommand(app);
   registerSegmentCommand(app);
   registerAugmentCommand(app);
+  registerRunCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

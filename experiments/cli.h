@@ -21,5 +21,7 @@ void registerSynthCommand(CLI::App& app);
 void registerSegmentCommand(CLI::App& app);
 /// `augment SEQ_DIR --out DIR`: objects rendered into a real sequence (cli_augment.cpp).
 void registerAugmentCommand(CLI::App& app);
+/// `run SEQ_DIR --out DIR`: the SLAM pipeline or a peer, with evaluation (cli_run.cpp).
+void registerRunCommand(CLI::App& app);
 
 }  // namespace tessera::experiments
