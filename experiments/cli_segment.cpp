@@ -4,6 +4,7 @@
 // planes, super-pixels and graphs (schema in docs/segment.md); DIR/summary.json at the end.
 #include <fmt/format.h>
 
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -14,8 +15,13 @@
 #include "datasets/tum_sequence.h"
 #include "experiments/cli.h"
 #include "experiments/json_output.h"
+#include "experiments/segment_evaluation.h"
 #include "slam/core/atomic_file.h"
 #include "slam/core/error.h"
+#include "slam/motion/feature_matching.h"
+#include "slam/motion/multimotion.h"
+#include "slam/motion/plane_association.h"
+#include "slam/motion/plane_features.h"
 #include "slam/segment/frame_segmenter.h"
 #include "slam/segment/segmentation_overlay.h"
 
@@ -27,6 +33,8 @@ struct SegmentArgs {
   std::string dir, out, frames, options, intrinsics;
   double depth_scale = 0.0;
   bool no_overlay = false;
+  bool no_motion = false;
+  bool evaluate = false;
 };
 
 // "A:B" (A inclusive, B exclusive, either may be empty) clamped to [0, n).
@@ -114,6 +122,79 @@ nlohmann::ordered_json frameJson(std::size_t index, const datasets::TumFrameInfo
   return j;
 }
 
+// Stages 2-4 of one frame pair, for the JSON: persistent ids, the association, the bodies with
+// their motion priors and the merge scores b of E_p.
+nlohmann::ordered_json motionJson(const std::vector<int>& ids, const motion::PlaneAssociation* a,
+                                  const motion::MultimotionResult* m,
+                                  const motion::FrameFeatures& f) {
+  nlohmann::ordered_json j;
+  j["plane_ids"] = ids;
+  j["keypoints"] = f.size();
+  nlohmann::ordered_json kp = nlohmann::ordered_json::array();
+  for (const auto& v : f.per_plane) kp.push_back(v.size());
+  j["keypoints_per_plane"] = kp;
+  if (a) j["prev_plane"] = a->prev_of_cur;
+  if (!m) return j;
+  nlohmann::ordered_json bodies = nlohmann::ordered_json::array();
+  for (std::size_t b = 0; b < m->bodies.size(); ++b) {
+    const motion::RigidBody& body = m->bodies[b];
+    const core::SE3& T = body.prior.T;
+    const Eigen::Quaterniond q = T.quaternion();
+    const core::Mat6& C = body.prior.covariance;
+    bodies.push_back(
+        {{"id", b},
+         {"planes", body.planes},
+         {"T_prev_cur", {{"t", vec(T.translation())}, {"q_xyzw", {q.x(), q.y(), q.z(), q.w()}}}},
+         {"sigma_t_m", {std::sqrt(C(0, 0)), std::sqrt(C(1, 1)), std::sqrt(C(2, 2))}},
+         {"sigma_r_rad", {std::sqrt(C(3, 3)), std::sqrt(C(4, 4)), std::sqrt(C(5, 5))}},
+         {"keypoints", body.prior.keypoints},
+         {"inliers", body.prior.inliers},
+         {"reliable", body.prior.reliable}});
+  }
+  j["bodies"] = bodies;
+  j["body_of_plane"] = m->body_of_plane;
+  nlohmann::ordered_json edges = nlohmann::ordered_json::array();
+  for (const motion::PlaneEdgeScore& e : m->edges) {
+    edges.push_back({{"a", e.a}, {"b", e.b}, {"f", e.f}, {"b_score", e.score}});
+  }
+  j["merge_scores"] = edges;
+  nlohmann::ordered_json status = nlohmann::ordered_json::array();
+  for (const motion::PlaneMotion& pm : m->planes) status.push_back(motion::toString(pm.status));
+  j["plane_motion_status"] = status;
+  j["timings_ms"] = {{"multimotion", m->timings.total_ms}};
+  return j;
+}
+
+// The overlay's second panel: bodies, labelled with how far each moves relative to body 0 (the
+// body of the largest plane) in this frame pair, and the merge scores of E_p.
+segment::OverlayOptions overlayOptions(const std::vector<int>& ids,
+                                       const motion::MultimotionResult* m) {
+  segment::OverlayOptions o;
+  o.plane_ids = ids;
+  if (!m) {  // first frame: the body panel is there (same layout in every frame), but empty
+    o.plane_groups.assign(ids.size(), -1);
+    o.group_caption = "first frame: no motion yet";
+    return o;
+  }
+  o.plane_groups = m->body_of_plane;
+  const core::SE3 ref = m->bodies.empty() ? core::SE3() : m->bodies[0].prior.T;
+  for (std::size_t b = 0; b < m->bodies.size(); ++b) {
+    const core::SE3 rel = ref.inverse() * m->bodies[b].prior.T;
+    const double deg = Eigen::AngleAxisd(rel.rotation()).angle() * 180.0 / M_PI;
+    o.group_labels.push_back(
+        b == 0 ? std::string("B0")
+               : fmt::format("B{} {:.1f}cm {:.1f}d", b, 100.0 * rel.translation().norm(), deg));
+  }
+  for (const motion::PlaneEdgeScore& e : m->edges) o.edges.push_back({e.a, e.b, e.score});
+  int reliable = 0;
+  for (const auto& b : m->bodies) reliable += b.prior.reliable ? 1 : 0;
+  o.group_caption = fmt::format(
+      "{} rigid bodies ({} reliable); lines: merge score b (red 0, "
+      "green 1); {:.1f} ms",
+      m->bodies.size(), reliable, m->timings.total_ms);
+  return o;
+}
+
 void writePng(const std::string& path, const cv::Mat& image) {
   std::vector<uchar> buf;
   if (!cv::imencode(".png", image, buf)) throw core::InputError(path, "PNG encoding failed");
@@ -140,7 +221,23 @@ void runSegment(const SegmentArgs& a) {
   nlohmann::ordered_json summary_frames = nlohmann::ordered_json::array();
   double planes = 0, share = 0, sps = 0, ms = 0;
   segment::FrameSegmenter segmenter(opt);  // buffers reused from frame to frame
-  segment::FrameSegmentation s;
+  segment::FrameSegmentation s, s_prev;
+  const motion::FeatureExtractor features;
+  motion::FrameFeatures f_prev;
+  motion::PlaneIdTracker ids;
+  std::shared_ptr<SegmentEvaluator> evaluator;
+  nlohmann::ordered_json eval_frames = nlohmann::ordered_json::array();
+  if (a.evaluate) {
+    if (!SyntheticGroundTruth::available(a.dir)) {
+      throw core::ParameterError("--evaluate: " + a.dir +
+                                 " has no scene.json, surfaces/ and masks/ (a tessera synth "
+                                 "sequence)");
+    }
+    evaluator =
+        std::make_shared<SegmentEvaluator>(std::make_shared<SyntheticGroundTruth>(a.dir),
+                                           seq.intrinsics().K.width, seq.intrinsics().K.height);
+  }
+  const bool with_motion = !a.no_motion || a.evaluate;
   for (std::size_t i = first; i < last; ++i) {
     const datasets::TumFrame f = seq.loadFrame(i);
     try {
@@ -148,14 +245,50 @@ void runSegment(const SegmentArgs& a) {
     } catch (const core::ParameterError& e) {
       throw core::InputError(seq.frame(i).depth_path + ": frame " + std::to_string(i), e.what());
     }
+    // Stages 2-4 against the previous frame (none for the first).
+    std::optional<motion::PlaneAssociation> assoc;
+    std::optional<motion::MultimotionResult> mm;
+    motion::FrameFeatures f_cur;
+    if (with_motion) {
+      f_cur = features.extract(f.rgb, f.depth, seq.intrinsics().K, s);
+      if (i > first) {
+        const auto matches = motion::matchFeatures(f_prev, f_cur);
+        assoc = motion::associatePlanes(s_prev, s, seq.intrinsics().K);
+        mm = motion::segmentMultimotion(s_prev, s, f_prev, f_cur, matches, *assoc);
+      }
+      ids.update(assoc ? &*assoc : nullptr, s.planes.size());
+    }
     const std::string stem = fmt::format("{}/{:06d}", a.out, i);
-    writeJson(stem + ".json", frameJson(i, seq.frame(i), s));
-    if (!a.no_overlay) writePng(stem + ".png", segment::renderSegmentationOverlay(f.rgb, s));
+    nlohmann::ordered_json fj = frameJson(i, seq.frame(i), s);
+    if (with_motion) {
+      fj["motion"] = motionJson(ids.ids(), assoc ? &*assoc : nullptr, mm ? &*mm : nullptr, f_cur);
+    }
+    if (evaluator) {
+      if (!f.groundtruth) {
+        throw core::InputError(a.dir + "/groundtruth.txt",
+                               "no ground-truth pose for frame " + std::to_string(i));
+      }
+      nlohmann::ordered_json ej =
+          evaluator->addFrame(f.stamp, seq.frame(i).rgb_path, f.depth, *f.groundtruth, s,
+                              assoc ? &*assoc : nullptr, mm ? &*mm : nullptr);
+      ej["frame"] = i;
+      fj["evaluation"] = ej;
+      eval_frames.push_back(ej);
+    }
+    writeJson(stem + ".json", fj);
+    if (!a.no_overlay) {
+      writePng(stem + ".png", with_motion
+                                  ? segment::renderSegmentationOverlay(
+                                        f.rgb, s, overlayOptions(ids.ids(), mm ? &*mm : nullptr))
+                                  : segment::renderSegmentationOverlay(f.rgb, s));
+    }
     std::printf(
         "frame %zu: %zu planes (%.1f %% of valid pixels), %zu super-pixels, %zu plane "
-        "edges, %.2f ms\n",
+        "edges, %.2f ms",
         i, s.planes.size(), 100.0 * s.planarShare(), s.superpixels.size(),
         s.plane_graph.edges.size(), s.timings.total_ms);
+    if (mm) std::printf(", %zu bodies, %.2f ms", mm->bodies.size(), mm->timings.total_ms);
+    std::printf("\n");
     summary_frames.push_back({{"frame", i},
                               {"planes", s.planes.size()},
                               {"planar_share", s.planarShare()},
@@ -165,6 +298,18 @@ void runSegment(const SegmentArgs& a) {
     share += s.planarShare();
     sps += s.superpixels.size();
     ms += s.timings.total_ms;
+    if (with_motion) {
+      std::swap(s, s_prev);
+      f_prev = std::move(f_cur);
+    }
+  }
+  if (evaluator) {
+    nlohmann::ordered_json m = evaluator->summary();
+    m["sequence"] = a.dir;
+    m["frames_range"] = {first, last};
+    m["per_frame"] = eval_frames;
+    writeJson(a.out + "/metrics.json", m);
+    std::printf("%s", evaluator->report().c_str());
   }
   const double n = static_cast<double>(last - first);
   nlohmann::ordered_json summary;
@@ -194,6 +339,11 @@ void registerSegmentCommand(CLI::App& app) {
   c->add_option("--depth-scale", args->depth_scale,
                 "raw depth units per metre (default: 1000 if camera-intrinsics.txt, else 5000)");
   c->add_flag("--no-overlay", args->no_overlay, "write the JSON files only");
+  c->add_flag("--no-motion", args->no_motion,
+              "stage 1 only (no ORB, plane association, rigid bodies)");
+  c->add_flag("--evaluate", args->evaluate,
+              "score against the ground truth of a tessera synth sequence (surfaces/, masks/, "
+              "scene.json) and write DIR/metrics.json");
   c->callback([args] { runSegment(*args); });
 }
 

@@ -114,9 +114,22 @@ TEST(CliSegment, WritesOverlayAndJsonPerFrame) {
     checkFrameJson(out + "/" + stem + ".json");
     const cv::Mat png = cv::imread(out + "/" + stem + ".png", cv::IMREAD_UNCHANGED);
     ASSERT_FALSE(png.empty());
-    EXPECT_EQ(png.cols, 640);
+    EXPECT_EQ(png.cols, 2 * 640);  // planes | rigid bodies
     EXPECT_EQ(png.rows, 480);
     EXPECT_EQ(png.type(), CV_8UC3);
+  }
+  // Stages 2-4: persistent ids (the static scene keeps them), bodies and merge scores.
+  std::ifstream j0(out + "/000000.json"), j1(out + "/000001.json");
+  const nlohmann::json m0 = nlohmann::json::parse(j0).at("motion");
+  const nlohmann::json m1 = nlohmann::json::parse(j1).at("motion");
+  EXPECT_FALSE(m0.contains("bodies")) << "no previous frame";
+  ASSERT_TRUE(m1.contains("bodies"));
+  EXPECT_EQ(m1.at("plane_ids"), m0.at("plane_ids"));
+  EXPECT_EQ(m1.at("body_of_plane").size(), m1.at("plane_ids").size());
+  EXPECT_GE(m1.at("bodies").size(), 1u);
+  for (const auto& e : m1.at("merge_scores")) {
+    EXPECT_GE(e.at("b_score").get<double>(), 0.0);
+    EXPECT_LE(e.at("b_score").get<double>(), 1.0);
   }
   std::ifstream in(out + "/summary.json");
   const nlohmann::json s = nlohmann::json::parse(in);
@@ -152,6 +165,9 @@ TEST(CliSegment, FrameRangeAndBadArguments) {
   EXPECT_EQ(typo.code, 1);
   EXPECT_NE(typo.out.find("block_sise"), std::string::npos) << typo.out;
   EXPECT_NE(run("segment " + seq).code, 0) << "--out is required";
+  const CliRun no_gt = run("segment " + seq + " --out " + out + " --evaluate");
+  EXPECT_EQ(no_gt.code, 1);
+  EXPECT_NE(no_gt.out.find("scene.json"), std::string::npos) << no_gt.out;
 }
 
 TEST(CliSegment, CabinetKeyframes) {
