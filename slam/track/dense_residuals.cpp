@@ -1,5 +1,6 @@
 #include "slam/track/dense_residuals.h"
 
+#include <Eigen/Core>
 #include <algorithm>
 #include <array>
 #include <limits>
@@ -35,7 +36,9 @@ struct Warp {
 struct PixelEval {
   bool has_I = false, has_D = false;
   float rho_I = 0, rho_D = 0;  // weighted residuals
-  float J_I[6], J_D[6];        // their Jacobians w.r.t. the left perturbation [v; w]
+  // Jacobians w.r.t. the left perturbation [v; w] in 0..5, the residual in 6, 0 in 7: one
+  // row of 8 floats makes the normal-equation update two vector operations per row.
+  alignas(32) float J_I[8] = {}, J_D[8] = {};
 };
 
 inline float bilinear(const cv::Mat& m, int u0, int v0, float a, float b) {
@@ -103,18 +106,30 @@ inline void evalPixel(const LevelPixels& px, int k, const Warp& W, const Pyramid
   }
 }
 
+// Normal equations of one stripe: every residual adds a row sqrt(w) [J, r, 0] to a block of
+// up to kBlock rows; a full block is reduced by a symmetric rank-k update (Eigen's blocked
+// SYRK, 3-4x faster than per-residual outer products) and added to the double totals, so the
+// precision does not depend on the stripe length. Column 6 of the result holds the gradient.
+constexpr int kBlock = 256;
 struct Accumulator {
-  std::array<double, 21> H{};
-  std::array<double, 6> g{};
-  double energy = 0;
+  alignas(32) float rows[kBlock][8];
+  Eigen::Matrix<double, 8, 8> H = Eigen::Matrix<double, 8, 8>::Zero();
+  int in_block = 0;
   int pixels = 0;
-  void add(const float J[6], double w, double rho) {
-    int n = 0;
-    for (int i = 0; i < 6; ++i) {
-      const double wi = w * J[i];
-      g[static_cast<size_t>(i)] += wi * rho;
-      for (int j = i; j < 6; ++j) H[static_cast<size_t>(n++)] += wi * J[j];
-    }
+  void add(const float* J, float w) {
+    const float s = std::sqrt(w);
+    float* row = rows[in_block];
+    for (int j = 0; j < 8; ++j) row[j] = s * J[j];
+    if (++in_block == kBlock) flush();
+  }
+  void flush() {
+    if (in_block == 0) return;
+    const Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, 8, Eigen::RowMajor>> A(&rows[0][0],
+                                                                                       in_block, 8);
+    Eigen::Matrix<float, 8, 8> M = Eigen::Matrix<float, 8, 8>::Zero();
+    M.selfadjointView<Eigen::Lower>().rankUpdate(A.transpose());
+    H += M.cast<double>();
+    in_block = 0;
   }
 };
 
@@ -207,9 +222,14 @@ void computeResiduals(const LevelPixels& px, const PyramidLevel& prev, const cor
 }
 
 NormalEquations normalEquations(const LevelPixels& px, const PyramidLevel& prev, const core::SE3& T,
-                                double c, const std::vector<double>& gamma, const TrackOptions& o) {
+                                double c, const std::vector<double>& gamma, const TrackOptions& o,
+                                Residuals* residuals) {
   const int n = px.size();
-  std::array<Accumulator, kStripes> acc;
+  if (residuals) {
+    residuals->photometric.assign(static_cast<size_t>(n), std::numeric_limits<float>::quiet_NaN());
+    residuals->geometric.assign(static_cast<size_t>(n), std::numeric_limits<float>::quiet_NaN());
+  }
+  std::vector<Accumulator> acc(kStripes);
   const Warp W(T, prev.K, prev.depth.cols, prev.depth.rows);
   const float alpha = static_cast<float>(o.photometric_weight);
   const float ma = static_cast<float>(o.depth_merge_abs),
@@ -221,40 +241,42 @@ NormalEquations normalEquations(const LevelPixels& px, const PyramidLevel& prev,
     for (int k = begin; k < end; ++k) {
       const int seg = px.segment[static_cast<size_t>(k)];
       const double gk = seg >= 0 && !gamma.empty() ? gamma[static_cast<size_t>(seg)] : 1.0;
-      if (gk <= 0.0) continue;
+      if (gk <= 0.0 && !residuals) continue;
       evalPixel(px, k, W, prev, alpha, ma, mr, true, e);
-      if (!e.has_I && !e.has_D) continue;
+      if (residuals) {
+        if (e.has_I) residuals->photometric[static_cast<size_t>(k)] = e.rho_I;
+        if (e.has_D) residuals->geometric[static_cast<size_t>(k)] = e.rho_D;
+      }
+      if ((!e.has_I && !e.has_D) || gk <= 0.0) continue;
       ++a.pixels;
       if (e.has_I) {
-        const double r = e.rho_I;
-        a.add(e.J_I, gk / (1.0 + r * r * ic2), r);
-        a.energy += gk * cauchy(r, c);
+        const float r = e.rho_I;
+        e.J_I[6] = r;
+        e.J_I[7] = 0.0f;
+        a.add(e.J_I, static_cast<float>(gk / (1.0 + r * r * ic2)));
       }
       if (e.has_D) {
-        const double r = e.rho_D;
-        a.add(e.J_D, gk / (1.0 + r * r * ic2), r);
-        a.energy += gk * cauchy(r, c);
+        const float r = e.rho_D;
+        e.J_D[6] = r;
+        e.J_D[7] = 0.0f;
+        a.add(e.J_D, static_cast<float>(gk / (1.0 + r * r * ic2)));
       }
     }
+    a.flush();
   });
   NormalEquations ne;
-  Accumulator total;
+  Eigen::Matrix<double, 8, 8> H = Eigen::Matrix<double, 8, 8>::Zero();
+  int pixels = 0;
   for (const Accumulator& a : acc) {
-    for (size_t i = 0; i < 21; ++i) total.H[i] += a.H[i];
-    for (size_t i = 0; i < 6; ++i) total.g[i] += a.g[i];
-    total.energy += a.energy;
-    total.pixels += a.pixels;
+    H += a.H;  // lower triangle valid
+    pixels += a.pixels;
   }
   const double inv = n > 0 ? 1.0 / n : 0.0;
-  int m = 0;
   for (int i = 0; i < 6; ++i) {
-    ne.g(i) = total.g[static_cast<size_t>(i)] * inv;
-    for (int j = i; j < 6; ++j) {
-      ne.H(i, j) = ne.H(j, i) = total.H[static_cast<size_t>(m++)] * inv;
-    }
+    ne.g(i) = H(6, i) * inv;
+    for (int j = i; j < 6; ++j) ne.H(i, j) = ne.H(j, i) = H(j, i) * inv;
   }
-  ne.energy = total.energy * inv;
-  ne.residual_pixels = total.pixels;
+  ne.residual_pixels = pixels;
   return ne;
 }
 

@@ -44,16 +44,17 @@ void computeResiduals(const LevelPixels& px, const PyramidLevel& prev, const cor
                       const TrackOptions& o, Residuals& out);
 
 /// Normal equations of the IRLS step at T with Cauchy scale c and per-pixel weights gamma
-/// (per segment; pixels with segment -1 weigh 1): energy ~ E0 + g' delta + delta' H delta / 2,
+/// (per segment; pixels with segment -1 weigh 1): energy E ~ E0 + g' delta + delta' H delta / 2,
 /// with E = (1/N) sum_p gamma [F(rho_I) + F(rho_D)], N = px.size().
 struct NormalEquations {
   core::Mat6 H = core::Mat6::Zero();
   core::Vec6 g = core::Vec6::Zero();
-  double energy = 0;        ///< (1/N) sum gamma F at T
   int residual_pixels = 0;  ///< pixels with at least one residual
 };
+/// With `residuals`, also stores the weighted residuals at T there (as computeResiduals).
 NormalEquations normalEquations(const LevelPixels& px, const PyramidLevel& prev, const core::SE3& T,
-                                double c, const std::vector<double>& gamma, const TrackOptions& o);
+                                double c, const std::vector<double>& gamma, const TrackOptions& o,
+                                Residuals* residuals = nullptr);
 
 /// Cauchy F(r) = c^2/2 log(1 + (r/c)^2).
 inline double cauchy(double r, double c) {

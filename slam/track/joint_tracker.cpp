@@ -252,6 +252,8 @@ TrackResult JointTracker::track(const TrackInput& in) {
     return s;
   };
   bool numeric_failure = false;
+  const std::vector<double> no_gamma;
+  const std::vector<double>& gamma_px = G ? gamma : no_gamma;
   for (int l = levels - 1; l >= 0 && !numeric_failure; --l) {
     segment::Stopwatch level_clock;
     const PyramidLevel& Lp = prev.level(l);
@@ -262,9 +264,16 @@ TrackResult JointTracker::track(const TrackInput& in) {
       res.timings.level_ms[static_cast<size_t>(l)] = level_clock.lap();
       continue;
     }
+    // Residuals of the last Gauss-Newton pass are reused when its update was negligible (the
+    // pass already warped every pixel at that estimate).
+    bool residuals_current = false;
+    double gamma_change = 0;
+    int last_irls_iterations = o.max_irls_iterations;
+    int level_iterations = 0;
     for (int it = 0; it < o.iterations_per_level; ++it) {
       // Residuals at the current estimate: the Cauchy scales and the per-segment evidence.
-      computeResiduals(px, Lp, T, o, r);
+      if (!residuals_current) computeResiduals(px, Lp, T, o, r);
+      residuals_current = false;
       // xi step: c from the static-weighted residuals (the xi step's inliers are the static
       // pixels). Gamma step: residuals against the sensor noise alone (evidence factors), its
       // own scale c_e over all pixels.
@@ -343,8 +352,13 @@ TrackResult JointTracker::track(const TrackInput& in) {
             gp.linear[k] = 0.0;
           }
         }
+        const std::vector<double> before = gamma;
         gamma = solveGammaGaussSeidel(gp, gamma, o.gamma_max_sweeps, o.gamma_tolerance);
         alpha_s = staticShare();
+        gamma_change = 0;
+        for (size_t i = 0; i < gamma.size(); ++i) {
+          gamma_change = std::max(gamma_change, std::abs(gamma[i] - before[i]));
+        }
         if (std::getenv("TRACK_DEBUG")) {
           std::fprintf(stderr, "L%d it%d Ehat %.4g c_e %.3g |", l, it, Ehat, c_e);
           for (int i = 0; i < std::min(nseg, 6); ++i)
@@ -355,9 +369,20 @@ TrackResult JointTracker::track(const TrackInput& in) {
         }
       }
 
+      // Nothing left to alternate: the segmentation settled and the last xi step converged at
+      // once, so a further xi step would start (and end) where this one is.
+      if (it > 0 && gamma_change < o.gamma_settle && last_irls_iterations <= 1) break;
+
       // IRLS Gauss-Newton on xi_c with gamma fixed.
-      for (int k = 0; k < o.max_irls_iterations; ++k) {
-        NormalEquations ne = normalEquations(px, Lp, T, c, G ? gamma : std::vector<double>(), o);
+      last_irls_iterations = 0;
+      // The level's Gauss-Newton budget is shared by its alternations: the first alternations
+      // get an equal share, the last one what is left.
+      const int share_it = std::max(1, o.max_irls_iterations / o.iterations_per_level);
+      const int budget = it + 1 == o.iterations_per_level
+                             ? std::max(1, o.max_irls_iterations - level_iterations)
+                             : share_it;
+      for (int k = 0; k < budget; ++k) {
+        NormalEquations ne = normalEquations(px, Lp, T, c, gamma_px, o, &r);
         if (l == 0) finest_pixels = ne.residual_pixels;
         core::Mat6 H = ne.H;
         core::Vec6 g = ne.g;
@@ -391,8 +416,11 @@ TrackResult JointTracker::track(const TrackInput& in) {
         }
         T = core::SE3::exp(delta) * T;
         ++res.gauss_newton_iterations;
+        ++last_irls_iterations;
+        ++level_iterations;
         if (delta.head<3>().norm() < o.convergence_translation &&
             delta.tail<3>().norm() < o.convergence_rotation) {
+          residuals_current = true;
           break;
         }
       }

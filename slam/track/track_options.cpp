@@ -23,6 +23,7 @@ namespace tessera::track {
   X(int, max_irls_iterations)                \
   X(double, convergence_translation)         \
   X(double, convergence_rotation)            \
+  X(double, gamma_settle)                    \
   X(double, min_valid_share)                 \
   X(double, cauchy_c_factor)                 \
   X(double, photometric_weight)              \
@@ -97,6 +98,7 @@ void TrackOptions::validate() const {
   require(max_irls_iterations >= 1, "max_irls_iterations", "must be >= 1");
   require(nonNegative(convergence_translation), "convergence_translation", "must be non-negative");
   require(nonNegative(convergence_rotation), "convergence_rotation", "must be non-negative");
+  require(nonNegative(gamma_settle), "gamma_settle", "must be non-negative");
   require(std::isfinite(min_valid_share) && min_valid_share >= 0.0 && min_valid_share < 1.0,
           "min_valid_share", "must be in [0, 1)");
   require(positive(cauchy_c_factor), "cauchy_c_factor", "must be positive");

@@ -32,10 +32,14 @@ struct TrackOptions {
   /// Gauss-Newton iterations per xi step, each re-warping and re-weighting (StaticFusion: up to 6
   /// IRLS iterations).
   int max_irls_iterations = 6;
-  /// An xi step stops when the update is below both, m and rad (0.01 mm / 0.0006 deg: far
-  /// below what one QVGA pixel resolves, so further iterations change nothing measurable).
-  double convergence_translation = 1e-5;
-  double convergence_rotation = 1e-5;
+  /// An xi step stops when the update is below both, m and rad (0.05 mm / 0.003 deg: a
+  /// twentieth of the accuracy wanted from a frame pair, and Gauss-Newton's next step would be
+  /// smaller still).
+  double convergence_translation = 5e-5;
+  double convergence_rotation = 5e-5;
+  /// A level stops alternating early when the gamma step changed no gamma by more than this and
+  /// the previous xi step converged in one iteration (the next alternation would repeat it).
+  double gamma_settle = 0.01;
   /// The solve is not trusted (valid = false) when fewer valid residual pixels than this share
   /// of the finest level remain (or fewer than 200 pixels): a 6-DoF dense fit on a few hundred
   /// pixels of one surface is degenerate.

@@ -35,3 +35,10 @@ add_executable(bench_motion bench_motion.cpp ${PROJECT_SOURCE_DIR}/tests/motion/
                ${PROJECT_SOURCE_DIR}/tests/motion/synthetic_planes.cpp)
 target_link_libraries(bench_motion PRIVATE tessera_motion tessera_render benchmark::benchmark)
 tessera_target_warnings(bench_motion)
+
+add_executable(bench_track bench_track.cpp ${PROJECT_SOURCE_DIR}/tests/track/track_scene.cpp
+               ${PROJECT_SOURCE_DIR}/tests/motion/multibody_scene.cpp
+               ${PROJECT_SOURCE_DIR}/tests/motion/rendered_pair.cpp)
+target_link_libraries(bench_track PRIVATE tessera_track tessera_render tessera_datasets benchmark::benchmark)
+target_compile_definitions(bench_track PRIVATE TESSERA_SHARED_DATA_DIR="${TESSERA_SHARED_DATA_DIR}")
+tessera_target_warnings(bench_track)
