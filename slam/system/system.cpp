@@ -145,8 +145,13 @@ FrameResult System::track(const FrameInput& in) {
 
   // The two stand-ins for a measured motion from the reference: the odometry increment and the
   // constant-velocity model (the last measured per-frame motion, once per elapsed frame).
+  // Only the variants that use the prior ever see it (a static-world baseline or `ours` must not
+  // fall back to odometry either).
   std::optional<core::SE3> odometry_T;
-  if (in.odometry && s.reference_odometry) odometry_T = s.reference_odometry->inverse() * *in.odometry;
+  const bool uses_odometry = variantNeedsPrior(variant);
+  if (uses_odometry && in.odometry && s.reference_odometry) {
+    odometry_T = s.reference_odometry->inverse() * *in.odometry;
+  }
   const core::SE3 velocity_T = power(s.last_motion, s.frames_since_reference + 1);
   auto fallbackMotion = [&](const std::string& why) {
     r.tracked = false;

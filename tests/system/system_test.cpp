@@ -1,0 +1,150 @@
+// The System facade on a short synthetic dynamic sequence: every variant runs and follows the
+// label convention, prior-only reproduces the prior, frames without depth fall back cleanly,
+// results do not depend on the thread count.
+#include <gtest/gtest.h>
+
+#include <opencv2/core.hpp>
+
+#include "eval/ate.h"
+#include "slam/core/error.h"
+#include "slam/system/system.h"
+#include "synthetic_sequence.h"
+
+namespace tessera::system {
+namespace {
+
+using testing::pushClearSequence;
+using testing::SyntheticSequence;
+
+std::vector<FrameResult> runVariant(Variant v, const SyntheticSequence& s, int frames,
+                                    const std::vector<int>& no_depth = {}) {
+  SystemOptions o;
+  o.variant = v;
+  System slam(o, s.K, s.groundtruth[0].pose);
+  std::vector<FrameResult> out;
+  for (int i = 0; i < frames; ++i) {
+    FrameInput in;
+    in.bgr = s.frames[i].rgb;
+    in.depth = s.frames[i].depth;
+    if (std::find(no_depth.begin(), no_depth.end(), i) != no_depth.end()) {
+      in.depth = i % 2 ? cv::Mat() : cv::Mat(s.frames[i].depth.size(), CV_32FC1, cv::Scalar(0.f));
+    }
+    in.stamp = s.frames[i].stamp;
+    in.odometry = s.prior[i].pose;
+    out.push_back(slam.track(in));
+  }
+  return out;
+}
+
+double ate(const SyntheticSequence& s, const std::vector<FrameResult>& r) {
+  core::Trajectory t;
+  for (const FrameResult& f : r) t.push_back(f.stamp, f.pose);
+  return eval::computeAte(s.groundtruth, t).stats.rmse;
+}
+
+TEST(System, EveryVariantRunsAndFollowsTheLabelConvention) {
+  const SyntheticSequence& s = pushClearSequence();
+  for (const std::string& name : variantNames()) {
+    const std::vector<FrameResult> r = runVariant(parseVariant(name), s, 6);
+    ASSERT_EQ(r.size(), 6u) << name;
+    EXPECT_FALSE(r[0].tracked) << name;
+    EXPECT_EQ(r[0].fallback, "first frame") << name;
+    EXPECT_LT((r[0].pose.matrix() - s.groundtruth[0].pose.matrix()).norm(), 1e-12) << name;
+    for (const FrameResult& f : r) {
+      ASSERT_EQ(f.labels.type(), CV_16UC1) << name;
+      ASSERT_EQ(f.labels.size(), s.frames[0].depth.size()) << name;
+      // 65535 exactly where the depth is invalid.
+      const cv::Mat& d = s.frames[f.index].depth;
+      for (int v = 0; v < d.rows; ++v) {
+        for (int u = 0; u < d.cols; ++u) {
+          const bool valid = d.at<float>(v, u) > 0.f;
+          ASSERT_EQ(f.labels.at<std::uint16_t>(v, u) == 65535, !valid) << name << " " << u << "," << v;
+        }
+      }
+    }
+    for (std::size_t i = 1; i < r.size(); ++i) {
+      EXPECT_TRUE(r[i].tracked) << name << " frame " << i << ": " << r[i].fallback;
+    }
+  }
+}
+
+TEST(System, PriorOnlyIsThePriorReanchoredAtTheStartPose) {
+  const SyntheticSequence& s = pushClearSequence();
+  const std::vector<FrameResult> r = runVariant(Variant::kPriorOnly, s, 20);
+  const core::SE3 anchor = s.groundtruth[0].pose * s.prior[0].pose.inverse();
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    const core::SE3 expected = anchor * s.prior[i].pose;
+    EXPECT_LT((r[i].pose.matrix() - expected.matrix()).norm(), 1e-9) << i;
+  }
+}
+
+TEST(System, VariantsNeedingThePriorRefuseFramesWithoutOdometry) {
+  const SyntheticSequence& s = pushClearSequence();
+  SystemOptions o;
+  o.variant = Variant::kOursPrior;
+  System slam(o, s.K);
+  FrameInput in{s.frames[0].rgb, s.frames[0].depth, s.frames[0].stamp, std::nullopt};
+  try {
+    slam.track(in);
+    FAIL() << "no error";
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("frame 0"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("odometry"), std::string::npos) << e.what();
+  }
+}
+
+TEST(System, FramesWithoutDepthFallBackToThePriorAndTrackingResumes) {
+  const SyntheticSequence& s = pushClearSequence();
+  // Frame 4: all-zero depth; frame 5: no depth image at all.
+  const std::vector<FrameResult> r = runVariant(Variant::kOursPrior, s, 9, {4, 5});
+  for (int i : {4, 5}) {
+    EXPECT_FALSE(r[i].tracked);
+    EXPECT_EQ(r[i].fallback, "no valid depth: odometry prior");
+    EXPECT_EQ(cv::countNonZero(r[i].labels != 65535), 0);
+    // The prior's increment from the last frame with depth (frame 3).
+    const core::SE3 expected = r[3].pose * s.prior[3].pose.inverse() * s.prior[i].pose;
+    EXPECT_LT((r[i].pose.matrix() - expected.matrix()).norm(), 1e-9);
+  }
+  for (int i : {6, 7, 8}) EXPECT_TRUE(r[i].tracked) << i << ": " << r[i].fallback;
+  // Frame 6 is tracked against frame 3 (the reference) across the gap.
+  const core::SE3 gt36 = s.groundtruth[3].pose.inverse() * s.groundtruth[6].pose;
+  EXPECT_LT((r[6].T_prev_cur.translation() - gt36.translation()).norm(), 0.02);
+}
+
+TEST(System, ConstantVelocityStandsInWithoutOdometry) {
+  const SyntheticSequence& s = pushClearSequence();
+  const std::vector<FrameResult> r = runVariant(Variant::kOurs, s, 8, {6});
+  EXPECT_FALSE(r[6].tracked);
+  EXPECT_EQ(r[6].fallback, "no valid depth: constant velocity");
+  const core::SE3 expected = r[5].pose * r[5].T_prev_cur;
+  EXPECT_LT((r[6].pose.matrix() - expected.matrix()).norm(), 1e-9);
+  EXPECT_TRUE(r[7].tracked) << r[7].fallback;
+}
+
+TEST(System, DeterministicForAnyThreadCount) {
+  const SyntheticSequence& s = pushClearSequence();
+  const int saved = cv::getNumThreads();
+  cv::setNumThreads(1);
+  const std::vector<FrameResult> one = runVariant(Variant::kOursPrior, s, 10);
+  cv::setNumThreads(2);
+  const std::vector<FrameResult> two = runVariant(Variant::kOursPrior, s, 10);
+  cv::setNumThreads(saved);
+  for (std::size_t i = 0; i < one.size(); ++i) {
+    EXPECT_TRUE(one[i].pose.matrix() == two[i].pose.matrix()) << i;
+    EXPECT_EQ(cv::countNonZero(one[i].labels != two[i].labels), 0) << i;
+  }
+}
+
+TEST(System, OursPriorBeatsThePriorOnTheDynamicSequence) {
+  const SyntheticSequence& s = pushClearSequence();
+  const int n = static_cast<int>(s.frames.size());
+  const double ours = ate(s, runVariant(Variant::kOursPrior, s, n));
+  const double prior = ate(s, runVariant(Variant::kPriorOnly, s, n));
+  RecordProperty("ate_ours_prior", std::to_string(ours));
+  RecordProperty("ate_prior_only", std::to_string(prior));
+  std::printf("ATE over %d frames: ours-prior %.4f m, prior-only %.4f m\n", n, ours, prior);
+  EXPECT_LT(ours, prior);
+}
+
+}  // namespace
+}  // namespace tessera::system
