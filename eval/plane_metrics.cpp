@@ -1,5 +1,6 @@
 #include "eval/plane_metrics.h"
 
+#include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -165,6 +166,7 @@ PlaneFrameEvaluation evaluatePlaneFrame(const cv::Mat& planes, int num_planes, c
       if (iou > best_iou) best_iou = iou, best = f;
     }
     r.iou_of_plane[p] = best_iou;
+    if (most > 0 && most_count >= options.pure_share * plane_pixels[p]) ++r.pure_planes;
     if (best_iou >= options.min_iou) {
       r.face_of_plane[p] = best;
       ++r.correct_planes;
@@ -357,6 +359,13 @@ MotionError motionError(const core::SE3& estimate, const core::SE3& truth) {
   const double s = 0.5 * core::Vec3(R(2, 1) - R(1, 2), R(0, 2) - R(2, 0), R(1, 0) - R(0, 1)).norm();
   const double c = 0.5 * (R.trace() - 1.0);
   return {e.translation().norm(), std::atan2(s, c) * kRadToDeg};
+}
+
+double motionChi2(const core::SE3& estimate, const core::Mat6& covariance, const core::SE3& truth) {
+  const core::Vec6 xi = (truth * estimate.inverse()).log();
+  const Eigen::LLT<core::Mat6> llt(covariance);
+  if (llt.info() != Eigen::Success) return std::numeric_limits<double>::quiet_NaN();
+  return xi.dot(llt.solve(xi));
 }
 
 std::map<int, int> mergeCoplanarFaces(const std::map<int, FacePlane>& faces, double max_angle_deg,

@@ -38,12 +38,17 @@ struct PlaneMetricOptions {
   /// A plane is assigned to its majority face / instance when that holds at least this share of
   /// its pixels (association and rigid-body metrics); otherwise it maps to none (-1).
   double min_majority_share = 0.5;
+  /// A plane is pure when at least this share of its pixels lies on one GT face. A pure plane
+  /// with IoU < min_iou is a fragment (a face cut in two by an occluder: no image-connected
+  /// segmentation can join the parts), not a wrong plane; reported separately.
+  double pure_share = 0.8;
 };
 
 /// Per frame: the prediction against the GT faces.
 struct PlaneFrameEvaluation {
   int planes = 0;                      ///< predicted planes
   int correct_planes = 0;              ///< with IoU >= min_iou against some GT face (any size)
+  int pure_planes = 0;                 ///< with >= pure_share of their pixels on one face
   int large_faces = 0;                 ///< GT faces with >= min_face_pixels valid pixels
   int found_large_faces = 0;           ///< of them, matched by a plane with IoU >= min_iou
   std::vector<int> face_of_plane;      ///< per plane: matched face id (IoU >= min_iou) or -1
@@ -130,6 +135,11 @@ struct MotionError {
   double rotation_deg = 0;  ///< angle of gt^-1 est
 };
 MotionError motionError(const core::SE3& estimate, const core::SE3& truth);
+
+/// Mahalanobis distance xi^T C^-1 xi of the truth from an estimate with covariance C of xi in
+/// truth = exp(xi) estimate (left perturbation, xi = [v; w]): chi-square with 6 dof when the
+/// covariance is honest (< 22.46 in 99.9 % of cases). NaN if C is not positive definite.
+double motionChi2(const core::SE3& estimate, const core::Mat6& covariance, const core::SE3& truth);
 
 /// Merges GT faces of one instance that are coplanar (normals within max_angle_deg, offsets
 /// within max_offset m): they are one plane to any plane segmenter (stacked boxes flush with

@@ -228,14 +228,21 @@ void runSegment(const SegmentArgs& a) {
   std::shared_ptr<SegmentEvaluator> evaluator;
   nlohmann::ordered_json eval_frames = nlohmann::ordered_json::array();
   if (a.evaluate) {
-    if (!SyntheticGroundTruth::available(a.dir)) {
+    std::shared_ptr<SyntheticGroundTruth> gt;
+    if (SyntheticGroundTruth::available(a.dir)) {
+      gt = std::make_shared<SyntheticGroundTruth>(a.dir);
+    } else if (seq.groundTruth().empty()) {
       throw core::ParameterError("--evaluate: " + a.dir +
-                                 " has no scene.json, surfaces/ and masks/ (a tessera synth "
-                                 "sequence)");
+                                 " has neither scene.json, surfaces/ and masks/ (a tessera synth "
+                                 "sequence) nor groundtruth.txt");
+    } else {
+      std::printf(
+          "no scene.json, surfaces/, masks/ in %s: evaluating as a static scene against "
+          "groundtruth.txt\n",
+          a.dir.c_str());
     }
     evaluator =
-        std::make_shared<SegmentEvaluator>(std::make_shared<SyntheticGroundTruth>(a.dir),
-                                           seq.intrinsics().K.width, seq.intrinsics().K.height);
+        std::make_shared<SegmentEvaluator>(gt, seq.intrinsics().K.width, seq.intrinsics().K.height);
   }
   const bool with_motion = !a.no_motion || a.evaluate;
   for (std::size_t i = first; i < last; ++i) {

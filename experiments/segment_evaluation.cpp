@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -22,6 +23,21 @@ namespace {
 // than this: below it no motion cue can tell it from the background (docs/plane-metrics.md).
 constexpr double kMovingTranslation = 0.001;  // m
 constexpr double kMovingRotationDeg = 0.1;
+// A moving body's prior counts as precise when its largest translation standard deviation is
+// below this (the 2 cm target): single far faces get 10-50 cm and are reported apart.
+constexpr double kPreciseSigma = 0.02;  // m
+// chi-square 6 dof, 99.9 %: a prior is consistent with the truth below it.
+constexpr double kChi2Gate = 22.46;
+
+double consistentShare(const std::vector<double>& chi2) {
+  int n = 0, ok = 0;
+  for (double c : chi2) {
+    if (!std::isfinite(c)) continue;
+    ++n;
+    ok += c < kChi2Gate ? 1 : 0;
+  }
+  return n ? static_cast<double>(ok) / n : std::numeric_limits<double>::quiet_NaN();
+}
 
 double median(std::vector<double> v) {
   if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
@@ -93,6 +109,7 @@ SyntheticGroundTruth::SyntheticGroundTruth(const std::string& dir) : dir_(dir) {
       planes[id] = {f.instance, f.n, f.d};
     }
     coplanar_ = eval::mergeCoplanarFaces(planes);
+    lenient_ = eval::mergeCoplanarFaces(planes, 5.0, 0.03);
   } catch (const nlohmann::json::exception& e) {
     throw core::InputError(file, std::string("malformed scene.json: ") + e.what());
   }
@@ -148,51 +165,66 @@ nlohmann::ordered_json SegmentEvaluator::addFrame(double stamp, const std::strin
                                                   const segment::FrameSegmentation& s,
                                                   const motion::PlaneAssociation* association,
                                                   const motion::MultimotionResult* multimotion) {
-  cv::Mat masks, surfaces;
-  gt_->loadLabels(rgb_path, &masks, &surfaces);
   const int P = static_cast<int>(s.planes.size());
-  std::vector<core::Vec3> normals(P);
   std::vector<int> pixels(P);
-  for (int i = 0; i < P; ++i) normals[i] = s.planes[i].normal, pixels[i] = s.planes[i].pixels;
-  const std::map<int, core::Vec3> face_normals = gt_->cameraNormals(camera, stamp);
-  cv::Mat plane_labels = s.segment_labels.clone();  // super-pixels -> -1
-  plane_labels.setTo(-1, s.segment_labels >= P);
-  const eval::PlaneFrameEvaluation e =
-      eval::evaluatePlaneFrame(plane_labels, P, surfaces, masks, depth, options_, normals,
-                               face_normals, gt_->coplanarGroups());
-  ++frames_;
-  planes_ += e.planes;
-  correct_planes_ += e.correct_planes;
-  large_faces_ += e.large_faces;
-  found_faces_ += e.found_large_faces;
-  straddling_ += static_cast<int>(e.straddling.size());
-  frames_with_straddling_ += e.straddling.empty() ? 0 : 1;
-  normal_errors_.insert(normal_errors_.end(), e.normal_errors_deg.begin(),
-                        e.normal_errors_deg.end());
-  for (int f : e.missed_faces) {
-    const auto it = gt_->surfaces().find(f);
-    ++missed_by_face_[it == gt_->surfaces().end() ? std::to_string(f) : it->second.name];
-  }
-
+  for (int i = 0; i < P; ++i) pixels[i] = s.planes[i].pixels;
   nlohmann::ordered_json j;
-  j["planes"] = e.planes;
-  j["correct_planes"] = e.correct_planes;
-  j["large_faces"] = e.large_faces;
-  j["found_large_faces"] = e.found_large_faces;
-  j["missed_faces"] = e.missed_faces;
-  j["straddling_planes"] = e.straddling;
-  j["face_of_plane"] = e.majority_face;
-  j["instance_of_plane"] = e.majority_instance;
-  j["mean_normal_error_deg"] = num(mean(e.normal_errors_deg));
+  eval::PlaneFrameEvaluation e;
+  if (!gt_) {
+    // A static real sequence: every plane is background (label 0).
+    e.majority_instance.assign(P, 0);
+    e.majority_face.assign(P, -1);
+    ++frames_;
+  } else {
+    cv::Mat masks, surfaces;
+    gt_->loadLabels(rgb_path, &masks, &surfaces);
+    std::vector<core::Vec3> normals(P);
+    for (int i = 0; i < P; ++i) normals[i] = s.planes[i].normal;
+    const std::map<int, core::Vec3> face_normals = gt_->cameraNormals(camera, stamp);
+    cv::Mat plane_labels = s.segment_labels.clone();  // super-pixels -> -1
+    plane_labels.setTo(-1, s.segment_labels >= P);
+    e = eval::evaluatePlaneFrame(plane_labels, P, surfaces, masks, depth, options_, normals,
+                                 face_normals, gt_->coplanarGroups());
+    const eval::PlaneFrameEvaluation lenient =
+        eval::evaluatePlaneFrame(plane_labels, P, surfaces, masks, depth, options_, normals,
+                                 face_normals, gt_->lenientGroups());
+    lenient_faces_ += lenient.large_faces;
+    lenient_found_ += lenient.found_large_faces;
+    lenient_correct_ += lenient.correct_planes;
+    pure_planes_ += e.pure_planes;
+    ++frames_;
+    planes_ += e.planes;
+    correct_planes_ += e.correct_planes;
+    large_faces_ += e.large_faces;
+    found_faces_ += e.found_large_faces;
+    straddling_ += static_cast<int>(e.straddling.size());
+    frames_with_straddling_ += e.straddling.empty() ? 0 : 1;
+    normal_errors_.insert(normal_errors_.end(), e.normal_errors_deg.begin(),
+                          e.normal_errors_deg.end());
+    for (int f : e.missed_faces) {
+      const auto it = gt_->surfaces().find(f);
+      ++missed_by_face_[it == gt_->surfaces().end() ? std::to_string(f) : it->second.name];
+    }
 
-  if (association && !prev_faces_.empty()) {
-    const eval::AssociationCounts a =
-        eval::evaluateAssociation(association->prev_of_cur, prev_faces_, e.majority_face);
-    association_ += a;
-    j["association"] = {{"matches", a.matches},
-                        {"correct", a.correct},
-                        {"matchable", a.matchable},
-                        {"unmapped", a.unmapped}};
+    j["planes"] = e.planes;
+    j["correct_planes"] = e.correct_planes;
+    j["large_faces"] = e.large_faces;
+    j["found_large_faces"] = e.found_large_faces;
+    j["missed_faces"] = e.missed_faces;
+    j["straddling_planes"] = e.straddling;
+    j["face_of_plane"] = e.majority_face;
+    j["instance_of_plane"] = e.majority_instance;
+    j["mean_normal_error_deg"] = num(mean(e.normal_errors_deg));
+
+    if (association && !prev_faces_.empty()) {
+      const eval::AssociationCounts a =
+          eval::evaluateAssociation(association->prev_of_cur, prev_faces_, e.majority_face);
+      association_ += a;
+      j["association"] = {{"matches", a.matches},
+                          {"correct", a.correct},
+                          {"matchable", a.matchable},
+                          {"unmapped", a.unmapped}};
+    }
   }
 
   if (multimotion && prev_camera_) {
@@ -244,10 +276,19 @@ nlohmann::ordered_json SegmentEvaluator::addFrame(double stamp, const std::strin
         const auto& T = egoOf(label);
         if (T) {
           const eval::MotionError d = eval::motionError(body.prior.T, *T);
+          const double chi2 = eval::motionChi2(body.prior.T, body.prior.covariance, *T);
+          entry["chi2"] = num(chi2);
           ++moving_bodies_;
           if (body.prior.reliable) {
             moving_t_.push_back(d.translation);
             moving_r_.push_back(d.rotation_deg);
+            moving_chi2_.push_back(chi2);
+            const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(
+                body.prior.covariance.topLeftCorner<3, 3>());
+            if (std::sqrt(es.eigenvalues().maxCoeff()) < kPreciseSigma) {
+              precise_t_.push_back(d.translation);
+              precise_r_.push_back(d.rotation_deg);
+            }
           } else {
             ++moving_bodies_unreliable_;
           }
@@ -258,8 +299,9 @@ nlohmann::ordered_json SegmentEvaluator::addFrame(double stamp, const std::strin
       bj.push_back(entry);
     }
     if (static_body >= 0) {
-      const eval::MotionError d =
-          eval::motionError(multimotion->bodies[static_body].prior.T, cam_motion);
+      const motion::RigidBodyPrior& prior = multimotion->bodies[static_body].prior;
+      const eval::MotionError d = eval::motionError(prior.T, cam_motion);
+      static_chi2_.push_back(eval::motionChi2(prior.T, prior.covariance, cam_motion));
       static_t_.push_back(d.translation);
       static_r_.push_back(d.rotation_deg);
       j["static_body"] = {
@@ -291,6 +333,11 @@ nlohmann::ordered_json SegmentEvaluator::summary() const {
                  {"found_large_faces", found_faces_},
                  {"planes", planes_},
                  {"correct_planes", correct_planes_},
+                 {"pure_planes", pure_planes_},
+                 {"precision_pure", num(ratio(pure_planes_, planes_))},
+                 {"lenient_recall", num(ratio(lenient_found_, lenient_faces_))},
+                 {"lenient_precision", num(ratio(lenient_correct_, planes_))},
+                 {"lenient_large_faces", lenient_faces_},
                  {"mean_normal_error_deg", num(mean(normal_errors_))},
                  {"median_normal_error_deg", num(median(normal_errors_))},
                  {"straddling_planes", straddling_},
@@ -313,13 +360,18 @@ nlohmann::ordered_json SegmentEvaluator::summary() const {
                       {"median_error_m", num(median(static_t_))},
                       {"median_error_deg", num(median(static_r_))},
                       {"p90_error_m", num(quantile(static_t_, 0.9))},
-                      {"p90_error_deg", num(quantile(static_r_, 0.9))}};
+                      {"p90_error_deg", num(quantile(static_r_, 0.9))},
+                      {"consistent_share", num(consistentShare(static_chi2_))}};
   j["moving_bodies"] = {{"bodies", moving_bodies_},
                         {"unreliable", moving_bodies_unreliable_},
                         {"median_error_m", num(median(moving_t_))},
                         {"median_error_deg", num(median(moving_r_))},
                         {"p90_error_m", num(quantile(moving_t_, 0.9))},
-                        {"p90_error_deg", num(quantile(moving_r_, 0.9))}};
+                        {"p90_error_deg", num(quantile(moving_r_, 0.9))},
+                        {"consistent_share", num(consistentShare(moving_chi2_))},
+                        {"precise", precise_t_.size()},
+                        {"precise_median_error_m", num(median(precise_t_))},
+                        {"precise_median_error_deg", num(median(precise_r_))}};
   nlohmann::ordered_json missed = nlohmann::ordered_json::object();
   for (const auto& [name, n] : missed_by_face_) missed[name] = n;
   j["missed_faces"] = missed;

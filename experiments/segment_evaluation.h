@@ -36,6 +36,9 @@ class SyntheticGroundTruth {
   };
   const std::map<int, Surface>& surfaces() const { return surfaces_; }
   const std::map<int, int>& coplanarGroups() const { return coplanar_; }
+  /// Coarser groups (5 deg, 3 cm): stacked boxes twisted by a few degrees, whose faces PEAC's
+  /// merge threshold cannot separate at 2-4 m; the lenient recall scores them as one face.
+  const std::map<int, int>& lenientGroups() const { return lenient_; }
   /// Camera-frame normals of every surface at a camera pose and stamp (object faces need the
   /// object's pose at that stamp; faces of objects without one are left out).
   std::map<int, core::Vec3> cameraNormals(const core::SE3& camera, double stamp) const;
@@ -48,7 +51,7 @@ class SyntheticGroundTruth {
  private:
   std::string dir_;
   std::map<int, Surface> surfaces_;
-  std::map<int, int> coplanar_;
+  std::map<int, int> coplanar_, lenient_;
   std::map<int, core::Trajectory> objects_;
   std::map<int, bool> persons_;
 };
@@ -56,6 +59,8 @@ class SyntheticGroundTruth {
 /// Accumulates the metrics of consecutive frames and writes metrics.json.
 class SegmentEvaluator {
  public:
+  /// `gt` null: a static real sequence with ground-truth camera poses only; every plane counts
+  /// as background (rigid-body static share and the static body's motion error only).
   SegmentEvaluator(std::shared_ptr<const SyntheticGroundTruth> gt, int width, int height);
 
   /// One frame. `association`/`multimotion` are null for the first frame (or without motion).
@@ -79,11 +84,14 @@ class SegmentEvaluator {
   double prev_stamp_ = 0;
   // Totals.
   int frames_ = 0, planes_ = 0, correct_planes_ = 0, large_faces_ = 0, found_faces_ = 0;
+  int pure_planes_ = 0, lenient_faces_ = 0, lenient_found_ = 0, lenient_correct_ = 0;
   int straddling_ = 0, frames_with_straddling_ = 0;
   std::vector<double> normal_errors_;
   eval::AssociationCounts association_;
   eval::RigidBodyCounts bodies_;
   std::vector<double> static_t_, static_r_, moving_t_, moving_r_;
+  std::vector<double> static_chi2_, moving_chi2_;
+  std::vector<double> precise_t_, precise_r_;  // moving bodies with translation sigma < 2 cm
   int static_bodies_missing_ = 0, moving_bodies_ = 0, moving_bodies_unreliable_ = 0;
   std::map<std::string, int> missed_by_face_;  // for the report: which GT faces are missed
 };
