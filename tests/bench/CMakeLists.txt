@@ -14,7 +14,7 @@ tessera_target_warnings(bench_synth)
 # Stage 1 against PCL and OpenCV rgbd; both comparisons are optional so that the rest of the
 # build never needs PCL.
 add_executable(bench_segment bench_segment.cpp)
-target_link_libraries(bench_segment PRIVATE tessera_segment tessera_datasets benchmark::benchmark)
+target_link_libraries(bench_segment PRIVATE tessera_segment tessera_motion tessera_datasets benchmark::benchmark)
 target_compile_definitions(bench_segment PRIVATE TESSERA_SHARED_DATA_DIR="${TESSERA_SHARED_DATA_DIR}")
 tessera_target_warnings(bench_segment)
 find_package(OpenCV 4 QUIET COMPONENTS rgbd)
