@@ -2,7 +2,8 @@
 // against PCL's OrganizedMultiPlaneSegmentation (with IntegralImageNormalEstimation) and
 // OpenCV's rgbd::RgbdPlane (with RgbdNormals) on the same frames, in the same run.
 // Counters: median ms per stage over the iterations (the time column is the mean), the fastest
-// total, planes found and the share of valid pixels they cover. Run: build/bin/bench_segment
+// total, planes found and the share of valid pixels they cover. `total` = stage 1 (`segment`)
+// plus ORB per plane (`orb`), issue 4's budget. Run: build/bin/bench_segment
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -13,6 +14,7 @@
 #include <vector>
 
 #include "datasets/tum_sequence.h"
+#include "slam/motion/plane_features.h"
 #include "slam/segment/frame_segmenter.h"
 #include "slam/segment/stopwatch.h"
 
@@ -101,16 +103,22 @@ void BM_TesseraSegment(benchmark::State& state, const std::string& folder) {
   // Steady state of a per-frame pipeline: one segmenter and one output, buffers reused.
   tessera::segment::FrameSegmenter segmenter;
   tessera::segment::FrameSegmentation r;
+  // ORB per plane (stage 2a) belongs to the per-frame representation budget of issue 4.
+  const tessera::motion::FeatureExtractor orb;
   Samples s;
   std::size_t i = 0;
   for (auto _ : state) {
     const Frame& f = (*fs)[i++ % fs->size()];
     segmenter.segment(f.bgr, f.depth, f.K, r);
     benchmark::DoNotOptimize(r.segment_labels.data);
+    const tessera::motion::FrameFeatures features = orb.extract(f.bgr, f.depth, f.K, r);
+    benchmark::DoNotOptimize(features.keypoints.data());
     s.ms["planes"].push_back(r.timings.planes.total_ms);
     s.ms["superpixels"].push_back(r.timings.superpixels_ms);
     s.ms["graphs"].push_back(r.timings.graphs_ms);
-    s.ms["total"].push_back(r.timings.total_ms);
+    s.ms["orb"].push_back(features.ms);
+    s.ms["segment"].push_back(r.timings.total_ms);
+    s.ms["total"].push_back(r.timings.total_ms + features.ms);  // planes .. ORB
     s.planes += r.planes.size();
     s.covered += r.planarShare();
     s.extra += r.superpixels.size();
