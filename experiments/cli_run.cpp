@@ -190,6 +190,7 @@ void runRun(const RunArgs& a) {
   core::Trajectory trajectory;
   std::vector<std::vector<double>> stage_ms;
   nlohmann::ordered_json fallbacks = nlohmann::ordered_json::array();
+  nlohmann::ordered_json per_frame = nlohmann::ordered_json::array();
   std::size_t tracked = 0;
   double static_share_sum = 0;
   core::ProgressReporter progress("run " + system::variantName(variant), n);
@@ -222,6 +223,16 @@ void runRun(const RunArgs& a) {
     if (stage_ms.empty()) stage_ms.resize(named.size());
     for (std::size_t s = 0; s < named.size(); ++s) stage_ms[s].push_back(named[s].second);
     static_share_sum += r.static_share;
+    per_frame.push_back({{"frame", i},
+                         {"stamp", r.stamp},
+                         {"tracked", r.tracked},
+                         {"valid_depth_share", r.valid_depth_share},
+                         {"static_share", r.static_share},
+                         {"planes", r.planes},
+                         {"superpixels", r.superpixels},
+                         {"bodies", r.bodies},
+                         {"dynamic_tracks", r.dynamic_tracks},
+                         {"total_ms", r.timings.total}});
     if (r.tracked) {
       ++tracked;
     } else {
@@ -317,6 +328,7 @@ void runRun(const RunArgs& a) {
   j["static_share_mean"] = static_share_sum / n;
   j["eval"] = ev.is_null() ? nlohmann::ordered_json() : ev;
   j["parameters"] = slam.options().toJson();
+  j["per_frame"] = per_frame;
   writeJson((fs::path(a.out) / "run.json").string(), j);
 
   const Percentiles total = percentiles(stage_ms.back());

@@ -1,0 +1,187 @@
+// End-to-end checks of `tessera run` on a short synthetic dynamic sequence (written by
+// `tessera synth`): files, run.json, the evaluation, --frames, prior errors, and the CI check
+// that ours-prior beats the prior it starts from.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "tests/testing/test_data.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CliRun {
+  int code;
+  std::string out;  // stdout + stderr
+};
+
+CliRun run(const std::string& args) {
+  const std::string cmd = std::string(TESSERA_CLI) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  CliRun r{-1, ""};
+  if (!p) return r;
+  std::array<char, 4096> buf{};
+  while (fgets(buf.data(), buf.size(), p)) r.out += buf.data();
+  const int status = pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+// 36 frames (1.2 s, so that the RPE over 1 s has pairs) of push-clear at 640x480, generated once
+// per test binary (at 320x240 input the dense solver currently drifts on it, docs/run.md).
+const std::string& sequence() {
+  static const std::string dir = [] {
+    const std::string d = tessera::testing::makeTempDir("cli-run-seq");
+    const CliRun r = run("synth --preset push-clear --frames 36 --out " + d);
+    EXPECT_EQ(r.code, 0) << r.out;
+    return d;
+  }();
+  return dir;
+}
+
+nlohmann::json readJson(const std::string& path) {
+  std::ifstream in(path);
+  return nlohmann::json::parse(in);
+}
+
+std::vector<std::string> dataLines(const std::string& path) {
+  std::ifstream in(path);
+  std::vector<std::string> lines;
+  for (std::string l; std::getline(in, l);) {
+    if (!l.empty() && l[0] != '#') lines.push_back(l);
+  }
+  return lines;
+}
+
+std::size_t pngCount(const std::string& dir) {
+  std::size_t n = 0;
+  for (const auto& e : fs::directory_iterator(dir)) n += e.path().extension() == ".png";
+  return n;
+}
+
+TEST(CliRun, WritesTrajectoryLabelsAndRunJsonAndEvaluates) {
+  const std::string out = tessera::testing::makeTempDir("cli-run-ours");
+  const CliRun r = run("run " + sequence() + " --out " + out);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("ours-prior"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("ATE"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("IoU"), std::string::npos) << r.out;
+  EXPECT_EQ(dataLines(out + "/trajectory.txt").size(), 36u);
+  EXPECT_EQ(pngCount(out + "/labels"), 36u);
+  EXPECT_TRUE(fs::exists(out + "/labels/1000.000000.png"));
+  const nlohmann::json j = readJson(out + "/run.json");
+  EXPECT_EQ(j["variant"], "ours-prior");
+  EXPECT_EQ(j["frames"]["count"], 36);
+  EXPECT_EQ(j["frames"]["first"], 0);
+  EXPECT_EQ(j["start_pose"], "groundtruth");
+  EXPECT_NE(j["prior"].get<std::string>().find("prior/drift-0.07.txt"), std::string::npos);
+  for (const char* stage : {"segment", "features", "multimotion", "pyramid", "track", "total"}) {
+    EXPECT_GT(j["timings_ms"][stage]["median"].get<double>(), 0.0) << stage;
+    EXPECT_GE(j["timings_ms"][stage]["p95"].get<double>(),
+              j["timings_ms"][stage]["median"].get<double>()) << stage;
+  }
+  EXPECT_GT(j["fps"].get<double>(), 0.0);
+  EXPECT_GT(j["peak_rss_mb"].get<double>(), 10.0);
+  EXPECT_GT(j["eval"]["ate"]["rmse"].get<double>(), 0.0);
+  EXPECT_EQ(j["eval"]["ate"]["pairs"], 36);
+  EXPECT_TRUE(j["eval"]["rpe"]["trans"].contains("rmse"));
+  EXPECT_EQ(j["eval"]["iou"]["frames"], 36);
+  EXPECT_EQ(j["eval"]["iou"]["pixel_rule"], "valid-depth");
+  EXPECT_TRUE(j["parameters"]["track"].contains("static_threshold"));
+  EXPECT_EQ(j["frames"]["fallback"].size(), 1u);  // the first frame
+}
+
+TEST(CliRun, OursPriorBeatsPriorOnly) {
+  const std::string a = tessera::testing::makeTempDir("cli-run-a");
+  const std::string b = tessera::testing::makeTempDir("cli-run-b");
+  ASSERT_EQ(run("run " + sequence() + " --out " + a + " --variant ours-prior").code, 0);
+  const CliRun r = run("run " + sequence() + " --out " + b + " --variant prior-only");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const double ours = readJson(a + "/run.json")["eval"]["ate"]["rmse"].get<double>();
+  const double prior = readJson(b + "/run.json")["eval"]["ate"]["rmse"].get<double>();
+  std::printf("ATE ours-prior %.4f m, prior-only %.4f m\n", ours, prior);
+  EXPECT_LT(ours, prior);
+}
+
+TEST(CliRun, FrameRangeStartsAtTheGroundTruthOfItsFirstFrame) {
+  const std::string out = tessera::testing::makeTempDir("cli-run-frames");
+  const CliRun r = run("run " + sequence() + " --out " + out + " --variant opencv-rgbd --frames 5:12");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const std::vector<std::string> traj = dataLines(out + "/trajectory.txt");
+  ASSERT_EQ(traj.size(), 7u);
+  const std::vector<std::string> gt = dataLines(sequence() + "/groundtruth.txt");
+  EXPECT_EQ(traj[0], gt[5]);  // same stamp and pose, same formatting
+  EXPECT_EQ(pngCount(out + "/labels"), 7u);
+  const nlohmann::json j = readJson(out + "/run.json");
+  EXPECT_EQ(j["frames"]["first"], 5);
+  EXPECT_EQ(j["frames"]["last"], 11);
+  EXPECT_EQ(j["variant"], "opencv-rgbd");
+  EXPECT_TRUE(j["prior"].is_null());
+  // A second run into the same folder with fewer frames leaves no stale label image.
+  ASSERT_EQ(run("run " + sequence() + " --out " + out + " --variant prior-only --frames 0:3").code, 0);
+  EXPECT_EQ(pngCount(out + "/labels"), 3u);
+}
+
+TEST(CliRun, PriorWithNanRowIsAnErrorNamingFileAndLine) {
+  const std::string dir = tessera::testing::makeTempDir("cli-run-nan");
+  std::ifstream in(sequence() + "/prior/drift-0.07.txt");
+  std::ofstream out(dir + "/prior.txt");
+  int line = 0;
+  for (std::string l; std::getline(in, l);) {
+    ++line;
+    if (line == 4) l = "1000.1 nan 0 0 0 0 0 1";
+    out << l << "\n";
+  }
+  out.close();
+  const CliRun r = run("run " + sequence() + " --out " + dir + "/o --prior " + dir + "/prior.txt");
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find(dir + "/prior.txt:4"), std::string::npos) << r.out;
+}
+
+TEST(CliRun, PriorMissingAFrameIsAnErrorNamingTheFrame) {
+  const std::string dir = tessera::testing::makeTempDir("cli-run-gap");
+  std::ifstream in(sequence() + "/prior/drift-0.07.txt");
+  std::ofstream out(dir + "/prior.txt");
+  int pose = 0;
+  for (std::string l; std::getline(in, l);) {
+    if (!l.empty() && l[0] != '#' && pose++ == 7) continue;  // drop frame 7's pose
+    out << l << "\n";
+  }
+  out.close();
+  const CliRun r = run("run " + sequence() + " --out " + dir + "/o --variant prior-only --prior " +
+                       dir + "/prior.txt");
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find("prior.txt: no pose within 0.02"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("of frame 7 (stamp"), std::string::npos) << r.out;
+}
+
+TEST(CliRun, VariantNeedingAPriorFailsClearlyWithoutOne) {
+  // The same frames without the prior/ folder.
+  const std::string dir = tessera::testing::makeTempDir("cli-run-noprior");
+  for (const char* f : {"rgb.txt", "depth.txt", "intrinsics.yaml", "groundtruth.txt"}) {
+    fs::copy_file(sequence() + "/" + f, dir + "/" + f);
+  }
+  fs::create_directory_symlink(sequence() + "/rgb", dir + "/rgb");
+  fs::create_directory_symlink(sequence() + "/depth", dir + "/depth");
+  const CliRun r = run("run " + dir + " --out " + dir + "/o --variant ours-prior");
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find("needs an odometry prior: pass --prior FILE"), std::string::npos) << r.out;
+  // `ours` needs none, and without masks/ there is no IoU.
+  const CliRun ours = run("run " + dir + " --out " + dir + "/o --variant ours --frames 0:4");
+  ASSERT_EQ(ours.code, 0) << ours.out;
+  EXPECT_EQ(ours.out.find("IoU"), std::string::npos) << ours.out;
+}
+
+TEST(CliRun, UnknownVariantIsRejected) {
+  const CliRun r = run("run " + sequence() + " --out /tmp/x --variant best");
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.out.find("--variant"), std::string::npos) << r.out;
+}
+
+}  // namespace
