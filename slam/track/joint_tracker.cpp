@@ -360,11 +360,17 @@ TrackResult JointTracker::track(const TrackInput& in) {
           gamma_change = std::max(gamma_change, std::abs(gamma[i] - before[i]));
         }
         if (std::getenv("TRACK_DEBUG")) {
-          std::fprintf(stderr, "L%d it%d Ehat %.4g c_e %.3g |", l, it, Ehat, c_e);
-          for (int i = 0; i < std::min(nseg, 6); ++i)
-            std::fprintf(stderr, " [%d: e/E %.2f rho %.2f g %.2f]", i,
-                         seg_cnt[i] > 0 ? seg_sum[i] / seg_cnt[i] / Ehat : -1.0,
-                         i < P ? rho_p[i] : 0.0, gamma[i]);
+          std::vector<std::pair<double, int>> order;
+          for (int i = 0; i < nseg; ++i)
+            if (seg_cnt[i] > 0) order.push_back({seg_sum[i] / seg_cnt[i] / Ehat, i});
+          std::sort(order.rbegin(), order.rend());
+          std::fprintf(stderr, "L%d it%d Ehat %.4g Enoise %.3g c_e %.3g alpha %.3f |", l, it, Ehat,
+                       Enoise, c_e, alpha_s);
+          for (size_t q = 0; q < std::min<size_t>(order.size(), 8); ++q) {
+            const int i = order[q].second;
+            std::fprintf(stderr, " [%d%s n%.3f e/E %.2f rho %.2f g %.2f]", i, i < P ? "p" : "",
+                         share[i], order[q].first, i < P ? rho_p[i] : 0.0, gamma[i]);
+          }
           std::fprintf(stderr, "\n");
         }
       }

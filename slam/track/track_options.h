@@ -80,11 +80,14 @@ struct TrackOptions {
   /// pushed to dynamic (StaticFusion: 1.05 while the map is young, 1.5 afterwards; this solver
   /// is frame to frame, so the young-map value).
   double kb = 1.05;
-  /// Floor of kb's reference, in noise sigmas: a segment is only judged against the frame's
-  /// mean residual when that mean exceeds the cost of residuals of this many sigmas of sensor
-  /// noise (1: the noise model's own scale). Without it a static, well-tracked frame puts every
-  /// segment at the threshold.
-  double noise_floor_sigmas = 1.0;
+  /// Floor of kb's reference, in sigmas of the pre-weight noise model: a segment is judged
+  /// against the frame's mean residual only when that mean exceeds the cost of residuals of
+  /// this many sigmas. Without a floor a static, well-tracked frame puts every segment at the
+  /// threshold (a coin toss). 0.3 because the noise model (axial sigma plus gradient terms) is
+  /// pessimistic: on the synthetic push-clear preset at QVGA the mean residual is ~0.5 sigma, a
+  /// floor of 1 sigma hid every moving box (static share 1.0, ATE 5.9 cm), 0.5 gave 3.7 cm,
+  /// 0.3 and 0 gave 1.7 / 1.6 cm (the prior alone: 1.4 cm).
+  double noise_floor_sigmas = 0.3;
   /// lambda_np: weight of the "static reward" F(c^) (1 - gamma_i) N_i. Applied to every segment
   /// (not only super-pixels, see docs/track.md): without it gamma = 0 minimises R + G_p.
   double lambda_np = 1.0;
