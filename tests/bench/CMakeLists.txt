@@ -36,6 +36,12 @@ add_executable(bench_motion bench_motion.cpp ${PROJECT_SOURCE_DIR}/tests/motion/
 target_link_libraries(bench_motion PRIVATE tessera_motion tessera_render benchmark::benchmark)
 tessera_target_warnings(bench_motion)
 
+# The per-frame pipeline end to end, per stage (synthetic VGA preset and real frames).
+add_executable(bench_pipeline bench_pipeline.cpp)
+target_link_libraries(bench_pipeline PRIVATE tessera_slam tessera_synth tessera_datasets benchmark::benchmark)
+target_compile_definitions(bench_pipeline PRIVATE TESSERA_SHARED_DATA_DIR="${TESSERA_SHARED_DATA_DIR}")
+tessera_target_warnings(bench_pipeline)
+
 add_executable(bench_track bench_track.cpp ${PROJECT_SOURCE_DIR}/tests/track/track_scene.cpp
                ${PROJECT_SOURCE_DIR}/tests/motion/multibody_scene.cpp
                ${PROJECT_SOURCE_DIR}/tests/motion/rendered_pair.cpp)
