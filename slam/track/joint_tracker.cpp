@@ -3,8 +3,6 @@
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <limits>
 #include <string>
 
@@ -359,20 +357,6 @@ TrackResult JointTracker::track(const TrackInput& in) {
         for (size_t i = 0; i < gamma.size(); ++i) {
           gamma_change = std::max(gamma_change, std::abs(gamma[i] - before[i]));
         }
-        if (std::getenv("TRACK_DEBUG")) {
-          std::vector<std::pair<double, int>> order;
-          for (int i = 0; i < nseg; ++i)
-            if (seg_cnt[i] > 0) order.push_back({seg_sum[i] / seg_cnt[i] / Ehat, i});
-          std::sort(order.rbegin(), order.rend());
-          std::fprintf(stderr, "L%d it%d Ehat %.4g Enoise %.3g c_e %.3g alpha %.3f |", l, it, Ehat,
-                       Enoise, c_e, alpha_s);
-          for (size_t q = 0; q < std::min<size_t>(order.size(), 8); ++q) {
-            const int i = order[q].second;
-            std::fprintf(stderr, " [%d%s n%.3f e/E %.2f rho %.2f g %.2f]", i, i < P ? "p" : "",
-                         share[i], order[q].first, i < P ? rho_p[i] : 0.0, gamma[i]);
-          }
-          std::fprintf(stderr, "\n");
-        }
       }
 
       // Nothing left to alternate: the segmentation settled and the last xi step converged at
@@ -403,13 +387,6 @@ TrackResult JointTracker::track(const TrackInput& in) {
           addScaledHuber(T, *in.odometry, o.prior_translation_scale,
                          o.prior_rotation_scale_deg * kDegToRad, o.prior_huber,
                          o.lambda_prior * (1.0 - alpha_s) * Fhat, H, g);
-        }
-        if (std::getenv("TRACK_DEBUG") && k == 0) {
-          std::fprintf(stderr,
-                       "   L%d R diag %.3g %.3g %.3g %.3g %.3g %.3g | tot %.3g %.3g %.3g %.3g %.3g "
-                       "%.3g Fhat %.3g c %.3g\n",
-                       l, ne.H(0, 0), ne.H(1, 1), ne.H(2, 2), ne.H(3, 3), ne.H(4, 4), ne.H(5, 5),
-                       H(0, 0), H(1, 1), H(2, 2), H(3, 3), H(4, 4), H(5, 5), Fhat, c);
         }
         if (ne.residual_pixels < 6) break;
         // A relative 1e-9 diagonal keeps an exactly rank-deficient system (a single plane seen

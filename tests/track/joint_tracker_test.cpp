@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <opencv2/core/utility.hpp>
 
 #include "slam/core/error.h"
@@ -17,10 +18,7 @@ using core::Vec6;
 using testing::rotationErrorDeg;
 using testing::translationError;
 
-TrackOptions tuned() {
-  const char* y = std::getenv("TRACK_OPTIONS_YAML");
-  return y ? TrackOptions::fromYaml(y) : TrackOptions();
-}
+TrackOptions tuned() { return TrackOptions(); }
 
 render::Renderer& sharedRenderer() {
   static render::Renderer r;
@@ -118,14 +116,170 @@ TEST(JointTracker, BigMovingBoxWithPriors) {
   }
 }
 
-TEST(JointTracker, BigMovingBoxWithoutPriors) {
+// What the priors buy: without body priors and odometry the dense residuals follow the box,
+// which covers most of the view, and the background is declared dynamic.
+TEST(JointTracker, BigMovingBoxWithoutPriorsFollowsTheBox) {
   const testing::TrackCase& c = bigBoxCase();
   TrackInput in = c.input();
   const SE3 truth = c.pair.cameraMotion();
   in.initial = SE3::exp((Vec6() << 0.004, 0.003, -0.003, 0.003, -0.004, 0.002).finished()) * truth;
   JointTracker tracker(tuned());
   const TrackResult r = tracker.track(in);
-  std::cout << "without priors: " << report(c, r);
+  ASSERT_TRUE(r.valid) << r.message;
+  EXPECT_GT(translationError(r.T_prev_cur, truth), 0.01) << report(c, r);
+  EXPECT_GT(c.meanGamma(r, 1), 0.5) << report(c, r);
+  EXPECT_LT(c.meanGamma(r, 0), 0.5) << report(c, r);
+}
+
+TEST(JointTracker, EstimateGammaFalseGivesAllOnesEvenWithPriors) {
+  const testing::TrackCase& c = bigBoxCase();
+  TrackInput in = c.input();
+  in.priors = c.priors();
+  TrackOptions o;
+  o.estimate_gamma = false;
+  const TrackResult r = JointTracker(o).track(in);
+  ASSERT_EQ(r.gamma.size(), static_cast<size_t>(c.seg.numSegments()));
+  for (double g : r.gamma) EXPECT_EQ(g, 1.0);
+  EXPECT_EQ(r.static_share, 1.0);
+  // Null segmentation is allowed in this mode.
+  in.segmentation = nullptr;
+  in.priors = {};
+  const TrackResult r2 = JointTracker(o).track(in);
+  EXPECT_TRUE(r2.valid);
+  EXPECT_TRUE(r2.gamma.empty());
+}
+
+TEST(JointTracker, DeterministicForAnyThreadCount) {
+  const testing::TrackCase& c = bigBoxCase();
+  TrackInput in = c.input();
+  in.priors = c.priors();
+  in.odometry = SE3::exp((Vec6() << 0.004, 0.003, -0.003, 0.003, -0.004, 0.002).finished()) *
+                c.pair.cameraMotion();
+  in.initial = *in.odometry;
+  const int threads = cv::getNumThreads();
+  cv::setNumThreads(1);
+  const TrackResult a = JointTracker().track(in);
+  cv::setNumThreads(2);
+  const TrackResult b = JointTracker().track(in);
+  const TrackResult b2 = JointTracker().track(in);
+  cv::setNumThreads(threads);
+  EXPECT_EQ(a.T_prev_cur.matrix(), b.T_prev_cur.matrix());
+  EXPECT_EQ(a.gamma, b.gamma);
+  EXPECT_EQ(b.gamma, b2.gamma);
+  EXPECT_EQ(a.gauss_newton_iterations, b.gauss_newton_iterations);
+  EXPECT_EQ(a.static_share, b.static_share);
+}
+
+TEST(JointTracker, PixelGammaMatchesGammaPerSegment) {
+  const testing::TrackCase& c = bigBoxCase();
+  TrackInput in = c.input();
+  in.priors = c.priors();
+  const TrackResult r = JointTracker().track(in);
+  const cv::Mat pg = r.pixelGamma(c.seg);
+  ASSERT_EQ(pg.size(), c.seg.segment_labels.size());
+  ASSERT_EQ(pg.type(), CV_32FC1);
+  int checked = 0;
+  for (int v = 0; v < pg.rows; v += 3) {
+    for (int u = 0; u < pg.cols; u += 3) {
+      const int l = c.seg.segment_labels.at<int>(v, u);
+      if (l < 0) {
+        EXPECT_TRUE(std::isnan(pg.at<float>(v, u)));
+      } else {
+        EXPECT_EQ(pg.at<float>(v, u), static_cast<float>(r.gamma[static_cast<size_t>(l)]));
+        ++checked;
+      }
+    }
+  }
+  EXPECT_GT(checked, 1000);
+}
+
+TEST(JointTracker, StaticShareIsThePixelShareOfStaticSegments) {
+  const testing::TrackCase& c = bigBoxCase();
+  TrackInput in = c.input();
+  in.priors = c.priors();
+  in.odometry = c.pair.cameraMotion();
+  const TrackResult r = JointTracker().track(in);
+  ASSERT_TRUE(r.valid);
+  // Box pixels are dynamic: the static share is about the background's share.
+  EXPECT_NEAR(r.static_share, 1.0 - c.dynamic_share, 0.1);
+  EXPECT_NEAR(r.prior_weight, TrackOptions().lambda_prior * (1.0 - r.static_share), 1e-12);
+}
+
+TEST(JointTracker, NullOrMismatchedInputThrows) {
+  const testing::TrackCase& c = staticCase();
+  JointTracker tracker;
+  TrackInput in = c.input();
+  in.prev = nullptr;
+  EXPECT_THROW(tracker.track(in), core::ParameterError);
+  in = c.input();
+  in.segmentation = nullptr;
+  EXPECT_THROW(tracker.track(in), core::ParameterError);
+  // Pyramids of different sizes (a QVGA input would give the same levels as VGA: allowed).
+  const FramePyramid small = FramePyramid::build(cv::Mat(384, 512, CV_8UC3, cv::Scalar::all(9)),
+                                                 cv::Mat(384, 512, CV_32FC1, cv::Scalar(1.0f)),
+                                                 c.pair.K.scaled(0.8), TrackOptions());
+  in = c.input();
+  in.prev = &small;
+  EXPECT_THROW(tracker.track(in), core::ParameterError);
+  // Priors that do not fit the segmentation.
+  in = c.input();
+  in.priors.body_of_plane.assign(c.seg.planes.size() + 1, -1);
+  EXPECT_THROW(tracker.track(in), core::ParameterError);
+  in = c.input();
+  in.priors.body_of_plane.assign(c.seg.planes.size(), 0);  // body 0 does not exist
+  EXPECT_THROW(tracker.track(in), core::ParameterError);
+  in = c.input();
+  in.priors.plane_edge_b.assign(c.seg.plane_graph.edges.size() + 3, 1.0);
+  EXPECT_THROW(tracker.track(in), core::ParameterError);
+}
+
+TEST(JointTracker, NoValidDepthIsInvalidWithMessageAndFallsBackToThePrior) {
+  const testing::TrackCase& c = staticCase();
+  cv::Mat nan_depth(c.pair.cur.depth.size(), CV_32FC1,
+                    cv::Scalar(std::numeric_limits<float>::quiet_NaN()));
+  const FramePyramid empty =
+      FramePyramid::build(c.pair.cur.bgr, nan_depth, c.pair.K, TrackOptions());
+  TrackInput in = c.input();
+  in.cur = &empty;
+  TrackOptions o;
+  o.estimate_gamma = false;
+  in.segmentation = nullptr;
+  const SE3 prior = SE3::exp((Vec6() << 0.01, 0, 0, 0, 0, 0).finished());
+  in.odometry = prior;
+  const TrackResult r = JointTracker(o).track(in);
+  EXPECT_FALSE(r.valid);
+  EXPECT_NE(r.message.find("no valid depth"), std::string::npos) << r.message;
+  EXPECT_EQ(r.T_prev_cur.matrix(), prior.matrix());
+}
+
+TEST(JointTracker, NaNDepthPatchesAreIgnored) {
+  const testing::TrackCase& c = staticCase();
+  cv::Mat depth = c.pair.cur.depth.clone();
+  depth(cv::Rect(100, 100, 200, 150)).setTo(std::numeric_limits<float>::quiet_NaN());
+  const FramePyramid cur = FramePyramid::build(c.pair.cur.bgr, depth, c.pair.K, TrackOptions());
+  TrackInput in = c.input();
+  in.cur = &cur;
+  TrackOptions o;
+  o.estimate_gamma = false;
+  const TrackResult r = JointTracker(o).track(in);
+  ASSERT_TRUE(r.valid) << r.message;
+  EXPECT_LT(translationError(r.T_prev_cur, c.pair.cameraMotion()), 0.001);
+}
+
+TEST(JointTracker, TooFewValidPixelsIsInvalid) {
+  const testing::TrackCase& c = staticCase();
+  cv::Mat depth(c.pair.cur.depth.size(), CV_32FC1, cv::Scalar(0.0f));
+  c.pair.cur.depth(cv::Rect(300, 200, 20, 20)).copyTo(depth(cv::Rect(300, 200, 20, 20)));
+  const FramePyramid cur = FramePyramid::build(c.pair.cur.bgr, depth, c.pair.K, TrackOptions());
+  TrackInput in = c.input();
+  in.cur = &cur;
+  in.segmentation = nullptr;
+  TrackOptions o;
+  o.estimate_gamma = false;
+  const TrackResult r = JointTracker(o).track(in);
+  EXPECT_FALSE(r.valid);
+  EXPECT_NE(r.message.find("valid residual pixels"), std::string::npos) << r.message;
+  EXPECT_EQ(r.T_prev_cur.matrix(), in.initial.matrix());
 }
 
 }  // namespace

@@ -1,0 +1,93 @@
+#include "slam/track/frame_pyramid.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "slam/core/error.h"
+
+namespace tessera::track {
+namespace {
+
+core::Intrinsics vga() { return core::Intrinsics::preset("tum-ros-default"); }
+
+TEST(FramePyramid, VgaGivesQvgaToCoarsestWithScaledIntrinsics) {
+  const cv::Mat bgr(480, 640, CV_8UC3, cv::Scalar(10, 20, 30));
+  const cv::Mat depth(480, 640, CV_32FC1, cv::Scalar(2.0f));
+  const FramePyramid p = FramePyramid::build(bgr, depth, vga(), TrackOptions());
+  ASSERT_EQ(p.levels(), 5);
+  EXPECT_EQ(p.inputSize(), cv::Size(640, 480));
+  const int widths[] = {320, 160, 80, 40, 20};
+  for (int l = 0; l < 5; ++l) {
+    const PyramidLevel& L = p.level(l);
+    EXPECT_EQ(L.grey.cols, widths[l]);
+    EXPECT_EQ(L.depth.rows, widths[l] * 3 / 4);
+    EXPECT_EQ(L.K.width, widths[l]);
+    const double f = widths[l] / 640.0;
+    EXPECT_NEAR(L.K.fx, 525.0 * f, 1e-12);
+    EXPECT_NEAR(L.K.cx, (319.5 + 0.5) * f - 0.5, 1e-12);
+    EXPECT_EQ(L.valid, static_cast<int>(L.depth.total()));
+    EXPECT_NEAR(L.depth.at<float>(3, 4), 2.0f, 1e-6);
+    // ITU-R 601 luma of (B, G, R) = (10, 20, 30)
+    EXPECT_NEAR(L.grey.at<float>(2, 2), (0.299 * 30 + 0.587 * 20 + 0.114 * 10) / 255.0, 2e-3);
+  }
+}
+
+TEST(FramePyramid, InvalidDepthIsZeroAndNeverAveragedIn) {
+  cv::Mat depth(480, 640, CV_32FC1, cv::Scalar(1.5f));
+  depth.at<float>(0, 0) = std::numeric_limits<float>::quiet_NaN();
+  depth.at<float>(0, 1) = std::numeric_limits<float>::infinity();
+  depth.at<float>(1, 0) = -1.0f;
+  depth.at<float>(1, 1) = 0.0f;  // the whole first 2x2 block invalid
+  depth.at<float>(0, 2) = 3.0f;  // an occluded sample: not averaged with 1.5
+  const cv::Mat bgr(480, 640, CV_8UC3, cv::Scalar::all(100));
+  const FramePyramid p = FramePyramid::build(bgr, depth, vga(), TrackOptions());
+  EXPECT_EQ(p.level(0).depth.at<float>(0, 0), 0.0f);
+  EXPECT_FLOAT_EQ(p.level(0).depth.at<float>(0, 1), 1.5f);
+  EXPECT_EQ(p.level(0).valid, 320 * 240 - 1);
+  for (int l = 0; l < p.levels(); ++l) {
+    EXPECT_TRUE(cv::checkRange(p.level(l).depth)) << l;
+    EXPECT_TRUE(cv::checkRange(p.level(l).depth_dx)) << l;
+  }
+}
+
+TEST(FramePyramid, GradientsOfARamp) {
+  cv::Mat depth(480, 640, CV_32FC1), bgr(480, 640, CV_8UC1);
+  for (int v = 0; v < 480; ++v) {
+    for (int u = 0; u < 640; ++u) {
+      depth.at<float>(v, u) = 1.0f + 0.002f * u;
+      bgr.at<uint8_t>(v, u) = static_cast<uint8_t>(v / 2);
+    }
+  }
+  const FramePyramid p = FramePyramid::build(bgr, depth, vga(), TrackOptions());
+  const PyramidLevel& L = p.level(0);
+  EXPECT_NEAR(L.depth_dx.at<float>(100, 100), 0.004f, 1e-5);
+  EXPECT_NEAR(L.depth_dy.at<float>(100, 100), 0.0f, 1e-6);
+  EXPECT_NEAR(L.grey_dy.at<float>(100, 100), 1.0 / 255.0, 1e-4);
+  EXPECT_NEAR(L.grey_dx.at<float>(100, 100), 0.0f, 1e-6);
+}
+
+TEST(FramePyramid, BadInputThrows) {
+  const core::Intrinsics K = vga();
+  const cv::Mat bgr(480, 640, CV_8UC3), depth(480, 640, CV_32FC1, cv::Scalar(1.0f));
+  const TrackOptions o;
+  EXPECT_THROW(FramePyramid::build(cv::Mat(), depth, K, o), core::ParameterError);
+  EXPECT_THROW(FramePyramid::build(bgr, cv::Mat(480, 640, CV_16UC1), K, o), core::ParameterError);
+  EXPECT_THROW(FramePyramid::build(bgr, cv::Mat(240, 320, CV_32FC1), K, o), core::ParameterError);
+  EXPECT_THROW(FramePyramid::build(bgr, depth, K.scaled(0.5), o), core::ParameterError);
+  TrackOptions deep;
+  deep.pyramid_levels = 7;  // 320 -> 5 px
+  EXPECT_THROW(FramePyramid::build(bgr, depth, K, deep), core::ParameterError);
+}
+
+TEST(FramePyramid, SmallerInputIsNotHalvedFirst) {
+  const cv::Mat bgr(240, 320, CV_8UC3, cv::Scalar::all(50));
+  const cv::Mat depth(240, 320, CV_32FC1, cv::Scalar(1.0f));
+  const FramePyramid p = FramePyramid::build(bgr, depth, vga().scaled(0.5), TrackOptions());
+  EXPECT_EQ(p.level(0).grey.cols, 320);
+  EXPECT_EQ(p.level(0).K, vga().scaled(0.5));
+}
+
+}  // namespace
+}  // namespace tessera::track
