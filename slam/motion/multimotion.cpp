@@ -2,8 +2,10 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <opencv2/core/utility.hpp>
 
 #include "slam/core/error.h"
@@ -11,6 +13,51 @@
 namespace tessera::motion {
 
 namespace {
+
+// MultimotionOptions::merge_disconnected: greedy, lowest group f first, until no pair of bodies
+// with measured planes passes the group test. Bodies are then re-ordered by their smallest
+// plane index (the grouping's convention). Deterministic (ties: lower body indices).
+void mergeDisconnectedBodies(PlaneGrouping& g, const std::vector<PlaneObservation>& obs,
+                             const std::vector<PlaneMotion>& motions,
+                             const MultimotionOptions& opt) {
+  auto measuredOf = [&](const std::vector<int>& planes) {
+    std::vector<int> m;
+    for (int i : planes) {
+      if (obs[i].measured()) m.push_back(i);
+    }
+    return m;
+  };
+  std::vector<std::vector<int>>& bodies = g.bodies;
+  bool merged_any = false;
+  for (;;) {
+    const int M = static_cast<int>(bodies.size());
+    std::vector<std::vector<int>> measured(M);
+    for (int m = 0; m < M; ++m) measured[m] = measuredOf(bodies[m]);
+    double best_f = std::numeric_limits<double>::infinity();
+    int best_a = -1, best_b = -1;
+    for (int a = 0; a < M; ++a) {
+      if (measured[a].empty()) continue;
+      for (int b = a + 1; b < M; ++b) {
+        if (measured[b].empty()) continue;
+        const double f = groupDiscrepancy(measured[a], measured[b], obs, motions, opt.plane);
+        if (f < best_f) best_f = f, best_a = a, best_b = b;
+      }
+    }
+    if (best_a < 0 || mergeScore(best_f, opt) <= opt.merge_threshold) break;
+    std::vector<int>& into = bodies[best_a];
+    into.insert(into.end(), bodies[best_b].begin(), bodies[best_b].end());
+    std::sort(into.begin(), into.end());
+    bodies.erase(bodies.begin() + best_b);
+    merged_any = true;
+  }
+  if (!merged_any) return;
+  std::sort(bodies.begin(), bodies.end(), [](const std::vector<int>& x, const std::vector<int>& y) {
+    return x.front() < y.front();
+  });
+  for (std::size_t m = 0; m < bodies.size(); ++m) {
+    for (int i : bodies[m]) g.body_of_plane[i] = static_cast<int>(m);
+  }
+}
 
 class Stopwatch {
  public:
@@ -128,6 +175,7 @@ MultimotionResult segmentMultimotion(const std::vector<PlaneObservation>& obs,
   }
   PlaneGrouping grouping =
       groupPlanes(P, out.edges, measured, opt.merge_threshold, opt.weak_plane_margin, check);
+  if (opt.merge_disconnected) mergeDisconnectedBodies(grouping, obs, out.planes, opt);
   out.body_of_plane = std::move(grouping.body_of_plane);
   const int M = static_cast<int>(grouping.bodies.size());
   out.bodies.resize(M);

@@ -107,6 +107,14 @@ struct MultimotionOptions {
   /// floor (seen in the rendered tests: a 16-match face of a box moving 1 cm); with it the test
   /// has the power of all the group's keypoints. false = the paper's plain components.
   bool check_unions = true;
+  /// After the connected components, also merge bodies that are NOT adjacent in E_p when the
+  /// group test passes (b(f_group) > merge_threshold over their measured planes, lowest f
+  /// first). E_p only joins planes that touch in the image; a floor cut in two by a box, or a
+  /// wall seen on both sides of a person, otherwise stays several "static" bodies although
+  /// their keypoints say they move as one (7-Scenes kitchen: 42 % of the measured planes in the
+  /// largest body without it). Bodies of weak planes only are left alone (no evidence).
+  /// false = the paper's bodies (components of E_p).
+  bool merge_disconnected = true;
   /// A plane whose motion is not measured joins the body of its best merged neighbour only if
   /// that body's f is lower than every other candidate body's by at least this (chi-square
   /// units; f is -2 log-likelihood, so 2 ln 9 = 4.39 is odds of 9:1, the confidence of b > 0.9).

@@ -104,6 +104,24 @@ TEST(Multimotion, IdenticalMotionsEverywhereGiveOneBody) {
   }
 }
 
+TEST(Multimotion, DisconnectedPlanesWithOneMotionBecomeOneBody) {
+  // The floor cut in two by a box (no E_p edge between its halves): the group test joins the
+  // halves (merge_disconnected), never the moving boxes; the paper's components keep them apart.
+  const SE3 Ta = bodyMotion(kCamera, kBoxA, 0.0, Vec3(0.02, 0, 0));
+  const SE3 Tb = bodyMotion(kCamera, kBoxB, 0.0, Vec3(-0.02, 0, 0));
+  for (unsigned seed = 1; seed <= 3; ++seed) {
+    Scene s = boxScene(kCamera, Ta, Tb, seed);
+    s.graph = testing::graphOf(6, {{0, 2}, {0, 3}, {2, 3}, {0, 4}, {0, 5}, {4, 5}});  // 1 alone
+    const MultimotionResult r = segmentMultimotion(s.obs, s.graph);
+    EXPECT_EQ(bodiesByLabel(r, s.gt), (std::vector<std::vector<int>>{{0}, {1}, {2}}))
+        << r.summary();
+    EXPECT_EQ(r.body_of_plane[1], r.body_of_plane[0]);
+    MultimotionOptions paper;
+    paper.merge_disconnected = false;
+    EXPECT_EQ(segmentMultimotion(s.obs, s.graph, paper).bodies.size(), 4u);
+  }
+}
+
 TEST(Multimotion, BoxesMovingOneCentimetreOrHalfADegreeApartAreSeparated) {
   // A pairwise test separates two planes when the motion difference displaces the weaker
   // plane's N keypoints by d with N (d / sigma)^2 well above lambda_2 (sigma ~ 5-8 mm per
