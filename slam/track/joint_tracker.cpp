@@ -329,7 +329,30 @@ TrackResult JointTracker::track(const TrackInput& in) {
       // well-tracked frame every segment sits near the mean and would otherwise be a coin toss.
       const double Enoise = cauchy(o.noise_floor_sigmas * o.photometric_weight, c_e) +
                             cauchy(o.noise_floor_sigmas, c_e);
-      const double Ehat = std::max({E_n > 0 ? E_sum / E_n : 0.0, Enoise, floorF});
+      double Eref = E_n > 0 ? E_sum / E_n : 0.0;
+      if (o.reference_median) {
+        // Pixel-weighted median of the segments' mean evidence: unlike the mean it is not
+        // raised by the moving segments themselves while they cover less than half the pixels.
+        std::vector<std::pair<double, double>> m;  // (mean evidence, pixels)
+        double total_px = 0;
+        for (int i = 0; i < nseg; ++i) {
+          const size_t k = static_cast<size_t>(i);
+          if (seg_cnt[k] > 0) {
+            m.push_back({seg_sum[k] / seg_cnt[k], seg_cnt[k]});
+            total_px += seg_cnt[k];
+          }
+        }
+        std::sort(m.begin(), m.end());
+        double acc = 0;
+        for (const auto& [e, n] : m) {
+          acc += n;
+          if (acc >= 0.5 * total_px) {
+            Eref = e;
+            break;
+          }
+        }
+      }
+      const double Ehat = std::max({Eref, Enoise, floorF});
 
       if (G) {
         // Linear coefficient per segment, in units of E^ per pixel share.

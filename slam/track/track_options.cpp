@@ -38,6 +38,7 @@ namespace tessera::track {
   X(bool, estimate_gamma)                    \
   X(double, static_threshold)                \
   X(double, kb)                              \
+  X(bool, reference_median)                  \
   X(double, noise_floor_sigmas)              \
   X(double, lambda_np)                       \
   X(double, lambda_reg)                      \

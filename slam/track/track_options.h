@@ -80,6 +80,9 @@ struct TrackOptions {
   /// pushed to dynamic (StaticFusion: 1.05 while the map is young, 1.5 afterwards; this solver
   /// is frame to frame, so the young-map value).
   double kb = 1.05;
+  /// kb's reference: false = the mean robust residual per pixel (StaticFusion), true = the
+  /// pixel-weighted median of the segments' mean residuals.
+  bool reference_median = false;
   /// Floor of kb's reference, in sigmas of the pre-weight noise model: a segment is judged
   /// against the frame's mean residual only when that mean exceeds the cost of residuals of
   /// this many sigmas. Without a floor a static, well-tracked frame puts every segment at the

@@ -2,7 +2,8 @@
 // real VGA frames (7-Scenes kitchen, TUM fr1/desk; skipped when the data is absent). The solver
 // runs at QVGA with 5 levels. Counters: median ms of the pyramid build (one frame), of the whole
 // solve and of every level (l0 = finest), Gauss-Newton iterations, and the error of the
-// estimated motion against the ground truth (mm, deg). Run: build/bin/bench_track
+// estimated motion against the ground truth (mm, deg), the static share. Run:
+// build/bin/bench_track [TESSERA_TRACK_OPTIONS=options.yaml]
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -111,14 +112,24 @@ const std::vector<Pair>& renderedPairs(bool big_box) {
 }
 
 void runTrack(benchmark::State& state, const std::vector<Pair>& pairs, bool estimate_gamma) {
+  // Argument: OpenCV threads (1: the CPU column is the whole work; 2: the target machine).
+  const int threads_before = cv::getNumThreads();
+  cv::setNumThreads(static_cast<int>(state.range(0)));
+  struct Restore {
+    int n;
+    ~Restore() { cv::setNumThreads(n); }
+  } restore{threads_before};
   if (pairs.empty()) {
     state.SkipWithError("data folder not found (set TESSERA_DATA)");
     return;
   }
-  track::TrackOptions o;
+  // TESSERA_TRACK_OPTIONS=file.yaml runs the benchmark with other solver options (tuning).
+  const char* yaml = std::getenv("TESSERA_TRACK_OPTIONS");
+  track::TrackOptions o =
+      yaml && *yaml ? track::TrackOptions::fromYaml(yaml) : track::TrackOptions();
   o.estimate_gamma = estimate_gamma;
   track::JointTracker tracker(o);
-  std::vector<double> total, pyramid, gn, terr, rerr;
+  std::vector<double> total, pyramid, gn, terr, rerr, share;
   std::vector<std::vector<double>> levels(static_cast<size_t>(o.pyramid_levels));
   std::size_t k = 0;
   for (auto _ : state) {
@@ -140,6 +151,7 @@ void runTrack(benchmark::State& state, const std::vector<Pair>& pairs, bool esti
       levels[l].push_back(r.timings.level_ms[l]);
     }
     gn.push_back(r.gauss_newton_iterations);
+    share.push_back(r.static_share);
     terr.push_back(testing::translationError(r.T_prev_cur, p.truth) * 1000.0);
     rerr.push_back(testing::rotationErrorDeg(r.T_prev_cur, p.truth));
   }
@@ -151,6 +163,7 @@ void runTrack(benchmark::State& state, const std::vector<Pair>& pairs, bool esti
   state.counters["gn_iter"] = median(gn);
   state.counters["t_err_mm"] = median(terr);
   state.counters["r_err_deg"] = median(rerr);
+  state.counters["static_share"] = median(share);
 }
 
 void BM_TrackRenderedStatic(benchmark::State& s) { runTrack(s, renderedPairs(false), true); }
@@ -166,12 +179,16 @@ void BM_DenseStaticTumFr1Desk(benchmark::State& s) {
   runTrack(s, realPairs("tum-fr1-desk-9"), false);
 }
 
-BENCHMARK(BM_TrackRenderedStatic)->Unit(benchmark::kMillisecond)->MinTime(1.0);
-BENCHMARK(BM_TrackRenderedBigBox)->Unit(benchmark::kMillisecond)->MinTime(1.0);
-BENCHMARK(BM_Track7ScenesKitchen)->Unit(benchmark::kMillisecond)->MinTime(1.0);
-BENCHMARK(BM_TrackTumFr1Desk)->Unit(benchmark::kMillisecond)->MinTime(1.0);
-BENCHMARK(BM_DenseStatic7ScenesKitchen)->Unit(benchmark::kMillisecond)->MinTime(1.0);
-BENCHMARK(BM_DenseStaticTumFr1Desk)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_TrackRenderedStatic)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_TrackRenderedBigBox)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_Track7ScenesKitchen)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_TrackTumFr1Desk)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_DenseStatic7ScenesKitchen)
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(1.0);
+BENCHMARK(BM_DenseStaticTumFr1Desk)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 
 }  // namespace
 
