@@ -217,8 +217,8 @@ void runRun(const RunArgs& a) {
     if (!prior.empty()) in.odometry = prior[k];
     const system::FrameResult r = slam.track(in);
     trajectory.push_back(r.stamp, r.pose);
-    eval::writeLabelImage((fs::path(labels_dir) / (datasets::formatStamp(r.stamp) + ".png")).string(),
-                          r.labels);
+    eval::writeLabelImage(
+        (fs::path(labels_dir) / (datasets::formatStamp(r.stamp) + ".png")).string(), r.labels);
     const auto named = r.timings.named();
     if (stage_ms.empty()) stage_ms.resize(named.size());
     for (std::size_t s = 0; s < named.size(); ++s) stage_ms[s].push_back(named[s].second);
@@ -247,9 +247,8 @@ void runRun(const RunArgs& a) {
   progress.finish();
 
   const std::string traj_path = (fs::path(a.out) / "trajectory.txt").string();
-  datasets::writeTumTrajectory(traj_path, trajectory,
-                               "tessera run --variant " + system::variantName(variant) + " " +
-                                   a.dir);
+  datasets::writeTumTrajectory(
+      traj_path, trajectory, "tessera run --variant " + system::variantName(variant) + " " + a.dir);
 
   // ---- evaluation -------------------------------------------------------------------------
   nlohmann::ordered_json ev;
@@ -306,15 +305,12 @@ void runRun(const RunArgs& a) {
   j["prior"] = prior_path.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(prior_path);
   j["start_pose"] = start_source;
   const core::Intrinsics& K = seq.intrinsics().K;
-  j["intrinsics"] = {{"fx", K.fx}, {"fy", K.fy}, {"cx", K.cx}, {"cy", K.cy},
-                     {"width", K.width}, {"height", K.height}};
+  j["intrinsics"] = {{"fx", K.fx}, {"fy", K.fy},       {"cx", K.cx},
+                     {"cy", K.cy}, {"width", K.width}, {"height", K.height}};
   j["threads"] = cv::getNumThreads();
-  j["frames"] = {{"first", first},
-                 {"last", last - 1},
-                 {"count", n},
-                 {"sequence_frames", seq.size()},
-                 {"tracked", tracked},
-                 {"fallback", fallbacks}};
+  j["frames"] = {{"first", first},     {"last", last - 1},
+                 {"count", n},         {"sequence_frames", seq.size()},
+                 {"tracked", tracked}, {"fallback", fallbacks}};
   nlohmann::ordered_json timings;
   const auto names = system::StageTimings{}.named();
   for (std::size_t s = 0; s < names.size(); ++s) {
@@ -335,9 +331,8 @@ void runRun(const RunArgs& a) {
   fs::path name = fs::path(a.dir);
   if (name.filename().empty()) name = name.parent_path();
   std::printf("%s %s: %zu frames (%zu tracked), %.1f fps, median %.1f ms/frame%s -> %s\n",
-              system::variantName(variant).c_str(), name.filename().c_str(), n,
-              tracked, wall_s > 0 ? n / wall_s : 0.0, total.median, summary_eval.c_str(),
-              a.out.c_str());
+              system::variantName(variant).c_str(), name.filename().c_str(), n, tracked,
+              wall_s > 0 ? n / wall_s : 0.0, total.median, summary_eval.c_str(), a.out.c_str());
 }
 
 }  // namespace
@@ -345,13 +340,16 @@ void runRun(const RunArgs& a) {
 void registerRunCommand(CLI::App& app) {
   auto a = std::make_shared<RunArgs>();
   CLI::App* c = app.add_subcommand(
-      "run", "Run the SLAM pipeline (or a peer) on a TUM-layout sequence: trajectory, labels, "
-             "run.json, evaluation against ground truth");
-  c->add_option("SEQ_DIR", a->dir, "sequence folder (rgb.txt, depth.txt; real, synthetic, augmented)")
+      "run",
+      "Run the SLAM pipeline (or a peer) on a TUM-layout sequence: trajectory, labels, "
+      "run.json, evaluation against ground truth");
+  c->add_option("SEQ_DIR", a->dir,
+                "sequence folder (rgb.txt, depth.txt; real, synthetic, augmented)")
       ->required();
   c->add_option("--out", a->out, "output folder (trajectory.txt, labels/, run.json)")->required();
   std::string variants;
-  for (const std::string& v : system::variantNames()) variants += (variants.empty() ? "" : ", ") + v;
+  for (const std::string& v : system::variantNames())
+    variants += (variants.empty() ? "" : ", ") + v;
   CLI::Option* v = c->add_option("--variant", a->variant, "method variant: " + variants)
                        ->check(CLI::IsMember(system::variantNames()))
                        ->capture_default_str();

@@ -57,9 +57,9 @@ OpenCvOdometry::OpenCvOdometry(bool icp, const core::Intrinsics& K,
                                const OpenCvOdometryOptions& o) {
   o.validate();
   if (!K.isValid()) throw core::ParameterError("OpenCvOdometry: invalid intrinsics");
-  const cv::Mat camera = (cv::Mat_<float>(3, 3) << static_cast<float>(K.fx), 0.f,
-                          static_cast<float>(K.cx), 0.f, static_cast<float>(K.fy),
-                          static_cast<float>(K.cy), 0.f, 0.f, 1.f);
+  const cv::Mat camera =
+      (cv::Mat_<float>(3, 3) << static_cast<float>(K.fx), 0.f, static_cast<float>(K.cx), 0.f,
+       static_cast<float>(K.fy), static_cast<float>(K.cy), 0.f, 0.f, 1.f);
   if (icp) {
     auto p = cv::rgbd::RgbdICPOdometry::create(
         camera, static_cast<float>(o.min_depth), static_cast<float>(o.max_depth),
@@ -84,8 +84,9 @@ void OpenCvOdometry::reset() { previous_.release(); }
 
 std::optional<core::SE3> OpenCvOdometry::track(const cv::Mat& bgr, const cv::Mat& depth) {
   if (bgr.type() != CV_8UC3 || depth.type() != CV_32FC1 || bgr.size() != depth.size()) {
-    throw core::ParameterError("OpenCvOdometry::track: expected CV_8UC3 colour and CV_32FC1 "
-                               "depth of the same size");
+    throw core::ParameterError(
+        "OpenCvOdometry::track: expected CV_8UC3 colour and CV_32FC1 "
+        "depth of the same size");
   }
   cv::Mat grey;
   cv::cvtColor(bgr, grey, cv::COLOR_BGR2GRAY);

@@ -67,9 +67,14 @@ void wholeFrameSegmentation(const cv::Mat& depth, segment::FrameSegmentation& s)
 }  // namespace
 
 std::vector<std::pair<const char*, double>> StageTimings::named() const {
-  return {{"segment", segment},         {"features", features}, {"matching", matching},
-          {"association", association}, {"multimotion", multimotion},
-          {"pyramid", pyramid},         {"track", track},       {"labels", labels},
+  return {{"segment", segment},
+          {"features", features},
+          {"matching", matching},
+          {"association", association},
+          {"multimotion", multimotion},
+          {"pyramid", pyramid},
+          {"track", track},
+          {"labels", labels},
           {"total", total}};
 }
 
@@ -97,20 +102,22 @@ struct System::State {
   std::unique_ptr<OpenCvOdometry> peer;
 };
 
-System::System(const SystemOptions& options, const core::Intrinsics& K,
-               const core::SE3& start_pose)
+System::System(const SystemOptions& options, const core::Intrinsics& K, const core::SE3& start_pose)
     : options_(options.variantAdjusted()), K_(K), state_(std::make_unique<State>()) {
   options_.validate();
   if (!K_.isValid()) throw core::ParameterError("System: invalid intrinsics");
   state_->start_pose = start_pose;
   const Variant v = options_.variant;
-  if (variantSegments(v)) state_->segmenter = std::make_unique<segment::FrameSegmenter>(options_.segment);
+  if (variantSegments(v))
+    state_->segmenter = std::make_unique<segment::FrameSegmenter>(options_.segment);
   if (variantUsesMultimotion(v)) {
     state_->extractor = std::make_unique<motion::FeatureExtractor>(options_.features);
   }
-  if (variantUsesDenseSolver(v)) state_->tracker = std::make_unique<track::JointTracker>(options_.track);
+  if (variantUsesDenseSolver(v))
+    state_->tracker = std::make_unique<track::JointTracker>(options_.track);
   if (v == Variant::kOpenCvRgbd || v == Variant::kOpenCvRgbdIcp) {
-    state_->peer = std::make_unique<OpenCvOdometry>(v == Variant::kOpenCvRgbdIcp, K_, options_.opencv);
+    state_->peer =
+        std::make_unique<OpenCvOdometry>(v == Variant::kOpenCvRgbdIcp, K_, options_.opencv);
   }
 }
 
@@ -123,8 +130,8 @@ FrameResult System::track(const FrameInput& in) {
   FrameResult r;
   r.stamp = in.stamp;
   r.index = s.frames++;
-  const std::string where = "frame " + std::to_string(r.index) + " (stamp " +
-                            std::to_string(in.stamp) + ")";
+  const std::string where =
+      "frame " + std::to_string(r.index) + " (stamp " + std::to_string(in.stamp) + ")";
 
   if (in.bgr.type() != CV_8UC3 || in.bgr.cols != K_.width || in.bgr.rows != K_.height) {
     throw core::ParameterError(where + ": colour must be CV_8UC3 of the intrinsics' size " +
@@ -134,11 +141,11 @@ FrameResult System::track(const FrameInput& in) {
     throw core::ParameterError(where + ": depth must be CV_32FC1 of the colour image's size");
   }
   if (variantNeedsPrior(variant) && !in.odometry) {
-    throw core::InputError(where, "variant " + variantName(variant) +
-                                      " needs an odometry pose for every frame");
+    throw core::InputError(
+        where, "variant " + variantName(variant) + " needs an odometry pose for every frame");
   }
-  const cv::Mat depth = in.depth.empty() ? cv::Mat(in.bgr.size(), CV_32FC1, cv::Scalar(0.f))
-                                         : in.depth;
+  const cv::Mat depth =
+      in.depth.empty() ? cv::Mat(in.bgr.size(), CV_32FC1, cv::Scalar(0.f)) : in.depth;
   const int valid = countValidDepth(depth);
   r.valid_depth_share = static_cast<double>(valid) / (depth.rows * depth.cols);
   const bool depth_ok = valid > 0 && r.valid_depth_share >= options_.min_valid_depth_fraction;
@@ -270,9 +277,8 @@ FrameResult System::track(const FrameInput& in) {
       s.plane_ids.update(&assoc, seg.planes.size());
       r.timings.association = msSince(t0);
       t0 = Clock::now();
-      const motion::MultimotionResult mm =
-          motion::segmentMultimotion(s.seg_ref, seg, s.feat_ref, feat_cur, matches, assoc,
-                                     options_.multimotion, prior_T);
+      const motion::MultimotionResult mm = motion::segmentMultimotion(
+          s.seg_ref, seg, s.feat_ref, feat_cur, matches, assoc, options_.multimotion, prior_T);
       r.timings.multimotion = msSince(t0);
       body_of_plane = mm.body_of_plane;
       priors.body_of_plane = mm.body_of_plane;
@@ -320,8 +326,8 @@ FrameResult System::track(const FrameInput& in) {
       }
     } else {
       r.tracked = false;
-      r.fallback = "solver not valid (" + tr.message + "): " +
-                   (ti.odometry ? "odometry prior" : "warm start");
+      r.fallback = "solver not valid (" + tr.message +
+                   "): " + (ti.odometry ? "odometry prior" : "warm start");
     }
   } else if (s.has_reference) {
     T = fallbackMotion("no reference with depth");
@@ -345,7 +351,8 @@ FrameResult System::track(const FrameInput& in) {
       ids.resize(seg.planes.size());
       for (std::size_t i = 0; i < ids.size(); ++i) ids[i] = static_cast<int>(i);
     }
-    const std::vector<int> track_of_plane = s.body_tracks.update(ids, body_of_plane, dynamic, pixels);
+    const std::vector<int> track_of_plane =
+        s.body_tracks.update(ids, body_of_plane, dynamic, pixels);
     r.labels = labelsFromGamma(seg, gamma, thr, track_of_plane);
     std::set<int> distinct;
     for (int id : track_of_plane) {

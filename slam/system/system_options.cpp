@@ -1,5 +1,6 @@
 #include "slam/system/system_options.h"
 
+#include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -7,7 +8,6 @@
 #include <cstdio>
 #include <fstream>
 #include <functional>
-#include <unistd.h>
 #include <vector>
 
 #include "slam/core/atomic_file.h"
@@ -192,8 +192,8 @@ void applyBy(O& o, const YAML::Node& node, const std::vector<Field<O>>& fields,
       std::string valid;
       for (const Field<O>& f : fields) valid += (valid.empty() ? "" : ", ") + f.name;
       for (const std::string& s : skip) valid += ", " + s;
-      throw core::InputError(path, "unknown key '" + section + "." + key + "' (valid: " + valid +
-                                       ")");
+      throw core::InputError(path,
+                             "unknown key '" + section + "." + key + "' (valid: " + valid + ")");
     }
   }
 }
@@ -288,10 +288,10 @@ SystemOptions SystemOptions::fromYaml(const std::string& path) {
         applyBy(o.opencv, v, opencvFields(), path, key);
       } else if (key == "multimotion") {
         applyBy(o.multimotion, v, multimotionFields(), path, key, {"plane", "prior"});
-        if (v["plane"]) applyBy(o.multimotion.plane, v["plane"], planeMotionFields(), path,
-                                "multimotion.plane");
-        if (v["prior"]) applyBy(o.multimotion.prior, v["prior"], bodyPriorFields(), path,
-                                "multimotion.prior");
+        if (v["plane"])
+          applyBy(o.multimotion.plane, v["plane"], planeMotionFields(), path, "multimotion.plane");
+        if (v["prior"])
+          applyBy(o.multimotion.prior, v["prior"], bodyPriorFields(), path, "multimotion.prior");
       } else {
         throw core::InputError(path, "unknown key '" + key +
                                          "' (valid: variant, min_valid_depth_fraction, "

@@ -104,10 +104,13 @@ void runPipeline(benchmark::State& state, const Sequence& s, system::Variant var
     for (const auto& [name, ms] : r.timings.named()) sums[name] += ms;
     ++frames;
   }
-  for (const auto& [name, sum] : sums) state.counters[name + "_ms"] = sum / std::max<std::size_t>(frames, 1);
+  for (const auto& [name, sum] : sums)
+    state.counters[name + "_ms"] = sum / std::max<std::size_t>(frames, 1);
 }
 
-void BM_Synthetic(benchmark::State& state, system::Variant v) { runPipeline(state, synthetic(), v); }
+void BM_Synthetic(benchmark::State& state, system::Variant v) {
+  runPipeline(state, synthetic(), v);
+}
 void BM_Kitchen(benchmark::State& state, system::Variant v) {
   runPipeline(state, real("7scenes-kitchen-1000", 60), v);
 }
@@ -118,14 +121,28 @@ void BM_Fr1Desk(benchmark::State& state, system::Variant v) {
 }  // namespace
 
 using tessera::system::Variant;
-BENCHMARK_CAPTURE(BM_Synthetic, ours_prior, Variant::kOursPrior)->Unit(benchmark::kMillisecond)->Iterations(39);
-BENCHMARK_CAPTURE(BM_Synthetic, dense_static, Variant::kDenseStatic)->Unit(benchmark::kMillisecond)->Iterations(39);
-BENCHMARK_CAPTURE(BM_Synthetic, sf_like, Variant::kSfLike)->Unit(benchmark::kMillisecond)->Iterations(39);
-BENCHMARK_CAPTURE(BM_Synthetic, opencv_rgbd, Variant::kOpenCvRgbd)->Unit(benchmark::kMillisecond)->Iterations(39);
-BENCHMARK_CAPTURE(BM_Synthetic, opencv_rgbdicp, Variant::kOpenCvRgbdIcp)->Unit(benchmark::kMillisecond)->Iterations(39);
+BENCHMARK_CAPTURE(BM_Synthetic, ours_prior, Variant::kOursPrior)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(39);
+BENCHMARK_CAPTURE(BM_Synthetic, dense_static, Variant::kDenseStatic)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(39);
+BENCHMARK_CAPTURE(BM_Synthetic, sf_like, Variant::kSfLike)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(39);
+BENCHMARK_CAPTURE(BM_Synthetic, opencv_rgbd, Variant::kOpenCvRgbd)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(39);
+BENCHMARK_CAPTURE(BM_Synthetic, opencv_rgbdicp, Variant::kOpenCvRgbdIcp)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(39);
 BENCHMARK_CAPTURE(BM_Kitchen, ours, Variant::kOurs)->Unit(benchmark::kMillisecond)->Iterations(59);
-BENCHMARK_CAPTURE(BM_Kitchen, opencv_rgbd, Variant::kOpenCvRgbd)->Unit(benchmark::kMillisecond)->Iterations(59);
+BENCHMARK_CAPTURE(BM_Kitchen, opencv_rgbd, Variant::kOpenCvRgbd)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(59);
 BENCHMARK_CAPTURE(BM_Fr1Desk, ours, Variant::kOurs)->Unit(benchmark::kMillisecond)->Iterations(8);
-BENCHMARK_CAPTURE(BM_Fr1Desk, opencv_rgbd, Variant::kOpenCvRgbd)->Unit(benchmark::kMillisecond)->Iterations(8);
+BENCHMARK_CAPTURE(BM_Fr1Desk, opencv_rgbd, Variant::kOpenCvRgbd)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(8);
 
 BENCHMARK_MAIN();

@@ -84,7 +84,8 @@ TEST(CliRun, WritesTrajectoryLabelsAndRunJsonAndEvaluates) {
   for (const char* stage : {"segment", "features", "multimotion", "pyramid", "track", "total"}) {
     EXPECT_GT(j["timings_ms"][stage]["median"].get<double>(), 0.0) << stage;
     EXPECT_GE(j["timings_ms"][stage]["p95"].get<double>(),
-              j["timings_ms"][stage]["median"].get<double>()) << stage;
+              j["timings_ms"][stage]["median"].get<double>())
+        << stage;
   }
   EXPECT_GT(j["fps"].get<double>(), 0.0);
   EXPECT_GT(j["peak_rss_mb"].get<double>(), 10.0);
@@ -111,7 +112,8 @@ TEST(CliRun, OursPriorBeatsPriorOnly) {
 
 TEST(CliRun, FrameRangeStartsAtTheGroundTruthOfItsFirstFrame) {
   const std::string out = tessera::testing::makeTempDir("cli-run-frames");
-  const CliRun r = run("run " + sequence() + " --out " + out + " --variant opencv-rgbd --frames 5:12");
+  const CliRun r =
+      run("run " + sequence() + " --out " + out + " --variant opencv-rgbd --frames 5:12");
   ASSERT_EQ(r.code, 0) << r.out;
   const std::vector<std::string> traj = dataLines(out + "/trajectory.txt");
   ASSERT_EQ(traj.size(), 7u);
@@ -124,7 +126,8 @@ TEST(CliRun, FrameRangeStartsAtTheGroundTruthOfItsFirstFrame) {
   EXPECT_EQ(j["variant"], "opencv-rgbd");
   EXPECT_TRUE(j["prior"].is_null());
   // A second run into the same folder with fewer frames leaves no stale label image.
-  ASSERT_EQ(run("run " + sequence() + " --out " + out + " --variant prior-only --frames 0:3").code, 0);
+  ASSERT_EQ(run("run " + sequence() + " --out " + out + " --variant prior-only --frames 0:3").code,
+            0);
   EXPECT_EQ(pngCount(out + "/labels"), 3u);
 }
 

@@ -11,9 +11,7 @@
 namespace tessera::system {
 namespace {
 
-double rotationDeg(const core::SE3& T) {
-  return T.log().tail<3>().norm() * 180.0 / M_PI;
-}
+double rotationDeg(const core::SE3& T) { return T.log().tail<3>().norm() * 180.0 / M_PI; }
 
 class OpenCvPeer : public ::testing::TestWithParam<bool> {
  protected:
@@ -25,7 +23,8 @@ class OpenCvPeer : public ::testing::TestWithParam<bool> {
 
 TEST_P(OpenCvPeer, ReturnsTheEgocentricMotionPrevFromCur) {
   // 3 cm forward, 2 cm sideways, 1.5 deg yaw: a fast 30 Hz robot step.
-  const core::SE3 motion = core::SE3::exp((core::Vec6() << 0.02, 0.0, 0.03, 0.0, 0.026, 0.0).finished());
+  const core::SE3 motion =
+      core::SE3::exp((core::Vec6() << 0.02, 0.0, 0.03, 0.0, 0.026, 0.0).finished());
   const testing::RenderedPair p = testing::renderPair(renderer(), motion);
   OpenCvOdometry odo(GetParam(), p.K);
   EXPECT_FALSE(odo.track(p.prev.bgr, p.prev.depth).has_value());  // first frame
@@ -40,7 +39,9 @@ TEST_P(OpenCvPeer, ReturnsTheEgocentricMotionPrevFromCur) {
 }
 
 INSTANTIATE_TEST_SUITE_P(RgbdAndRgbdIcp, OpenCvPeer, ::testing::Values(false, true),
-                         [](const auto& param_info) { return param_info.param ? "RgbdIcp" : "Rgbd"; });
+                         [](const auto& param_info) {
+                           return param_info.param ? "RgbdIcp" : "Rgbd";
+                         });
 
 TEST(OpenCvPeerConversion, RtMatrixRoundTrip) {
   const core::SE3 T = core::SE3::exp((core::Vec6() << 0.1, -0.2, 0.3, 0.05, -0.02, 0.1).finished());

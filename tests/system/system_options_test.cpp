@@ -1,11 +1,12 @@
 // SystemOptions: YAML with nested stage sections, errors naming file and key, variant
 // adjustments, JSON of every parameter.
+#include "slam/system/system_options.h"
+
 #include <gtest/gtest.h>
 
 #include <fstream>
 
 #include "slam/core/error.h"
-#include "slam/system/system_options.h"
 #include "tests/testing/test_data.h"
 
 namespace tessera::system {
@@ -30,16 +31,16 @@ std::string errorOf(const std::string& text) {
 }
 
 TEST(SystemOptions, NestedSectionsOverrideTheirStages) {
-  const SystemOptions o = SystemOptions::fromYaml(writeYaml(
-      "variant: sf-like\n"
-      "min_valid_depth_fraction: 0.1\n"
-      "segment: {min_plane_pixels: 2000, superpixel_size: 20}\n"
-      "features: {max_features: 500, noise_sigma_px: 2.0}\n"
-      "matching: {ratio: 0.7}\n"
-      "association: {max_plane_distance: 0.05}\n"
-      "multimotion: {lambda_2: 25, plane: {lambda_h: 1000}, prior: {min_inliers: 8}}\n"
-      "track: {static_threshold: 0.6, pyramid_levels: 4}\n"
-      "opencv: {max_depth: 5.0}\n"));
+  const SystemOptions o = SystemOptions::fromYaml(
+      writeYaml("variant: sf-like\n"
+                "min_valid_depth_fraction: 0.1\n"
+                "segment: {min_plane_pixels: 2000, superpixel_size: 20}\n"
+                "features: {max_features: 500, noise_sigma_px: 2.0}\n"
+                "matching: {ratio: 0.7}\n"
+                "association: {max_plane_distance: 0.05}\n"
+                "multimotion: {lambda_2: 25, plane: {lambda_h: 1000}, prior: {min_inliers: 8}}\n"
+                "track: {static_threshold: 0.6, pyramid_levels: 4}\n"
+                "opencv: {max_depth: 5.0}\n"));
   EXPECT_EQ(o.variant, Variant::kSfLike);
   EXPECT_DOUBLE_EQ(o.min_valid_depth_fraction, 0.1);
   EXPECT_EQ(o.segment.min_plane_pixels, 2000);
@@ -87,8 +88,8 @@ TEST(SystemOptions, JsonHasEveryStageAndTheVariant) {
   o.variant = Variant::kDenseStatic;
   const nlohmann::ordered_json j = o.toJson();
   EXPECT_EQ(j["variant"], "dense-static");
-  for (const char* k : {"segment", "features", "matching", "association", "multimotion", "track",
-                        "opencv"}) {
+  for (const char* k :
+       {"segment", "features", "matching", "association", "multimotion", "track", "opencv"}) {
     EXPECT_TRUE(j.contains(k)) << k;
   }
   EXPECT_EQ(j["track"]["estimate_gamma"], false);  // as run

@@ -1,13 +1,14 @@
 // The System facade on a short synthetic dynamic sequence: every variant runs and follows the
 // label convention, prior-only reproduces the prior, frames without depth fall back cleanly,
 // results do not depend on the thread count.
+#include "slam/system/system.h"
+
 #include <gtest/gtest.h>
 
 #include <opencv2/core.hpp>
 
 #include "eval/ate.h"
 #include "slam/core/error.h"
-#include "slam/system/system.h"
 #include "synthetic_sequence.h"
 
 namespace tessera::system {
@@ -58,7 +59,8 @@ TEST(System, EveryVariantRunsAndFollowsTheLabelConvention) {
       for (int v = 0; v < d.rows; ++v) {
         for (int u = 0; u < d.cols; ++u) {
           const bool valid = d.at<float>(v, u) > 0.f;
-          ASSERT_EQ(f.labels.at<std::uint16_t>(v, u) == 65535, !valid) << name << " " << u << "," << v;
+          ASSERT_EQ(f.labels.at<std::uint16_t>(v, u) == 65535, !valid)
+              << name << " " << u << "," << v;
         }
       }
     }
