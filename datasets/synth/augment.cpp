@@ -15,6 +15,7 @@
 #include "datasets/synth/scene_model.h"
 #include "datasets/synth/scene_yaml.h"
 #include "datasets/synth/seeds.h"
+#include "datasets/synth/sequence_writer.h"
 #include "datasets/tum_sequence.h"
 #include "datasets/tum_trajectory.h"
 #include "slam/core/atomic_file.h"
@@ -26,23 +27,6 @@ namespace tessera::synth {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-
-// generator.cpp keeps its PNG writer file-local; this is the same four lines (encode, then
-// write atomically) so that a crash never leaves a truncated PNG.
-void writePng(const std::string& path, const cv::Mat& image, int level) {
-  std::vector<uchar> buf;
-  if (!cv::imencode(".png", image, buf, {cv::IMWRITE_PNG_COMPRESSION, level})) {
-    throw core::InputError(path, "PNG encoding failed");
-  }
-  core::writeFileAtomically(path, std::string(buf.begin(), buf.end()));
-}
-
-std::string imageList(const std::vector<std::string>& names, const std::string& folder,
-                      const std::string& what) {
-  std::string s = "# " + what + "\n# written by tessera augment\n# timestamp filename\n";
-  for (const std::string& n : names) s += n.substr(0, n.size() - 4) + " " + folder + "/" + n + "\n";
-  return s;
-}
 
 /// The virtual-floor frame F: z up (the mean camera -y axis, since hand-held and robot
 /// cameras are held roughly upright), x the first camera's viewing direction on the floor,
@@ -231,8 +215,8 @@ cv::Mat compositeFrame(cv::Mat& depth, cv::Mat& bgr, const cv::Mat& rd, const cv
 AugmentResult augmentSequence(const AugmentOptions& o) {
   if (o.out_dir.empty()) throw core::ParameterError("augment: no output folder");
   if (o.objects < 0) throw core::ParameterError("augment: --objects must be >= 0");
-  if (o.png_compression < 0 || o.png_compression > 9)
-    throw core::ParameterError("augment: png_compression must be in [0, 9]");
+  if (o.png_compression != kPngFast && (o.png_compression < 0 || o.png_compression > 9))
+    throw core::ParameterError("augment: png_compression must be -1 (fast) or in [0, 9]");
   if (!(o.min_distance > 0.0 && o.max_distance >= o.min_distance))
     throw core::ParameterError("augment: need 0 < min_distance <= max_distance");
   const datasets::TumSequence seq(o.sequence_dir);
@@ -272,6 +256,7 @@ AugmentResult augmentSequence(const AugmentOptions& o) {
   std::vector<core::Trajectory> objects(model.objectCount());
   std::vector<std::string> names;
   std::vector<render::MeshInstance> all, moving;
+  std::vector<unsigned char> png;
   SensorOptions sensor_opt = o.sensor;
   sensor_opt.shadows = false;        // cast on the composite below
   sensor_opt.exposure_drift = false;  // the real frames carry their own exposure
@@ -291,44 +276,28 @@ AugmentResult augmentSequence(const AugmentOptions& o) {
     datasets::TumFrame frame = seq.loadFrame(i);
     render::RenderOutput r = renderer.render(moving, T_F_c[i], K);
     if (o.sensor_noise) {
-      std::mt19937_64 rng(deriveSeed(o.seed, "frame", static_cast<std::uint64_t>(i)));
-      sensor.applyDepth(r.depth, cv::Mat(), K, rng);
-      SensorModel colour(sensor_opt);
-      colour.applyColour(r.rgb, rng);
+      sensor.applyDepth(r.depth, cv::Mat(), K, deriveSeed(o.seed, "frame", i));
+      sensor.applyColour(r.rgb, deriveSeed(o.seed, "colour", i), 1.0);
     }
     cv::Mat mask = compositeFrame(frame.depth, frame.rgb, r.depth, r.rgb, r.instance, fb,
                                   o.sensor.edge_jump_rel);
     cv::Mat surface = r.surface.clone();
     surface.setTo(0, mask == 0);
-    cv::Mat depth16(frame.depth.size(), CV_16U);
-    std::size_t valid = 0, dynamic = 0;
-    for (int v = 0; v < depth16.rows; ++v) {
-      const float* z = frame.depth.ptr<float>(v);
-      const auto* m = mask.ptr<std::uint16_t>(v);
-      auto* d = depth16.ptr<std::uint16_t>(v);
-      for (int u = 0; u < depth16.cols; ++u) {
-        const double raw = std::round(static_cast<double>(z[u]) * kDepthScale);
-        d[u] = raw > 0 && raw <= 65535 ? static_cast<std::uint16_t>(raw) : 0;
-        if (d[u] != 0) {
-          ++valid;
-          dynamic += m[u] != 0;
-        }
-      }
-    }
-    const double share = valid > 0 ? static_cast<double>(dynamic) / valid : 0.0;
+    cv::Mat depth16;
+    const double share = toDepth16(frame.depth, mask, kDepthScale, depth16);
     result.dynamic_share.push_back(share);
     result.dynamic_share_mean += share / static_cast<double>(n);
     result.dynamic_share_max = std::max(result.dynamic_share_max, share);
     const std::string name = datasets::formatStamp(stamp) + ".png";
     names.push_back(name);
-    writePng(dir + "/rgb/" + name, frame.rgb, o.png_compression);
-    writePng(dir + "/depth/" + name, depth16, o.png_compression);
-    writePng(dir + "/masks/" + name, mask, o.png_compression);
-    writePng(dir + "/surfaces/" + name, surface, o.png_compression);
+    writePng(dir + "/rgb/" + name, frame.rgb, o.png_compression, png);
+    writePng(dir + "/depth/" + name, depth16, o.png_compression, png);
+    writePng(dir + "/masks/" + name, mask, o.png_compression, png);
+    writePng(dir + "/surfaces/" + name, surface, o.png_compression, png);
   }
 
-  core::writeFileAtomically(dir + "/rgb.txt", imageList(names, "rgb", "color images"));
-  core::writeFileAtomically(dir + "/depth.txt", imageList(names, "depth", "depth maps"));
+  core::writeFileAtomically(dir + "/rgb.txt", formatImageList(names, "rgb", "color images", "tessera augment"));
+  core::writeFileAtomically(dir + "/depth.txt", formatImageList(names, "depth", "depth maps", "tessera augment"));
   datasets::writeTumTrajectory(dir + "/groundtruth.txt", gt,
                                "camera-to-world ground truth of " + o.sequence_dir +
                                    " at the frame stamps (tessera augment)");

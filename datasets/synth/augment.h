@@ -50,8 +50,8 @@ struct AugmentOptions {
   /// Optional scene YAML (scene_yaml.h) whose objects and people replace the generated ones;
   /// their coordinates are in the virtual-floor frame described in docs/synth.md.
   std::string scene_file;
-  /// PNG compression level 0-9.
-  int png_compression = 1;
+  /// PNG compression: kPngFast (-1, sequence_writer.h) or a zlib level 0-9.
+  int png_compression = -1;
 };
 
 struct AugmentResult {

@@ -18,6 +18,8 @@
 #include "datasets/synth/scene_model.h"
 #include "datasets/synth/scene_yaml.h"
 #include "datasets/synth/seeds.h"
+#include "datasets/synth/sensor_model.h"
+#include "datasets/synth/sequence_writer.h"
 #include "datasets/synth/work_queue.h"
 #include "datasets/tum_trajectory.h"
 #include "slam/core/atomic_file.h"
@@ -49,13 +51,6 @@ void removeStaleOutputs(const std::string& dir) {
   }
 }
 
-void writePng(const std::string& path, const cv::Mat& image, int level, std::vector<uchar>& buf) {
-  if (!cv::imencode(".png", image, buf, {cv::IMWRITE_PNG_COMPRESSION, level})) {
-    throw core::InputError(path, "PNG encoding failed");
-  }
-  core::writeFileAtomically(path, std::string(buf.begin(), buf.end()));
-}
-
 /// Camera-frame normals per pixel for the sensor's grazing-angle dropout: exact from the
 /// surface planes for planar faces, from back-projected neighbours elsewhere (people).
 cv::Mat cameraNormals(const cv::Mat& depth, const cv::Mat& surface,
@@ -85,22 +80,6 @@ cv::Mat cameraNormals(const cv::Mat& depth, const cv::Mat& surface,
     }
   }
   return normals;
-}
-
-/// The exposure gain of every frame: the sensor model's random walk, drawn once in frame order
-/// from its own stream so that frames can be processed in any order.
-std::vector<double> exposureGains(const SensorOptions& o, std::uint64_t seed, int n) {
-  std::vector<double> gains(static_cast<std::size_t>(n), 1.0);
-  if (!o.exposure_drift) return gains;
-  std::mt19937_64 rng(deriveSeed(seed, "exposure"));
-  std::normal_distribution<double> normal(0.0, 1.0);
-  double g = 1.0;
-  for (double& x : gains) {
-    g = std::clamp(g + o.exposure_step * normal(rng), 1.0 - o.exposure_range,
-                   1.0 + o.exposure_range);
-    x = g;
-  }
-  return gains;
 }
 
 /// One frame in flight. Jobs are recycled (FreeJobs) so that the render buffers, the 16-bit
@@ -155,49 +134,22 @@ void processFrame(const FrameContext& c, FrameJob& job) {
   cv::Mat& depth = job.out.depth;
   cv::Mat& rgb = job.out.rgb;
   if (scene.sensor_enabled) {
-    SensorOptions o = scene.sensor;
-    o.exposure_drift = false;  // applied below from the precomputed walk
-    SensorModel sensor(o);
-    std::mt19937_64 rng(deriveSeed(scene.seed, "frame", static_cast<std::uint64_t>(job.index)));
-    const cv::Mat normals = o.grazing_dropout
+    const SensorModel sensor(scene.sensor);
+    const std::uint64_t i = static_cast<std::uint64_t>(job.index);
+    const cv::Mat normals = scene.sensor.grazing_dropout
                                 ? cameraNormals(depth, job.out.surface, job.plane_normals, *c.K)
                                 : cv::Mat();
-    sensor.applyDepth(depth, normals, *c.K, rng);
-    const double gain = (*c.gains)[static_cast<std::size_t>(job.index)];
-    if (gain != 1.0) rgb.convertTo(rgb, -1, gain);
-    sensor.applyColour(rgb, rng);
-  }
-  cv::Mat& depth16 = job.depth16;
-  depth16.create(depth.size(), CV_16U);
-  std::size_t valid = 0, dynamic = 0;
-  for (int v = 0; v < depth.rows; ++v) {
-    const float* z = depth.ptr<float>(v);
-    const auto* m = job.out.instance.ptr<std::uint16_t>(v);
-    auto* d = depth16.ptr<std::uint16_t>(v);
-    for (int u = 0; u < depth.cols; ++u) {
-      const double raw = std::round(static_cast<double>(z[u]) * kDepthScale);
-      d[u] = raw > 0 && raw <= 65535 ? static_cast<std::uint16_t>(raw) : 0;
-      if (d[u] != 0) {
-        ++valid;
-        dynamic += m[u] != 0;
-      }
-    }
+    sensor.applyDepth(depth, normals, *c.K, deriveSeed(scene.seed, "frame", i));
+    // The exposure walk was drawn up front (SensorModel::exposureWalk): frames run in any order.
+    sensor.applyColour(rgb, deriveSeed(scene.seed, "colour", i), (*c.gains)[i]);
   }
   (*c.dynamic_share)[static_cast<std::size_t>(job.index)] =
-      valid > 0 ? static_cast<double>(dynamic) / static_cast<double>(valid) : 0.0;
+      toDepth16(depth, job.out.instance, kDepthScale, job.depth16);
+  cv::Mat& depth16 = job.depth16;
   writePng(c.dir + "/rgb/" + job.name, rgb, c.png_level, job.png);
   writePng(c.dir + "/depth/" + job.name, depth16, c.png_level, job.png);
   writePng(c.dir + "/masks/" + job.name, job.out.instance, c.png_level, job.png);
   writePng(c.dir + "/surfaces/" + job.name, job.out.surface, c.png_level, job.png);
-}
-
-std::string imageList(const std::vector<std::string>& names, const std::string& folder,
-                      const std::string& what) {
-  std::string s = "# " + what + "\n# written by tessera synth\n# timestamp filename\n";
-  for (const std::string& n : names) {
-    s += n.substr(0, n.size() - 4) + " " + folder + "/" + n + "\n";
-  }
-  return s;
 }
 
 }  // namespace
@@ -207,8 +159,8 @@ std::string priorFileName(double drift) { return fmt::format("drift-{}.txt", dri
 GenerationResult generateSequence(const Scene& input, const GeneratorOptions& opt) {
   const Clock::time_point t0 = Clock::now();
   if (opt.out_dir.empty()) throw core::ParameterError("synth: no output folder");
-  if (opt.png_compression < 0 || opt.png_compression > 9) {
-    throw core::ParameterError("synth: png_compression must be in [0, 9]");
+  if (opt.png_compression != kPngFast && (opt.png_compression < 0 || opt.png_compression > 9)) {
+    throw core::ParameterError("synth: png_compression must be -1 (fast) or in [0, 9]");
   }
   const int threads = resolveThreads(opt.threads);
   const SceneModel model(input, threads);
@@ -225,7 +177,10 @@ GenerationResult generateSequence(const Scene& input, const GeneratorOptions& op
   for (const char* sub : {"rgb", "depth", "masks", "surfaces", "objects", "prior"}) {
     core::ensureDirectory(opt.out_dir + "/" + sub);
   }
-  const std::vector<double> gains = exposureGains(scene.sensor, scene.seed, n);
+  const std::vector<double> gains =
+      scene.sensor_enabled ? SensorModel(scene.sensor).exposureWalk(deriveSeed(scene.seed, "exposure"), n)
+                           : std::vector<double>(static_cast<std::size_t>(n), 1.0);
+  result.exposure_gain = gains;
   render::Renderer renderer;
   result.setup_seconds = secondsSince(t0);
 
@@ -283,8 +238,8 @@ GenerationResult generateSequence(const Scene& input, const GeneratorOptions& op
   result.dynamic_share_mean = n > 0 ? sum / n : 0.0;
 
   const std::string& dir = opt.out_dir;
-  core::writeFileAtomically(dir + "/rgb.txt", imageList(names, "rgb", "color images"));
-  core::writeFileAtomically(dir + "/depth.txt", imageList(names, "depth", "depth maps"));
+  core::writeFileAtomically(dir + "/rgb.txt", formatImageList(names, "rgb", "color images", "tessera synth"));
+  core::writeFileAtomically(dir + "/depth.txt", formatImageList(names, "depth", "depth maps", "tessera synth"));
   datasets::writeTumTrajectory(
       dir + "/groundtruth.txt", gt,
       "camera-to-world ground truth (tessera synth, scene " + scene.name + ")");

@@ -41,9 +41,10 @@ struct GeneratorOptions {
   /// Worker threads for sensor model, encoding and writing; 0 = hardware_concurrency. The
   /// output does not depend on it.
   int threads = 0;
-  /// PNG compression level 0-9. 1: about 2x faster to encode than the default 3 and within
-  /// ~10 % of its size on noisy sensor images.
-  int png_compression = 1;
+  /// PNG compression: kPngFast (-1, sequence_writer.h: SUB filter, zlib level 1, RLE), ~2.5x
+  /// faster to encode than level 1 with libpng's adaptive filters for ~1 % larger files; or a
+  /// zlib level 0-9.
+  int png_compression = -1;
   /// Called on the calling thread with (frames finished, total) as frames complete.
   std::function<void(std::size_t, std::size_t)> progress;
 };
@@ -55,6 +56,9 @@ struct GenerationResult {
   std::vector<double> dynamic_share;
   double dynamic_share_mean = 0.0;
   double dynamic_share_max = 0.0;
+  /// Per frame: the sensor model's exposure gain applied to the colour image (1 when the
+  /// sensor model or its exposure drift is off).
+  std::vector<double> exposure_gain;
   /// Wall time of the whole generation and of the scene set-up (textures, meshes), seconds.
   double seconds = 0.0;
   double setup_seconds = 0.0;

@@ -107,6 +107,12 @@ std::string formatSceneJson(const SceneJsonInputs& in) {
                             {"mean", round6(r.dynamic_share_mean)},
                             {"max", round6(r.dynamic_share_max)},
                             {"per_frame", per_frame}};
+  Json gains = Json::array();
+  for (const double g : r.exposure_gain) gains.push_back(round6(g));
+  j["exposure_gain"] = Json{{"definition",
+                             "sensor-model exposure gain multiplying the colour image, per frame "
+                             "(1 = none)"},
+                            {"per_frame", gains}};
   return j.dump(1) + "\n";
 }
 

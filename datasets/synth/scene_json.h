@@ -14,7 +14,7 @@ struct SceneJsonInputs {
   const SceneModel* model = nullptr;
   const GenerationResult* result = nullptr;
   int frames = 0;
-  int png_compression = 1;
+  int png_compression = -1;
   /// render::Renderer::description() (the rasteriser decides the exact bits).
   std::string renderer;
 };

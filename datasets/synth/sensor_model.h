@@ -4,9 +4,11 @@
 // with depth, lateral jitter at edges, disparity quantisation, missing depth out of range, at
 // grazing angles and in the projector's shadow beside occluding edges, colour noise and a slowly
 // drifting exposure. Every effect can be switched off; all defaults are on.
+#include <cmath>
 #include <cstdint>
 #include <opencv2/core.hpp>
 #include <random>
+#include <vector>
 
 #include "slam/core/intrinsics.h"
 
@@ -52,23 +54,51 @@ struct SensorOptions {
   double exposure_range = 0.12;
 };
 
-/// Stateful across frames (exposure gain); owns no RNG: the caller passes a seeded engine.
+/// Noise comes from counter-based streams (fast_random.h) keyed by (seed, stage, row), so the
+/// result depends only on the seed, never on the thread count or on which pixels are valid in
+/// other rows. The exposure walk is the only state across frames: either stepped per call
+/// (applyColour with an engine) or computed up front for a whole sequence (exposureWalk), so a
+/// generator can process frames in any order.
 class SensorModel {
  public:
   explicit SensorModel(const SensorOptions& opt = {}) : opt_(opt) {}
 
   /// Turns ideal camera-z depth (CV_32F metres, 0 = nothing) and per-pixel surface normals in
-  /// the camera frame (CV_32FC3, optional: empty = no grazing dropout) into sensor depth, in place.
+  /// the camera frame (CV_32FC3, optional: empty = no grazing dropout) into sensor depth, in
+  /// place. Random draws: two rounded shifts from one 64-bit draw per pixel (lateral), one
+  /// normal per surviving pixel (axial), one uniform per pixel at a grazing angle.
   void applyDepth(cv::Mat& depth, const cv::Mat& normals_cam, const core::Intrinsics& K,
-                  std::mt19937_64& rng) const;
-  /// Adds colour noise and the current exposure gain to an 8-bit BGR image, in place, and
-  /// advances the exposure random walk by one frame.
+                  std::uint64_t seed) const;
+  /// As above with the seed drawn from `rng`.
+  void applyDepth(cv::Mat& depth, const cv::Mat& normals_cam, const core::Intrinsics& K,
+                  std::mt19937_64& rng) const {
+    applyDepth(depth, normals_cam, K, rng());
+  }
+  /// Multiplies an 8-bit BGR image by the exposure gain `gain` (1 = none) and adds colour noise
+  /// (if on), in place, rounding once. Does not touch the model's own walk.
+  void applyColour(cv::Mat& bgr, std::uint64_t seed, double gain) const;
+  /// Advances the model's exposure walk by one frame (a normal step from `rng`), then applies
+  /// it and the colour noise (seeded from `rng`) to `bgr`.
   void applyColour(cv::Mat& bgr, std::mt19937_64& rng);
 
+  /// The exposure gain of frames 0..n-1 of a sequence: the walk of stepExposure from 1, its
+  /// steps drawn from its own stream of `seed` (all 1 when exposure_drift is off).
+  std::vector<double> exposureWalk(std::uint64_t seed, int n) const;
+  /// One step of the walk from `gain` with a standard normal variate `z`, clamped to the range.
+  double stepExposure(double gain, double z) const;
+
   /// sigma(z) of the axial model, metres.
-  double axialSigma(double z) const { return opt_.axial_a + opt_.axial_b * (z - opt_.axial_z0) * (z - opt_.axial_z0); }
+  double axialSigma(double z) const {
+    return opt_.axial_a + opt_.axial_b * (z - opt_.axial_z0) * (z - opt_.axial_z0);
+  }
   /// Depth after disparity quantisation at focal length f (pixels).
-  double quantise(double z, double f) const;
+  double quantise(double z, double f) const {
+    if (z <= 0.0) return z;
+    const double fb = f * opt_.baseline_m;
+    // floor(x + 0.5) = round(x) for the positive disparities here, and inlines.
+    const double q = std::floor(fb / z * opt_.subpixel_steps + 0.5) / opt_.subpixel_steps;
+    return q > 0.0 ? fb / q : 0.0;
+  }
   double exposureGain() const { return gain_; }
   const SensorOptions& options() const { return opt_; }
 

@@ -10,10 +10,12 @@
 #include <random>
 #include <string>
 
+#include "datasets/synth/fast_random.h"
 #include "datasets/synth/generator.h"
 #include "datasets/synth/presets.h"
 #include "datasets/synth/scene_model.h"
 #include "datasets/synth/sensor_model.h"
+#include "datasets/synth/sequence_writer.h"
 #include "slam/render/renderer.h"
 
 namespace {
@@ -89,40 +91,70 @@ void BM_RenderVga(benchmark::State& state) {
 }
 BENCHMARK(BM_RenderVga)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// The sensor model on one frame: depth (lateral jitter, shadows, axial noise, quantisation,
+// range) and colour (exposure gain, noise); the copies of the ideal images are included.
 void BM_SensorModelVga(benchmark::State& state) {
   Frame& f = frame();
   synth::SensorOptions o;
   o.grazing_dropout = false;  // the generator's normals are not part of the sensor model
+  const synth::SensorModel sensor(o);
   std::uint64_t seed = 1;
+  cv::Mat depth, rgb;
   for (auto _ : state) {
-    cv::Mat depth = f.out.depth.clone(), rgb = f.out.rgb.clone();
-    synth::SensorModel sensor(o);
-    std::mt19937_64 rng(seed++);
-    sensor.applyDepth(depth, cv::Mat(), f.model.intrinsics(), rng);
-    sensor.applyColour(rgb, rng);
+    f.out.depth.copyTo(depth);
+    f.out.rgb.copyTo(rgb);
+    sensor.applyDepth(depth, cv::Mat(), f.model.intrinsics(), seed);
+    sensor.applyColour(rgb, seed + 1, 1.01);
+    seed += 2;
     benchmark::DoNotOptimize(depth.data);
   }
 }
 BENCHMARK(BM_SensorModelVga)->Unit(benchmark::kMillisecond);
 
+// Cost of one standard normal variate: the old std::normal_distribution on mt19937_64 against
+// the ziggurat on SplitMix64 (fast_random.h).
+void BM_NormalStd(benchmark::State& state) {
+  std::mt19937_64 rng(1);
+  std::normal_distribution<double> normal;
+  double sum = 0.0;
+  for (auto _ : state) sum += normal(rng);
+  benchmark::DoNotOptimize(sum);
+}
+BENCHMARK(BM_NormalStd);
+void BM_NormalZiggurat(benchmark::State& state) {
+  synth::SplitMix64 rng(1);
+  const synth::Ziggurat normal;
+  double sum = 0.0;
+  for (auto _ : state) sum += normal(rng);
+  benchmark::DoNotOptimize(sum);
+}
+BENCHMARK(BM_NormalZiggurat);
+
+// The four PNGs of a frame at compression state.range(0): -1 = synth::kPngFast (SUB filter,
+// zlib level 1, RLE), 1 = zlib level 1 with libpng's adaptive filters (the former default).
 void BM_PngEncodeVga(benchmark::State& state) {
   Frame& f = frame();
   cv::Mat rgb = f.out.rgb.clone();
-  cv::Mat depth16;
-  f.out.depth.convertTo(depth16, CV_16U, 5000.0);
+  synth::SensorModel().applyColour(rgb, 1, 1.0);  // noisy like a generated frame
+  cv::Mat depth = f.out.depth.clone(), depth16;
+  synth::SensorModel().applyDepth(depth, cv::Mat(), f.model.intrinsics(), 2);
+  depth.convertTo(depth16, CV_16U, 5000.0);
   std::vector<uchar> buf;
-  const std::vector<int> level1{cv::IMWRITE_PNG_COMPRESSION, 1};
+  const int level = static_cast<int>(state.range(0));
+  const std::vector<int> params = level == synth::kPngFast
+                                      ? std::vector<int>{}
+                                      : std::vector<int>{cv::IMWRITE_PNG_COMPRESSION, level};
   std::size_t bytes = 0;
   for (auto _ : state) {
     bytes = 0;
     for (const cv::Mat* m : {&rgb, &depth16, &f.out.instance, &f.out.surface}) {
-      cv::imencode(".png", *m, buf, level1);
+      cv::imencode(".png", *m, buf, params);
       bytes += buf.size();
     }
   }
   state.counters["kB_per_frame"] = static_cast<double>(bytes) / 1024.0;
 }
-BENCHMARK(BM_PngEncodeVga)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PngEncodeVga)->Arg(synth::kPngFast)->Arg(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -13,6 +13,7 @@
 #include "datasets/tum_sequence.h"
 #include "datasets/tum_trajectory.h"
 #include "slam/core/atomic_file.h"
+#include "slam/core/error.h"
 #include "slam/core/intrinsics.h"
 #include "tests/testing/test_data.h"
 
@@ -185,6 +186,57 @@ TEST(Augment, SameSeedSameBytes) {
     ++compared;
   }
   EXPECT_GT(compared, 4 * kFrames);
+}
+
+// --scene: the file's objects and people replace the generated ones, in the virtual-floor frame
+// F (here: x = the camera's viewing direction = world z, z up = world -y, origin 1 m below the
+// first camera); its room, furniture and camera are ignored.
+TEST(Augment, SceneFileSuppliesTheObjects) {
+  const std::string seq = writeWallSequence();
+  const std::string out = testing::makeTempDir("augment_scene");
+  const std::string yaml = out + "/../augment_scene.yaml";
+  core::writeFileAtomically(yaml,
+                            "name: mine\n"
+                            "camera:\n"
+                            "  path: [{t: 0, x: 0, y: 0, yaw: 0}, {t: 1, x: 0, y: 0, yaw: 0}]\n"
+                            "furniture:\n"
+                            "  - {name: ignored, size: [1, 1, 1], position: [1.5, 0, 0]}\n"
+                            "objects:\n"
+                            "  - name: crate\n"
+                            "    boxes: [{size: [0.4, 0.6, 1.2], texture: cardboard}]\n"
+                            "    path: [{t: 0, x: 1.5, y: 0, yaw: 0}, {t: 1, x: 1.5, y: 0, yaw: 0}]\n");
+  AugmentOptions o = idealOptions(seq, out);
+  o.scene_file = yaml;
+  o.objects = 5;  // ignored: the file decides
+  const AugmentResult r = augmentSequence(o);
+  EXPECT_GT(r.dynamic_share_mean, 0.05);
+  const datasets::TumSequence aug(out);
+  for (std::size_t i = 0; i < aug.size(); ++i) {
+    const datasets::TumFrame f = aug.loadFrame(i);
+    const std::string name = fs::path(aug.frame(i).rgb_path).filename().string();
+    const cv::Mat mask = cv::imread(out + "/masks/" + name, cv::IMREAD_UNCHANGED);
+    double max_id = 0;
+    cv::minMaxLoc(mask, nullptr, &max_id);
+    EXPECT_EQ(max_id, 1.0) << "one object only";
+    // The camera slides 2 cm per frame along world x; the crate's front face (x = -0.2 in its
+    // frame, facing the camera) stays at z = 1.3 m, under the image centre row.
+    EXPECT_EQ(mask.at<std::uint16_t>(kH / 2, kW / 2), 1) << i;
+    EXPECT_NEAR(f.depth.at<float>(kH / 2, kW / 2), 1.3f, 1e-3) << i;
+  }
+  EXPECT_FALSE(fs::exists(out + "/objects/2.txt"));
+  // The object's world pose: F's origin (0, 1, 0) plus 1.5 m along world z.
+  const core::Trajectory obj = datasets::readTumTrajectory(out + "/objects/1.txt");
+  ASSERT_EQ(obj.size(), static_cast<std::size_t>(kFrames));
+  EXPECT_LT((obj[0].pose.translation() - core::Vec3(0.0, 1.0, 1.5)).norm(), 1e-9);
+  // A missing file is an input error naming it.
+  o.scene_file = out + "/none.yaml";
+  o.out_dir = testing::makeTempDir("augment_scene_missing");
+  try {
+    augmentSequence(o);
+    FAIL() << "no error";
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("none.yaml"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Augment, TumFr1Desk9) {

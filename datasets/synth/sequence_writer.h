@@ -1,0 +1,35 @@
+#pragma once
+// The image files and lists shared by `tessera synth` (generator.h) and `tessera augment`
+// (augment.h), so both write byte-compatible sequences the same way: PNGs encoded in memory and
+// written atomically (a crash never leaves a truncated PNG), TUM image lists, and the 16-bit
+// depth conversion with the dynamic share of valid pixels.
+#include <cstddef>
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+namespace tessera::synth {
+
+/// PNG compression "fast": libpng's SUB filter, zlib level 1 and the Z_RLE strategy (OpenCV's
+/// speed-tuned path). On the generator's VGA frames it encodes the four images ~2.5x faster
+/// than level 1 with libpng's adaptive filters (which tries every filter on every row) for ~1 %
+/// larger files. Levels 0-9 select zlib's level with libpng's default (adaptive) filtering.
+constexpr int kPngFast = -1;
+
+/// Encodes `image` (8-bit 1/3-channel or 16-bit 1-channel) as PNG at `level` (kPngFast or
+/// 0-9) into `buffer` (reused across calls) and writes it atomically to `path`. Throws
+/// core::ParameterError for a bad level, core::InputError naming the path on failure.
+void writePng(const std::string& path, const cv::Mat& image, int level,
+              std::vector<unsigned char>& buffer);
+
+/// A TUM image list (rgb.txt / depth.txt): a header naming `what` and `tool`, then "stamp
+/// folder/name" per image, the stamp being the name without ".png".
+std::string formatImageList(const std::vector<std::string>& names, const std::string& folder,
+                            const std::string& what, const std::string& tool);
+
+/// Converts metric depth (CV_32F, 0 = invalid) to 16-bit PNG units (`scale` per metre, 0 also
+/// for depth beyond 65535 units) into `depth16`, and returns the share of valid pixels whose
+/// `instance` id (CV_16U) is not 0 (0 when no pixel is valid).
+double toDepth16(const cv::Mat& depth, const cv::Mat& instance, double scale, cv::Mat& depth16);
+
+}  // namespace tessera::synth
