@@ -390,9 +390,10 @@ TrackResult JointTracker::track(const TrackInput& in) {
       last_irls_iterations = 0;
       // The level's Gauss-Newton budget is shared by its alternations: the first alternations
       // get an equal share, the last one what is left.
-      const int share_it = std::max(1, o.max_irls_iterations / o.iterations_per_level);
+      const int level_budget = l == 0 ? o.finest_max_irls_iterations : o.max_irls_iterations;
+      const int share_it = std::max(1, level_budget / o.iterations_per_level);
       const int budget = it + 1 == o.iterations_per_level
-                             ? std::max(1, o.max_irls_iterations - level_iterations)
+                             ? std::max(1, level_budget - level_iterations)
                              : share_it;
       for (int k = 0; k < budget; ++k) {
         NormalEquations ne = normalEquations(px, Lp, T, c, gamma_px, o, &r);

@@ -21,6 +21,7 @@ namespace tessera::track {
   X(double, max_depth)                       \
   X(int, iterations_per_level)               \
   X(int, max_irls_iterations)                \
+  X(int, finest_max_irls_iterations)         \
   X(double, convergence_translation)         \
   X(double, convergence_rotation)            \
   X(double, gamma_settle)                    \
@@ -97,6 +98,7 @@ void TrackOptions::validate() const {
   require(positive(max_depth) && max_depth > min_depth, "max_depth", "must exceed min_depth");
   require(iterations_per_level >= 1, "iterations_per_level", "must be >= 1");
   require(max_irls_iterations >= 1, "max_irls_iterations", "must be >= 1");
+  require(finest_max_irls_iterations >= 1, "finest_max_irls_iterations", "must be >= 1");
   require(nonNegative(convergence_translation), "convergence_translation", "must be non-negative");
   require(nonNegative(convergence_rotation), "convergence_rotation", "must be non-negative");
   require(nonNegative(gamma_settle), "gamma_settle", "must be non-negative");

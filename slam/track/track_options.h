@@ -32,6 +32,10 @@ struct TrackOptions {
   /// Gauss-Newton iterations per xi step, each re-warping and re-weighting (StaticFusion: up to 6
   /// IRLS iterations).
   int max_irls_iterations = 6;
+  /// The same budget at the finest level, which costs 4x the next one and starts from its
+  /// converged estimate (measured with 6 instead of 3: the same motion within 0.15 mm on the
+  /// rendered and real pairs of bench_track, 10-40 % more time).
+  int finest_max_irls_iterations = 3;
   /// An xi step stops when the update is below both, m and rad (0.05 mm / 0.003 deg: a
   /// twentieth of the accuracy wanted from a frame pair, and Gauss-Newton's next step would be
   /// smaller still).
