@@ -30,8 +30,10 @@ struct AugmentOptions {
   int frames = 0;
   /// Distance of the stacks in front of the camera along its viewing direction, metres; each
   /// stack draws its own from this range so that stacks occlude each other at times.
-  double min_distance = 0.8;
-  double max_distance = 1.5;
+  /// 1.3-2.2 m: on 7-Scenes kitchen and TUM fr1/desk this gives a mean dynamic share of
+  /// ~30-50 % with peaks above 50 % (0.8-1.5 m gave 78 % mean, 98 % max: implausibly full).
+  double min_distance = 1.3;
+  double max_distance = 2.2;
   /// Amplitude of the sideways sway, metres, and its period, seconds: slow enough that a
   /// stack stays in view for most of the sequence yet moves relative to the background.
   double sway_amplitude = 0.4;

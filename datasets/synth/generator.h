@@ -41,9 +41,9 @@ struct GeneratorOptions {
   /// Worker threads for sensor model, encoding and writing; 0 = hardware_concurrency. The
   /// output does not depend on it.
   int threads = 0;
-  /// PNG compression: kPngFast (-1, sequence_writer.h: SUB filter, zlib level 1, RLE), ~2.5x
-  /// faster to encode than level 1 with libpng's adaptive filters for ~1 % larger files; or a
-  /// zlib level 0-9.
+  /// PNG compression: kPngFast (-1, sequence_writer.h: SUB filter, zlib level 1, RLE), ~2.3x
+  /// faster to encode than level 1 with libpng's adaptive filters and ~5 % smaller; or a zlib
+  /// level 0-9.
   int png_compression = -1;
   /// Called on the calling thread with (frames finished, total) as frames complete.
   std::function<void(std::size_t, std::size_t)> progress;

@@ -11,9 +11,10 @@
 namespace tessera::synth {
 
 /// PNG compression "fast": libpng's SUB filter, zlib level 1 and the Z_RLE strategy (OpenCV's
-/// speed-tuned path). On the generator's VGA frames it encodes the four images ~2.5x faster
-/// than level 1 with libpng's adaptive filters (which tries every filter on every row) for ~1 %
-/// larger files. Levels 0-9 select zlib's level with libpng's default (adaptive) filtering.
+/// speed-tuned path). On the generator's VGA frames it encodes the four images ~2.3x faster
+/// than level 1 with libpng's adaptive filters (which tries every filter on every row), and the
+/// files are ~5 % smaller (bench_synth: 662 vs 696 kB per frame). Levels 0-9 select zlib's level
+/// with libpng's default (adaptive) filtering.
 constexpr int kPngFast = -1;
 
 /// Encodes `image` (8-bit 1/3-channel or 16-bit 1-channel) as PNG at `level` (kPngFast or
