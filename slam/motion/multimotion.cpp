@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -27,12 +29,31 @@ void mergeDisconnectedBodies(PlaneGrouping& g, const std::vector<PlaneObservatio
     }
     return m;
   };
+  // A body takes part only if its own data fix its motion well (the largest translation
+  // standard deviation of its summed plane Hessians below merge_disconnected_max_sigma): a far
+  // face with few keypoints fits almost any motion, and testing it against every other body
+  // (not only its neighbours) would merge moving boxes into the background by chance.
+  auto identifiable = [&](const std::vector<int>& planes) {
+    if (planes.empty()) return false;
+    core::Mat6 H = core::Mat6::Zero();
+    for (int i : planes) H += motions[i].own_information;
+    const Eigen::LDLT<core::Mat6> ldlt(H);
+    if (ldlt.info() != Eigen::Success || !ldlt.isPositive()) return false;
+    const core::Mat6 C = ldlt.solve(core::Mat6::Identity());
+    const Eigen::SelfAdjointEigenSolver<core::Mat3> es(C.topLeftCorner<3, 3>());
+    const double max_var = es.eigenvalues().maxCoeff();
+    return std::isfinite(max_var) && max_var > 0 &&
+           std::sqrt(max_var) < opt.merge_disconnected_max_sigma;
+  };
   std::vector<std::vector<int>>& bodies = g.bodies;
   bool merged_any = false;
   for (;;) {
     const int M = static_cast<int>(bodies.size());
     std::vector<std::vector<int>> measured(M);
-    for (int m = 0; m < M; ++m) measured[m] = measuredOf(bodies[m]);
+    for (int m = 0; m < M; ++m) {
+      measured[m] = measuredOf(bodies[m]);
+      if (!identifiable(measured[m])) measured[m].clear();
+    }
     double best_f = std::numeric_limits<double>::infinity();
     int best_a = -1, best_b = -1;
     for (int a = 0; a < M; ++a) {

@@ -49,6 +49,8 @@ void MultimotionOptions::validate() const {
   require(max_iterations >= 1, "max_iterations", "must be >= 1");
   require(nonNegative(b_tolerance), "b_tolerance", "must be non-negative");
   require(nonNegative(weak_plane_margin), "weak_plane_margin", "must be non-negative");
+  require(nonNegative(merge_disconnected_max_sigma), "merge_disconnected_max_sigma",
+          "must be non-negative");
   require(nonNegative(min_coupling), "min_coupling", "must be non-negative");
 }
 

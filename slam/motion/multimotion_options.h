@@ -115,6 +115,12 @@ struct MultimotionOptions {
   /// largest body without it). Bodies of weak planes only are left alone (no evidence).
   /// false = the paper's bodies (components of E_p).
   bool merge_disconnected = true;
+  /// ... but only between bodies whose own planes fix their translation to this standard
+  /// deviation (largest eigenvalue of the translation block of the inverse summed Hessian), m.
+  /// 2 cm: a wall at 3.6 m with 150 keypoints qualifies (1.2 cm), a single box face at 3-4 m
+  /// with 10-50 keypoints does not (3-15 cm); testing such a face against every body finds one
+  /// it fits by chance (synthetic `overtake`: purity 0.90 -> 0.74 without this gate).
+  double merge_disconnected_max_sigma = 0.02;
   /// A plane whose motion is not measured joins the body of its best merged neighbour only if
   /// that body's f is lower than every other candidate body's by at least this (chi-square
   /// units; f is -2 log-likelihood, so 2 ln 9 = 4.39 is odds of 9:1, the confidence of b > 0.9).
