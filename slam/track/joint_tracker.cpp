@@ -359,7 +359,9 @@ TrackResult JointTracker::track(const TrackInput& in) {
         std::vector<double> rho_p(static_cast<size_t>(P), 0.0);
         for (const BodyTerm& b : bodies) {
           const core::Vec6 e = twistDifference(T, b.T);
-          const double rp = std::log1p(e.dot(b.A * e) / o.prior_chi2);
+          // Minus the agreement reward: a body that moves like the camera (within sqrt(chi2)
+          // sigma) is evidence FOR static, not merely no evidence against it.
+          const double rp = std::log1p(e.dot(b.A * e) / o.prior_chi2) - o.prior_agreement_reward;
           for (int i : b.planes) rho_p[static_cast<size_t>(i)] = rp;
         }
         for (int i = 0; i < nseg; ++i) {

@@ -48,6 +48,7 @@ namespace tessera::track {
   X(double, gamma_tolerance)                 \
   X(double, lambda_p)                        \
   X(double, prior_chi2)                      \
+  X(double, prior_agreement_reward)          \
   X(double, body_sigma_floor_translation)    \
   X(double, body_sigma_floor_rotation_deg)   \
   X(double, body_sigma_unknown_translation)  \
@@ -127,6 +128,7 @@ void TrackOptions::validate() const {
   require(nonNegative(gamma_tolerance), "gamma_tolerance", "must be non-negative");
   require(nonNegative(lambda_p), "lambda_p", "must be non-negative");
   require(positive(prior_chi2), "prior_chi2", "must be positive");
+  require(nonNegative(prior_agreement_reward), "prior_agreement_reward", "must be non-negative");
   require(positive(body_sigma_floor_translation), "body_sigma_floor_translation",
           "must be positive");
   require(positive(body_sigma_floor_rotation_deg), "body_sigma_floor_rotation_deg",

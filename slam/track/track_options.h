@@ -115,6 +115,13 @@ struct TrackOptions {
   /// (4 = 2 sigma: rho = 0.69 at 2 sigma, 1.6 at 4 sigma, so a body 3-4 sigma off the camera
   /// outweighs a segment's residual being merely average; 0.2 at 1 sigma).
   double prior_chi2 = 4.0;
+  /// Subtracted from rho in the gamma step (in lambda_p units): rho - reward < 0 for a body
+  /// closer than sqrt(chi2 (e^reward - 1)) sigma, so agreeing with the camera counts for static.
+  /// Equivalent to a larger static reward for planes with a body prior; 0 = the paper's
+  /// gamma rho only (default). Tried log 2 (sign change at 2 sigma): TUM fr1/desk-9 static share
+  /// 0.59 -> 0.91 and ATE 2.7 -> 2.1 mm, but push-clear-120 box IoU 0.82 -> 0.06 (stage 4's
+  /// unreliable box bodies get the wide "unknown" sigmas and then agree with the camera).
+  double prior_agreement_reward = 0.0;
   /// Standard-deviation floors added to the body covariance, m and deg: RANSAC covariances of
   /// 100+ ORB points are often sub-millimetre, which would make a 2 mm disagreement "10 sigma";
   /// 1 cm / 0.5 deg is the accuracy of a frame-to-frame ORB body fit at 2-4 m.
