@@ -102,16 +102,19 @@ const std::vector<Field<motion::RigidBodyPriorOptions>>& bodyPriorFields() {
 
 const std::vector<Field<motion::MultimotionOptions>>& multimotionFields() {
   using F = motion::MultimotionOptions;
-  static const std::vector<Field<F>> f = {field("lambda_1", &F::lambda_1),
-                                          field("lambda_2", &F::lambda_2),
-                                          field("tau", &F::tau),
-                                          field("merge_threshold", &F::merge_threshold),
-                                          field("check_unions", &F::check_unions),
-                                          field("weak_plane_margin", &F::weak_plane_margin),
-                                          field("max_iterations", &F::max_iterations),
-                                          field("b_tolerance", &F::b_tolerance),
-                                          field("min_coupling", &F::min_coupling),
-                                          field("parallel", &F::parallel)};
+  static const std::vector<Field<F>> f = {
+      field("lambda_1", &F::lambda_1),
+      field("lambda_2", &F::lambda_2),
+      field("tau", &F::tau),
+      field("merge_threshold", &F::merge_threshold),
+      field("check_unions", &F::check_unions),
+      field("merge_disconnected", &F::merge_disconnected),
+      field("merge_disconnected_max_sigma", &F::merge_disconnected_max_sigma),
+      field("weak_plane_margin", &F::weak_plane_margin),
+      field("max_iterations", &F::max_iterations),
+      field("b_tolerance", &F::b_tolerance),
+      field("min_coupling", &F::min_coupling),
+      field("parallel", &F::parallel)};
   return f;
 }
 
