@@ -170,6 +170,32 @@ TEST(CliSegment, FrameRangeAndBadArguments) {
   EXPECT_NE(no_gt.out.find("scene.json"), std::string::npos) << no_gt.out;
 }
 
+TEST(CliSegment, EvaluateScoresASyntheticSequence) {
+  // A tiny tessera synth sequence (3 frames, 160 x 120, ~1 s): metrics.json has every section
+  // and the numbers are within their ranges; the static body follows the camera.
+  const std::string seq = tessera::testing::makeTempDir("cli-segment-eval-seq");
+  const CliRun synth =
+      run("synth --preset transfer --out " + seq + " --frames 3 --width 160 --height 120");
+  ASSERT_EQ(synth.code, 0) << synth.out;
+  const std::string out = tessera::testing::makeTempDir("cli-segment-eval-out");
+  const CliRun r = run("segment " + seq + " --out " + out + " --evaluate --no-overlay");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("association: precision"), std::string::npos) << r.out;
+  std::ifstream in(out + "/metrics.json");
+  const nlohmann::json m = nlohmann::json::parse(in);
+  EXPECT_EQ(m.at("frames").get<int>(), 3);
+  EXPECT_EQ(m.at("min_face_pixels").get<int>(), 188);  // 3000 px at VGA, scaled by area
+  EXPECT_EQ(m.at("per_frame").size(), 3u);
+  for (const char* k : {"planes", "association", "rigid_bodies", "static_body", "moving_bodies"}) {
+    EXPECT_TRUE(m.contains(k)) << k;
+  }
+  const double recall = m.at("planes").at("recall").get<double>();
+  EXPECT_GE(recall, 0.0);
+  EXPECT_LE(recall, 1.0);
+  EXPECT_EQ(m.at("static_body").at("frames").get<int>(), 2);  // pairs, not frames
+  EXPECT_LT(m.at("static_body").at("median_error_m").get<double>(), 0.05);
+}
+
 TEST(CliSegment, CabinetKeyframes) {
   TESSERA_REQUIRE_DATA(seq, "tum-fr3-cabinet-keyframes");
   const std::string out = tessera::testing::makeTempDir("cli-segment-cabinet");
