@@ -123,10 +123,15 @@ struct TrackOptions {
   /// unreliable box bodies get the wide "unknown" sigmas and then agree with the camera).
   double prior_agreement_reward = 0.0;
   /// Standard-deviation floors added to the body covariance, m and deg: RANSAC covariances of
-  /// 100+ ORB points are often sub-millimetre, which would make a 2 mm disagreement "10 sigma";
-  /// 1 cm / 0.5 deg is the accuracy of a frame-to-frame ORB body fit at 2-4 m.
-  double body_sigma_floor_translation = 0.01;
-  double body_sigma_floor_rotation_deg = 0.5;
+  /// 100+ ORB points are often sub-millimetre, which would make a 1 mm disagreement "10 sigma".
+  /// 3 mm / 0.2 deg is the measured per-frame accuracy of stage 4's body priors (static body
+  /// 0.4-1.1 mm / <= 0.02 deg, boxes 0.7-5.9 mm / <= 0.15 deg on rendered scenes, docs/motion.md).
+  /// A looser floor hides moving boxes: at 30 Hz a box at 0.3 m/s moves 1 cm per frame, which a
+  /// 1 cm floor calls "1 sigma" (overtake: ATE 14.1 cm with 1 cm / 0.5 deg, 5.6 cm with this
+  /// default; push-clear 1.19 -> 0.81 cm; 7-Scenes kitchen 0-299 `ours` 6.95 -> 5.29 cm;
+  /// pass-behind 2.76 -> 3.55 cm is the one sequence that lost; docs/track.md).
+  double body_sigma_floor_translation = 0.003;
+  double body_sigma_floor_rotation_deg = 0.2;
   /// Sigmas used instead when a body has no covariance (all zero) or is not `reliable`, m / deg.
   double body_sigma_unknown_translation = 0.03;
   double body_sigma_unknown_rotation_deg = 1.5;
