@@ -113,6 +113,7 @@ struct BodyTerm {
   core::SE3 T;
   core::Mat6 A;
   std::vector<int> planes;
+  bool measured = false;  // reliable with a covariance (stage 4 measured its motion)
 };
 
 }  // namespace
@@ -196,12 +197,14 @@ TrackResult JointTracker::track(const TrackInput& in) {
   std::vector<int> body_of_plane(static_cast<size_t>(P), -1);
   if (G && !in.priors.body_of_plane.empty()) {
     for (const auto& b : in.priors.bodies) {
-      bodies.push_back({b.T,
-                        bodyInformation(b.covariance, b.reliable, o.body_sigma_floor_translation,
-                                        o.body_sigma_floor_rotation_deg * kDegToRad,
-                                        o.body_sigma_unknown_translation,
-                                        o.body_sigma_unknown_rotation_deg * kDegToRad),
-                        {}});
+      bodies.push_back(
+          {b.T,
+           bodyInformation(b.covariance, b.reliable, o.body_sigma_floor_translation,
+                           o.body_sigma_floor_rotation_deg * kDegToRad,
+                           o.body_sigma_unknown_translation,
+                           o.body_sigma_unknown_rotation_deg * kDegToRad),
+           {},
+           b.reliable && b.covariance.allFinite() && b.covariance.cwiseAbs().maxCoeff() > 0.0});
     }
     for (int i = 0; i < P; ++i) {
       const int b = in.priors.body_of_plane[static_cast<size_t>(i)];
@@ -357,19 +360,30 @@ TrackResult JointTracker::track(const TrackInput& in) {
       if (G) {
         // Linear coefficient per segment, in units of E^ per pixel share.
         std::vector<double> rho_p(static_cast<size_t>(P), 0.0);
+        std::vector<double> residual_w(static_cast<size_t>(P), 1.0);
         for (const BodyTerm& b : bodies) {
           const core::Vec6 e = twistDifference(T, b.T);
           // Minus the agreement reward: a body that moves like the camera (within sqrt(chi2)
-          // sigma) is evidence FOR static, not merely no evidence against it.
-          const double rp = std::log1p(e.dot(b.A * e) / o.prior_chi2) - o.prior_agreement_reward;
-          for (int i : b.planes) rho_p[static_cast<size_t>(i)] = rp;
+          // sigma) is evidence FOR static, not merely no evidence against it. The reliable
+          // reward only for bodies whose motion stage 4 measured.
+          const double d2 = e.dot(b.A * e);
+          double rp = std::log1p(d2 / o.prior_chi2) - o.prior_agreement_reward;
+          if (b.measured && o.reliable_agreement_reward > 0) {
+            rp -= o.reliable_agreement_reward * std::exp(-d2 / o.prior_chi2);
+          }
+          for (int i : b.planes) {
+            rho_p[static_cast<size_t>(i)] = rp;
+            if (b.measured) residual_w[static_cast<size_t>(i)] = o.reliable_plane_residual_weight;
+          }
         }
+        const double kb_sp = o.superpixel_kb > 0 ? o.superpixel_kb : o.kb;
         for (int i = 0; i < nseg; ++i) {
           const size_t k = static_cast<size_t>(i);
           if (seg_cnt[k] > 0) {
             gp.share[k] = share[k];
-            gp.linear[k] = seg_sum[k] / seg_cnt[k] / Ehat - o.lambda_np * o.kb +
-                           (i < P ? o.lambda_p * rho_p[k] : 0.0);
+            double lin = seg_sum[k] / seg_cnt[k] / Ehat - o.lambda_np * (i < P ? o.kb : kb_sp);
+            if (i < P && residual_w[k] != 1.0) lin *= residual_w[k];
+            gp.linear[k] = lin + (i < P ? o.lambda_p * rho_p[k] : 0.0);
           } else {
             gp.share[k] = 0.0;  // no evidence on this level: follows its neighbours
             gp.linear[k] = 0.0;

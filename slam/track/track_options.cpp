@@ -49,6 +49,9 @@ namespace tessera::track {
   X(double, lambda_p)                        \
   X(double, prior_chi2)                      \
   X(double, prior_agreement_reward)          \
+  X(double, reliable_agreement_reward)       \
+  X(double, reliable_plane_residual_weight)  \
+  X(double, superpixel_kb)                   \
   X(double, body_sigma_floor_translation)    \
   X(double, body_sigma_floor_rotation_deg)   \
   X(double, body_sigma_unknown_translation)  \
@@ -129,6 +132,11 @@ void TrackOptions::validate() const {
   require(nonNegative(lambda_p), "lambda_p", "must be non-negative");
   require(positive(prior_chi2), "prior_chi2", "must be positive");
   require(nonNegative(prior_agreement_reward), "prior_agreement_reward", "must be non-negative");
+  require(nonNegative(reliable_agreement_reward), "reliable_agreement_reward",
+          "must be non-negative");
+  require(nonNegative(reliable_plane_residual_weight), "reliable_plane_residual_weight",
+          "must be non-negative");
+  require(nonNegative(superpixel_kb), "superpixel_kb", "must be non-negative (0: kb)");
   require(positive(body_sigma_floor_translation), "body_sigma_floor_translation",
           "must be positive");
   require(positive(body_sigma_floor_rotation_deg), "body_sigma_floor_rotation_deg",

@@ -122,6 +122,18 @@ struct TrackOptions {
   /// 0.59 -> 0.91 and ATE 2.7 -> 2.1 mm, but push-clear-120 box IoU 0.82 -> 0.06 (stage 4's
   /// unreliable box bodies get the wide "unknown" sigmas and then agree with the camera).
   double prior_agreement_reward = 0.0;
+  /// The same reward, but only for planes whose body is `reliable` with a covariance (stage 4
+  /// measured its motion): such a body agreeing with xi_c within its covariance is evidence FOR
+  /// static. Unreliable bodies (which get the wide "unknown" sigmas and so always "agree") get
+  /// none. Shaped as reward x exp(-d^2 / chi2): full at d = 0, 37 % at 2 sigma. Off: 1.0 lifted
+  /// the 7-Scenes kitchen static share 0.49 -> 0.73 but dropped push-clear IoU 0.84 -> 0.06
+  /// (docs/track.md, "Static share on real data").
+  double reliable_agreement_reward = 0.0;
+  /// Weight of the residual evidence (a_i / E^ - lambda_np kb) of planes in a reliable body:
+  /// below 1, G_p dominates and the residual only breaks ties (1 = the residual counts fully).
+  double reliable_plane_residual_weight = 1.0;
+  /// kb for super-pixels (0: kb).
+  double superpixel_kb = 0.0;
   /// Standard-deviation floors added to the body covariance, m and deg: RANSAC covariances of
   /// 100+ ORB points are often sub-millimetre, which would make a 1 mm disagreement "10 sigma".
   /// 3 mm / 0.2 deg is the measured per-frame accuracy of stage 4's body priors (static body

@@ -205,6 +205,63 @@ TEST(JointTracker, StaticShareIsThePixelShareOfStaticSegments) {
   EXPECT_NEAR(r.prior_weight, TrackOptions().lambda_prior * (1.0 - r.static_share), 1e-12);
 }
 
+// Kinect-like axial noise (sigma 1.5 x the solver's own noise law, independent per pixel and per
+// frame) on the static scene: what real depth looks like to the residual rule.
+testing::TrackCase noisyStaticCase() {
+  testing::TrackCase c = staticCase();
+  cv::RNG rng(6);
+  const TrackOptions o;
+  for (cv::Mat* d : {&c.pair.prev.depth, &c.pair.cur.depth}) {
+    cv::Mat n = d->clone();
+    for (int v = 0; v < n.rows; ++v) {
+      float* z = n.ptr<float>(v);
+      for (int u = 0; u < n.cols; ++u) {
+        if (!(z[u] > 0)) continue;
+        const double dz = z[u] - o.depth_noise_z0;
+        z[u] +=
+            static_cast<float>(rng.gaussian(1.5 * (o.depth_noise_a + o.depth_noise_b * dz * dz)));
+      }
+    }
+    *d = n;
+  }
+  c.prev = FramePyramid::build(c.pair.prev.bgr, c.pair.prev.depth, c.pair.K, o);
+  c.cur = FramePyramid::build(c.pair.cur.bgr, c.pair.cur.depth, c.pair.K, o);
+  return c;
+}
+
+// The reliable-body agreement reward: a measured static body that agrees with the camera keeps
+// its planes static on noisy depth, while a measured moving box is still found.
+TEST(JointTracker, ReliableAgreementRewardKeepsNoisyStaticStaticAndFindsTheBox) {
+  TrackOptions o = tuned();
+  o.reliable_agreement_reward = 1.0;
+  {
+    const testing::TrackCase c = noisyStaticCase();
+    TrackInput in = c.input();
+    in.priors = c.priors();
+    in.odometry = c.pair.cameraMotion();
+    const TrackResult r = JointTracker(o).track(in);
+    ASSERT_TRUE(r.valid) << r.message;
+    EXPECT_GE(r.static_share, 0.95) << report(c, r);
+    EXPECT_LT(translationError(r.T_prev_cur, c.pair.cameraMotion()), 0.003) << report(c, r);
+  }
+  {
+    const testing::TrackCase& c = bigBoxCase();
+    TrackInput in = c.input();
+    in.priors = c.priors();
+    in.odometry = c.pair.cameraMotion();
+    const TrackResult r = JointTracker(o).track(in);
+    ASSERT_TRUE(r.valid) << r.message;
+    for (size_t i = 0; i < c.seg.planes.size(); ++i) {
+      if (c.gt_body[i] == 1) {
+        EXPECT_LT(r.gamma[i], 0.5) << i << "\n" << report(c, r);
+      }
+      if (c.gt_body[i] == 0) {
+        EXPECT_GE(r.gamma[i], 0.5) << i << "\n" << report(c, r);
+      }
+    }
+  }
+}
+
 TEST(JointTracker, NullOrMismatchedInputThrows) {
   const testing::TrackCase& c = staticCase();
   JointTracker tracker;
