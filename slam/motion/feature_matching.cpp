@@ -1,5 +1,7 @@
 #include "slam/motion/feature_matching.h"
 
+#include <cstdint>
+#include <cstring>
 #include <opencv2/core/hal/hal.hpp>
 
 namespace tessera::motion {
@@ -23,10 +25,31 @@ void offer(Best& best, int d, int index) {
 }
 
 // One pass over all descriptor pairs gives the best and second-best partner of every row of `a`
-// (in `b`) and of every row of `b` (in `a`); ties go to the lower index.
-void bestMatches(const cv::Mat& a, const cv::Mat& b, std::vector<Best>& of_a, std::vector<Best>& of_b) {
+// (in `b`) and of every row of `b` (in `a`); ties go to the lower index. 32-byte ORB rows are
+// compared as four 64-bit words (cv::hal::normHamming per pair costs a call and a generic loop);
+// other widths go through normHamming.
+__attribute__((always_inline)) inline void bestMatchesImpl(const cv::Mat& a, const cv::Mat& b,
+                                                           std::vector<Best>& of_a,
+                                                           std::vector<Best>& of_b) {
   of_a.assign(a.rows, Best{});
   of_b.assign(b.rows, Best{});
+  if (a.cols == 32) {
+    std::vector<std::uint64_t> wb(static_cast<std::size_t>(b.rows) * 4);
+    for (int j = 0; j < b.rows; ++j) std::memcpy(&wb[static_cast<std::size_t>(j) * 4], b.ptr<uchar>(j), 32);
+    for (int i = 0; i < a.rows; ++i) {
+      std::uint64_t wa[4];
+      std::memcpy(wa, a.ptr<uchar>(i), 32);
+      Best& bi = of_a[i];
+      const std::uint64_t* w = wb.data();
+      for (int j = 0; j < b.rows; ++j, w += 4) {
+        const int d = __builtin_popcountll(wa[0] ^ w[0]) + __builtin_popcountll(wa[1] ^ w[1]) +
+                      __builtin_popcountll(wa[2] ^ w[2]) + __builtin_popcountll(wa[3] ^ w[3]);
+        offer(bi, d, j);
+        offer(of_b[j], d, i);
+      }
+    }
+    return;
+  }
   for (int i = 0; i < a.rows; ++i) {
     const uchar* da = a.ptr<uchar>(i);
     for (int j = 0; j < b.rows; ++j) {
@@ -35,6 +58,25 @@ void bestMatches(const cv::Mat& a, const cv::Mat& b, std::vector<Best>& of_a, st
       offer(of_b[j], d, i);
     }
   }
+}
+
+#if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
+__attribute__((target("popcnt"))) void bestMatchesPopcnt(const cv::Mat& a, const cv::Mat& b,
+                                                         std::vector<Best>& of_a,
+                                                         std::vector<Best>& of_b) {
+  bestMatchesImpl(a, b, of_a, of_b);
+}
+#endif
+
+void bestMatches(const cv::Mat& a, const cv::Mat& b, std::vector<Best>& of_a, std::vector<Best>& of_b) {
+#if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
+  static const bool has_popcnt = __builtin_cpu_supports("popcnt");
+  if (has_popcnt) {
+    bestMatchesPopcnt(a, b, of_a, of_b);
+    return;
+  }
+#endif
+  bestMatchesImpl(a, b, of_a, of_b);
 }
 
 }  // namespace

@@ -1,6 +1,6 @@
 #pragma once
 // Stage 2b: matching ORB keypoints between consecutive frames (Hamming distance, Lowe ratio,
-// cross check). Brute force: with ~1000 features per frame it takes ~2 ms and is exactly
+// cross check). Brute force (64-bit popcount): with ~1000 features per frame ~2-4 ms, exactly
 // reproducible, which an approximate index is not.
 #include <vector>
 

@@ -2,7 +2,11 @@
 
 #include <chrono>
 #include <cmath>
+#include <exception>
+#include <future>
 #include <set>
+
+#include <opencv2/core/utility.hpp>
 
 #include "slam/core/error.h"
 #include "slam/motion/feature_matching.h"
@@ -260,25 +264,59 @@ FrameResult System::track(const FrameInput& in) {
   motion::FrameFeatures feat_cur;
   track::SegmentPriors priors;
   std::vector<int> body_of_plane(seg.planes.size(), -1);
-  if (s.extractor) {
-    t0 = Clock::now();
+  std::vector<motion::KeypointMatch> matches;
+  std::optional<motion::PlaneAssociation> assoc;
+  std::unique_ptr<track::FramePyramid> pyramid;
+  // Two independent chains after the segmentation: (features -> matching) and (association,
+  // pyramid). With more than one OpenCV thread the first runs on a second thread; each chain
+  // reads only this frame's inputs and the reference, so the result does not depend on it.
+  auto featureChain = [&] {
+    if (!s.extractor) return;
+    auto t = Clock::now();
     feat_cur = s.extractor->extract(in.bgr, depth, K_, seg);
-    r.timings.features = msSince(t0);
+    r.timings.features = msSince(t);
     if (can_estimate) {
-      t0 = Clock::now();
-      const std::vector<motion::KeypointMatch> matches =
-          motion::matchFeatures(s.feat_ref, feat_cur, options_.matching);
-      r.timings.matching = msSince(t0);
-      t0 = Clock::now();
+      t = Clock::now();
+      matches = motion::matchFeatures(s.feat_ref, feat_cur, options_.matching);
+      r.timings.matching = msSince(t);
+    }
+  };
+  auto otherChain = [&] {
+    auto t = Clock::now();
+    if (s.extractor && can_estimate) {
       std::optional<core::SE3> T_cur_prev;
       if (options_.association_uses_prior && prior_T) T_cur_prev = prior_T->inverse();
-      const motion::PlaneAssociation assoc = motion::associatePlanes(
-          s.seg_ref, seg, K_, options_.association, T_cur_prev, s.depth_ref);
-      s.plane_ids.update(&assoc, seg.planes.size());
-      r.timings.association = msSince(t0);
+      assoc = motion::associatePlanes(s.seg_ref, seg, K_, options_.association, T_cur_prev,
+                                      s.depth_ref);
+      r.timings.association = msSince(t);
+    }
+    t = Clock::now();
+    pyramid = std::make_unique<track::FramePyramid>(
+        track::FramePyramid::build(in.bgr, depth, K_, options_.track));
+    r.timings.pyramid = msSince(t);
+  };
+  if (s.extractor && cv::getNumThreads() > 1) {
+    std::future<void> features_done = std::async(std::launch::async, featureChain);
+    std::exception_ptr other_error;
+    try {
+      otherChain();
+    } catch (...) {
+      other_error = std::current_exception();
+    }
+    features_done.get();  // rethrows the feature chain's exception
+    if (other_error) std::rethrow_exception(other_error);
+  } else {
+    featureChain();
+    otherChain();
+  }
+  if (s.extractor) {
+    if (can_estimate) {
+      t0 = Clock::now();
+      s.plane_ids.update(&*assoc, seg.planes.size());
+      r.timings.association += msSince(t0);
       t0 = Clock::now();
       const motion::MultimotionResult mm = motion::segmentMultimotion(
-          s.seg_ref, seg, s.feat_ref, feat_cur, matches, assoc, options_.multimotion, prior_T);
+          s.seg_ref, seg, s.feat_ref, feat_cur, matches, *assoc, options_.multimotion, prior_T);
       r.timings.multimotion = msSince(t0);
       body_of_plane = mm.body_of_plane;
       priors.body_of_plane = mm.body_of_plane;
@@ -295,11 +333,6 @@ FrameResult System::track(const FrameInput& in) {
       s.plane_ids.update(nullptr, seg.planes.size());
     }
   }
-
-  t0 = Clock::now();
-  auto pyramid = std::make_unique<track::FramePyramid>(
-      track::FramePyramid::build(in.bgr, depth, K_, options_.track));
-  r.timings.pyramid = msSince(t0);
 
   core::SE3 T;
   bool measured = false;
