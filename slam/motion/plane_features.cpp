@@ -24,53 +24,30 @@ int scaledFeatures(int max_features, int width, int height) {
 
 }  // namespace
 
-namespace {
-
-// distributeKeypoints on indices: the selected indices of `kps` in output order.
-std::vector<int> distributeIndices(const std::vector<cv::KeyPoint>& kps, int max_features,
-                                   int width, int height, int grid_cols, int grid_rows) {
-  std::vector<int> order(kps.size());
-  for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
-  auto stronger = [&](int a, int b) {
-    if (strongerFirst(kps[a], kps[b])) return true;
-    if (strongerFirst(kps[b], kps[a])) return false;
-    return a < b;
-  };
-  std::sort(order.begin(), order.end(), stronger);
-  if (static_cast<int>(order.size()) <= max_features) return order;
+std::vector<cv::KeyPoint> distributeKeypoints(std::vector<cv::KeyPoint> kps, int max_features,
+                                              int width, int height, int grid_cols, int grid_rows) {
+  std::sort(kps.begin(), kps.end(), strongerFirst);
+  if (static_cast<int>(kps.size()) <= max_features) return kps;
   const int cells = grid_cols * grid_rows;
   const int quota = (max_features + cells - 1) / cells;
   std::vector<int> used(cells, 0);
-  std::vector<char> taken(order.size(), 0);
-  std::vector<int> out;
+  std::vector<char> taken(kps.size(), 0);
+  std::vector<cv::KeyPoint> out;
   out.reserve(max_features);
-  for (std::size_t r = 0; r < order.size() && static_cast<int>(out.size()) < max_features; ++r) {
-    const cv::KeyPoint& k = kps[order[r]];
-    const int cx = std::clamp(static_cast<int>(k.pt.x * grid_cols / width), 0, grid_cols - 1);
-    const int cy = std::clamp(static_cast<int>(k.pt.y * grid_rows / height), 0, grid_rows - 1);
+  for (std::size_t i = 0; i < kps.size() && static_cast<int>(out.size()) < max_features; ++i) {
+    const int cx = std::clamp(static_cast<int>(kps[i].pt.x * grid_cols / width), 0, grid_cols - 1);
+    const int cy = std::clamp(static_cast<int>(kps[i].pt.y * grid_rows / height), 0, grid_rows - 1);
     int& u = used[cy * grid_cols + cx];
     if (u < quota) {
       ++u;
-      taken[r] = 1;
-      out.push_back(order[r]);
+      taken[i] = 1;
+      out.push_back(kps[i]);
     }
   }
-  for (std::size_t r = 0; r < order.size() && static_cast<int>(out.size()) < max_features; ++r) {
-    if (!taken[r]) out.push_back(order[r]);
+  for (std::size_t i = 0; i < kps.size() && static_cast<int>(out.size()) < max_features; ++i) {
+    if (!taken[i]) out.push_back(kps[i]);
   }
-  std::sort(out.begin(), out.end(), stronger);
-  return out;
-}
-
-}  // namespace
-
-std::vector<cv::KeyPoint> distributeKeypoints(std::vector<cv::KeyPoint> kps, int max_features,
-                                              int width, int height, int grid_cols, int grid_rows) {
-  const std::vector<int> idx =
-      distributeIndices(kps, max_features, width, height, grid_cols, grid_rows);
-  std::vector<cv::KeyPoint> out;
-  out.reserve(idx.size());
-  for (int i : idx) out.push_back(kps[i]);
+  std::sort(out.begin(), out.end(), strongerFirst);
   return out;
 }
 
@@ -103,23 +80,17 @@ FrameFeatures FeatureExtractor::extract(const cv::Mat& bgr, const cv::Mat& depth
   // Only where a segment exists (valid depth): features without depth are useless for eq. 2.
   cv::Mat mask = seg.segment_labels >= 0;
   const int wanted = scaledFeatures(opt_.max_features, depth.cols, depth.rows);
-  // One ORB pass detects and describes (detect + compute would build and blur the pyramid
-  // twice); the descriptors of the keypoints the grid keeps are picked afterwards. A keypoint's
-  // descriptor does not depend on the other keypoints.
-  std::vector<cv::KeyPoint> all;
-  cv::Mat all_desc;
-  orb_->detectAndCompute(gray, mask, all, all_desc);
-  if (static_cast<int>(all.size()) < wanted / 2) {
-    all.clear();
-    orb_low_->detectAndCompute(gray, mask, all, all_desc);
-  }
-  const std::vector<int> sel =
-      distributeIndices(all, wanted, depth.cols, depth.rows, opt_.grid_cols, opt_.grid_rows);
   std::vector<cv::KeyPoint> kps;
-  kps.reserve(sel.size());
-  for (int i : sel) kps.push_back(all[i]);
+  orb_->detect(gray, kps, mask);
+  if (static_cast<int>(kps.size()) < wanted / 2) {
+    kps.clear();
+    orb_low_->detect(gray, kps, mask);
+  }
+  kps = distributeKeypoints(std::move(kps), wanted, depth.cols, depth.rows, opt_.grid_cols,
+                            opt_.grid_rows);
   FrameFeatures f;
-  const cv::Mat& desc = all_desc;
+  cv::Mat desc;
+  orb_->compute(gray, kps, desc);  // may drop keypoints near the border
   f.per_plane.assign(seg.planes.size(), {});
   f.keypoints.reserve(kps.size());
   std::vector<int> keep;
@@ -140,7 +111,7 @@ FrameFeatures FeatureExtractor::extract(const cv::Mat& bgr, const cv::Mat& depth
     keep.push_back(static_cast<int>(i));
   }
   f.descriptors.create(static_cast<int>(keep.size()), desc.cols > 0 ? desc.cols : 32, CV_8U);
-  for (std::size_t k = 0; k < keep.size(); ++k) desc.row(sel[keep[k]]).copyTo(f.descriptors.row(static_cast<int>(k)));
+  for (std::size_t k = 0; k < keep.size(); ++k) desc.row(keep[k]).copyTo(f.descriptors.row(static_cast<int>(k)));
   f.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return f;
 }
