@@ -1,6 +1,6 @@
 include(GoogleTest)
 # Small helpers shared by the suites (data-folder lookup, temp dirs).
-add_library(tessera_testing STATIC testing/test_data.cpp)
+add_library(tessera_testing STATIC testing/test_data.cpp testing/command.cpp)
 target_include_directories(tessera_testing PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(tessera_testing PUBLIC GTest::gtest)
 target_compile_definitions(tessera_testing PRIVATE TESSERA_SHARED_DATA_DIR="${TESSERA_SHARED_DATA_DIR}")

@@ -244,9 +244,7 @@ AugmentResult augmentSequence(const AugmentOptions& o) {
   const Scene& scene = model.scene();
 
   const std::string& dir = o.out_dir;
-  core::ensureDirectory(dir);
-  for (const char* sub : {"rgb", "depth", "masks", "surfaces", "objects", "prior"})
-    core::ensureDirectory(dir + "/" + sub);
+  prepareSequenceFolder(dir);
 
   render::Renderer renderer;
   AugmentResult result;
@@ -298,27 +296,20 @@ AugmentResult augmentSequence(const AugmentOptions& o) {
 
   core::writeFileAtomically(dir + "/rgb.txt", formatImageList(names, "rgb", "color images", "tessera augment"));
   core::writeFileAtomically(dir + "/depth.txt", formatImageList(names, "depth", "depth maps", "tessera augment"));
-  datasets::writeTumTrajectory(dir + "/groundtruth.txt", gt,
-                               "camera-to-world ground truth of " + o.sequence_dir +
-                                   " at the frame stamps (tessera augment)");
-  for (std::size_t k = 0; k < objects.size(); ++k) {
-    const std::string path = dir + "/objects/" + std::to_string(model.objectInstanceId(k)) + ".txt";
-    const std::string header = "object-to-world pose of '" + scene.objects[k].name +
-                               "' (origin: centre of the stack's base), ground-truth world frame";
-    if (objects[k].empty()) {
-      core::writeFileAtomically(path, "# " + header + "\n");
-    } else {
-      datasets::writeTumTrajectory(path, objects[k], header);
-    }
+  SequenceTrajectories traj;
+  traj.groundtruth = gt;
+  traj.groundtruth_header = "camera-to-world ground truth of " + o.sequence_dir +
+                            " at the frame stamps (tessera augment)";
+  traj.objects = std::move(objects);
+  for (std::size_t k = 0; k < traj.objects.size(); ++k) {
+    traj.object_ids.push_back(model.objectInstanceId(k));
+    traj.object_names.push_back(scene.objects[k].name);
   }
-  datasets::DriftOptions drift;
-  drift.drift_trans = scene.prior_drift;
-  drift.seed = deriveSeed(o.seed, "prior");
-  const datasets::DriftingPrior prior = datasets::makeDriftingPrior(gt, drift);
-  datasets::writeTumTrajectory(
-      dir + "/prior/" + priorFileName(scene.prior_drift), prior.prior,
-      fmt::format("odometry-like prior: ground truth + drift {} m/s (tessera augment)",
-                  scene.prior_drift));
+  traj.object_note = "ground-truth world frame";
+  traj.prior_drift = scene.prior_drift;
+  traj.prior_seed = deriveSeed(o.seed, "prior");
+  traj.tool = "tessera augment";
+  writeSequenceTrajectories(dir, traj);
   K.toYaml(dir + "/intrinsics.yaml");
 
   nlohmann::ordered_json j;

@@ -37,19 +37,6 @@ double secondsSince(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-/// Removes the outputs of an earlier generation (a folder with scene.json) so that no stale
-/// frame of a longer run survives next to the new lists.
-void removeStaleOutputs(const std::string& dir) {
-  if (!fs::exists(fs::path(dir) / "scene.json")) return;
-  for (const char* sub : {"rgb", "depth", "masks", "surfaces", "objects", "prior"}) {
-    const fs::path p = fs::path(dir) / sub;
-    if (!fs::is_directory(p)) continue;
-    for (const auto& e : fs::directory_iterator(p)) {
-      const std::string ext = e.path().extension().string();
-      if (e.is_regular_file() && (ext == ".png" || ext == ".txt")) fs::remove(e.path());
-    }
-  }
-}
 
 /// Camera-frame normals per pixel for the sensor's grazing-angle dropout: exact from the
 /// surface planes for planar faces, from back-projected neighbours elsewhere (people).
@@ -154,8 +141,6 @@ void processFrame(const FrameContext& c, FrameJob& job) {
 
 }  // namespace
 
-std::string priorFileName(double drift) { return fmt::format("drift-{}.txt", drift); }
-
 GenerationResult generateSequence(const Scene& input, const GeneratorOptions& opt) {
   const Clock::time_point t0 = Clock::now();
   if (opt.out_dir.empty()) throw core::ParameterError("synth: no output folder");
@@ -172,11 +157,7 @@ GenerationResult generateSequence(const Scene& input, const GeneratorOptions& op
   result.out_dir = opt.out_dir;
   result.frames = n;
   result.dynamic_share.assign(static_cast<std::size_t>(n), 0.0);
-  core::ensureDirectory(opt.out_dir);
-  removeStaleOutputs(opt.out_dir);
-  for (const char* sub : {"rgb", "depth", "masks", "surfaces", "objects", "prior"}) {
-    core::ensureDirectory(opt.out_dir + "/" + sub);
-  }
+  prepareSequenceFolder(opt.out_dir);
   const std::vector<double> gains =
       scene.sensor_enabled ? SensorModel(scene.sensor).exposureWalk(deriveSeed(scene.seed, "exposure"), n)
                            : std::vector<double>(static_cast<std::size_t>(n), 1.0);
@@ -240,27 +221,19 @@ GenerationResult generateSequence(const Scene& input, const GeneratorOptions& op
   const std::string& dir = opt.out_dir;
   core::writeFileAtomically(dir + "/rgb.txt", formatImageList(names, "rgb", "color images", "tessera synth"));
   core::writeFileAtomically(dir + "/depth.txt", formatImageList(names, "depth", "depth maps", "tessera synth"));
-  datasets::writeTumTrajectory(
-      dir + "/groundtruth.txt", gt,
-      "camera-to-world ground truth (tessera synth, scene " + scene.name + ")");
-  for (std::size_t k = 0; k < objects.size(); ++k) {
-    const std::string path = dir + "/objects/" + std::to_string(model.objectInstanceId(k)) + ".txt";
-    const std::string header = "object-to-world pose of '" + scene.objects[k].name +
-                               "' (origin: centre of the stack's base), while it exists";
-    if (objects[k].empty()) {
-      core::writeFileAtomically(path, "# " + header + "\n");
-    } else {
-      datasets::writeTumTrajectory(path, objects[k], header);
-    }
+  SequenceTrajectories traj;
+  traj.groundtruth = gt;
+  traj.groundtruth_header = "camera-to-world ground truth (tessera synth, scene " + scene.name + ")";
+  traj.objects = std::move(objects);
+  for (std::size_t k = 0; k < traj.objects.size(); ++k) {
+    traj.object_ids.push_back(model.objectInstanceId(k));
+    traj.object_names.push_back(scene.objects[k].name);
   }
-  datasets::DriftOptions drift;
-  drift.drift_trans = scene.prior_drift;
-  drift.seed = deriveSeed(scene.seed, "prior");
-  const datasets::DriftingPrior prior = datasets::makeDriftingPrior(gt, drift);
-  datasets::writeTumTrajectory(
-      dir + "/prior/" + priorFileName(scene.prior_drift), prior.prior,
-      fmt::format("odometry-like prior: ground truth + drift {} m/s (tessera synth)",
-                  scene.prior_drift));
+  traj.object_note = "while it exists";
+  traj.prior_drift = scene.prior_drift;
+  traj.prior_seed = deriveSeed(scene.seed, "prior");
+  traj.tool = "tessera synth";
+  writeSequenceTrajectories(dir, traj);
   K.toYaml(dir + "/intrinsics.yaml");
   core::writeFileAtomically(dir + "/scene.yaml", sceneToYaml(scene));
   SceneJsonInputs json_in{&model, &result, n, opt.png_compression, renderer.description()};

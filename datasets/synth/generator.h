@@ -65,8 +65,6 @@ struct GenerationResult {
   std::string out_dir;
 };
 
-/// "drift-0.07.txt": the prior's file name under prior/ (shortest exact form of the value).
-std::string priorFileName(double drift);
 
 /// Generates the sequence. Throws core::ParameterError for an invalid scene or options,
 /// core::InputError when a file cannot be written, core::ComputeError on a render failure.

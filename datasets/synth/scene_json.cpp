@@ -1,4 +1,5 @@
 #include "datasets/synth/scene_json.h"
+#include "datasets/synth/sequence_writer.h"
 
 #include <cmath>
 #include <nlohmann/json.hpp>

@@ -1,8 +1,14 @@
 #include "datasets/synth/sequence_writer.h"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <cstdint>
+#include <filesystem>
 #include <opencv2/imgcodecs.hpp>
+
+#include "datasets/drifting_prior.h"
+#include "datasets/tum_trajectory.h"
 
 #include "slam/core/atomic_file.h"
 #include "slam/core/error.h"
@@ -49,6 +55,52 @@ double toDepth16(const cv::Mat& depth, const cv::Mat& instance, double scale, cv
     }
   }
   return valid > 0 ? static_cast<double>(dynamic) / static_cast<double>(valid) : 0.0;
+}
+
+namespace {
+constexpr const char* kSequenceSubfolders[] = {"rgb", "depth", "masks", "surfaces", "objects", "prior"};
+}  // namespace
+
+std::string priorFileName(double drift) { return fmt::format("drift-{}.txt", drift); }
+
+void prepareSequenceFolder(const std::string& dir) {
+  namespace fs = std::filesystem;
+  core::ensureDirectory(dir);
+  const bool stale = fs::exists(fs::path(dir) / "scene.json");
+  for (const char* sub : kSequenceSubfolders) {
+    const fs::path p = fs::path(dir) / sub;
+    if (stale && fs::is_directory(p)) {
+      for (const auto& e : fs::directory_iterator(p)) {
+        const std::string ext = e.path().extension().string();
+        if (e.is_regular_file() && (ext == ".png" || ext == ".txt")) fs::remove(e.path());
+      }
+    }
+    core::ensureDirectory(p.string());
+  }
+}
+
+void writeSequenceTrajectories(const std::string& dir, const SequenceTrajectories& t) {
+  if (t.objects.size() != t.object_ids.size() || t.objects.size() != t.object_names.size()) {
+    throw core::ParameterError("writeSequenceTrajectories: objects, ids and names differ in size");
+  }
+  datasets::writeTumTrajectory(dir + "/groundtruth.txt", t.groundtruth, t.groundtruth_header);
+  for (std::size_t k = 0; k < t.objects.size(); ++k) {
+    const std::string path = dir + "/objects/" + std::to_string(t.object_ids[k]) + ".txt";
+    const std::string header = "object-to-world pose of '" + t.object_names[k] +
+                               "' (origin: centre of the stack's base), " + t.object_note;
+    if (t.objects[k].empty()) {
+      core::writeFileAtomically(path, "# " + header + "\n");
+    } else {
+      datasets::writeTumTrajectory(path, t.objects[k], header);
+    }
+  }
+  datasets::DriftOptions drift;
+  drift.drift_trans = t.prior_drift;
+  drift.seed = t.prior_seed;
+  const datasets::DriftingPrior prior = datasets::makeDriftingPrior(t.groundtruth, drift);
+  datasets::writeTumTrajectory(
+      dir + "/prior/" + priorFileName(t.prior_drift), prior.prior,
+      fmt::format("odometry-like prior: ground truth + drift {} m/s ({})", t.prior_drift, t.tool));
 }
 
 }  // namespace tessera::synth

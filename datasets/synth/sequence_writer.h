@@ -4,9 +4,12 @@
 // written atomically (a crash never leaves a truncated PNG), TUM image lists, and the 16-bit
 // depth conversion with the dynamic share of valid pixels.
 #include <cstddef>
+#include <cstdint>
 #include <opencv2/core.hpp>
 #include <string>
 #include <vector>
+
+#include "slam/core/trajectory.h"
 
 namespace tessera::synth {
 
@@ -32,5 +35,34 @@ std::string formatImageList(const std::vector<std::string>& names, const std::st
 /// for depth beyond 65535 units) into `depth16`, and returns the share of valid pixels whose
 /// `instance` id (CV_16U) is not 0 (0 when no pixel is valid).
 double toDepth16(const cv::Mat& depth, const cv::Mat& instance, double scale, cv::Mat& depth16);
+
+/// "drift-0.07.txt": the prior's file name under prior/ (shortest exact form of the value).
+std::string priorFileName(double drift);
+
+/// Creates `dir` and its image/trajectory sub-folders (rgb, depth, masks, surfaces, objects,
+/// prior). When `dir` already holds a generated sequence (it has scene.json), the PNG and TXT
+/// files of those sub-folders are removed first, so that no stale frame of a longer earlier
+/// run survives next to the new lists.
+void prepareSequenceFolder(const std::string& dir);
+
+/// The trajectories of a generated or augmented sequence, as `writeSequenceTrajectories` needs.
+struct SequenceTrajectories {
+  core::Trajectory groundtruth;  ///< camera-to-world at the frame stamps
+  std::string groundtruth_header;
+  /// World pose of every moving object while it exists (may be empty), its instance id (the
+  /// objects/<id>.txt name), its scene name.
+  std::vector<core::Trajectory> objects;
+  std::vector<int> object_ids;
+  std::vector<std::string> object_names;
+  /// Appended to each object file's header: what the pose and its stamps cover.
+  std::string object_note;
+  double prior_drift = 0.07;    ///< m/s, prior/drift-<value>.txt
+  std::uint64_t prior_seed = 1;
+  std::string tool;             ///< "tessera synth" or "tessera augment", for the headers
+};
+
+/// Writes groundtruth.txt, objects/<id>.txt (a header-only file for an object that never
+/// appears) and the drifting odometry prior prior/drift-<m/s>.txt (datasets/drifting_prior.h).
+void writeSequenceTrajectories(const std::string& dir, const SequenceTrajectories& t);
 
 }  // namespace tessera::synth

@@ -2,7 +2,6 @@
 // folder (the layouts of docs/labels.md), with values computed by hand.
 #include <gtest/gtest.h>
 
-#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -11,6 +10,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
+#include "tests/testing/command.h"
 #include "tests/testing/test_data.h"
 
 namespace {
@@ -18,13 +18,8 @@ namespace {
 namespace fs = std::filesystem;
 
 std::pair<int, std::string> run(const std::string& args) {
-  const std::string cmd = std::string(TESSERA_CLI) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (p && fgets(buf.data(), buf.size(), p)) out += buf.data();
-  const int status = p ? pclose(p) : -1;
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+  auto r = tessera::testing::runCommand(std::string(TESSERA_CLI) + " " + args);
+  return {r.code, r.out};
 }
 
 std::string stampName(int i) {

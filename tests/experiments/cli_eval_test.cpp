@@ -1,31 +1,17 @@
 // End-to-end checks of the `tessera` binary: exit codes, TUM-style output, JSON, error messages.
 #include <gtest/gtest.h>
 
-#include <array>
-#include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "tests/testing/command.h"
 #include "tests/testing/test_data.h"
 
 namespace {
 
-struct CliRun {
-  int code;
-  std::string out;  // stdout + stderr
-};
-
-CliRun run(const std::string& args) {
-  const std::string cmd = std::string(TESSERA_CLI) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  CliRun r{-1, ""};
-  if (!p) return r;
-  std::array<char, 4096> buf{};
-  while (fgets(buf.data(), buf.size(), p)) r.out += buf.data();
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+tessera::testing::CommandResult run(const std::string& args) {
+  return tessera::testing::runCommand(std::string(TESSERA_CLI) + " " + args);
 }
 
 void write(const std::string& path, const std::string& s) { std::ofstream(path) << s; }
@@ -43,7 +29,7 @@ TEST(CliEval, AteOnReferencePairMatchesTumOutput) {
   TESSERA_REQUIRE_DATA(gt, "trajectories/fr2_desk_groundtruth.txt");
   TESSERA_REQUIRE_DATA(est, "trajectories/fr2_desk_ORB.txt");
   const std::string dir = tessera::testing::makeTempDir("cli-ate");
-  const CliRun r = run("eval ate " + gt + " " + est + " --json " + dir + "/ate.json");
+  const tessera::testing::CommandResult r = run("eval ate " + gt + " " + est + " --json " + dir + "/ate.json");
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("compared_pose_pairs 2223 pairs"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("absolute_translational_error.rmse 0.008144 m"), std::string::npos) << r.out;
@@ -58,7 +44,7 @@ TEST(CliEval, RpeJsonSchema) {
   TESSERA_REQUIRE_DATA(gt, "trajectories/fr2_desk_groundtruth.txt");
   TESSERA_REQUIRE_DATA(est, "trajectories/fr2_desk_ORB.txt");
   const std::string dir = tessera::testing::makeTempDir("cli-rpe");
-  const CliRun r = run("eval rpe " + gt + " " + est + " --json " + dir + "/rpe.json");
+  const tessera::testing::CommandResult r = run("eval rpe " + gt + " " + est + " --json " + dir + "/rpe.json");
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("compared_pose_pairs 1998 pairs"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("rotational_error.rmse 0.455005 deg"), std::string::npos) << r.out;
@@ -73,7 +59,7 @@ TEST(CliEval, GeneratedFilesSaveAlignedAndAssociations) {
   const std::string dir = tessera::testing::makeTempDir("cli-gen");
   write(dir + "/gt.txt", "# header\n" + smallTrajectory(0.0));
   write(dir + "/est.txt", smallTrajectory(0.0));
-  const CliRun r = run("eval ate " + dir + "/gt.txt " + dir + "/est.txt --save-aligned " + dir +
+  const tessera::testing::CommandResult r = run("eval ate " + dir + "/gt.txt " + dir + "/est.txt --save-aligned " + dir +
                     "/aligned.txt --save-associations " + dir + "/assoc.txt");
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("compared_pose_pairs 40 pairs"), std::string::npos);
@@ -90,7 +76,7 @@ TEST(CliEval, BadInputGivesOneClearErrorAndExitCode1) {
   const std::string dir = tessera::testing::makeTempDir("cli-bad");
   write(dir + "/gt.txt", smallTrajectory(0.0));
   write(dir + "/bad.txt", "1.0 0 0 0 0 0 0 1\n2.0 0 0 x 0 0 0 1\n");
-  CliRun r = run("eval ate " + dir + "/gt.txt " + dir + "/bad.txt");
+  tessera::testing::CommandResult r = run("eval ate " + dir + "/gt.txt " + dir + "/bad.txt");
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.out.find(dir + "/bad.txt:2: column 4 is not a number"), std::string::npos) << r.out;
 
@@ -112,7 +98,7 @@ TEST(CliEval, JsonIsNotWrittenOnError) {
   write(dir + "/gt.txt", smallTrajectory(0.0));
   write(dir + "/nan.txt", "1.0 0 0 0 0 0 0 1\n2.0 nan 0 0 0 0 0 1\n");
   write(dir + "/out.json", "{\"keep\": true}\n");
-  const CliRun r = run("eval rpe " + dir + "/gt.txt " + dir + "/nan.txt --json " + dir + "/out.json");
+  const tessera::testing::CommandResult r = run("eval rpe " + dir + "/gt.txt " + dir + "/nan.txt --json " + dir + "/out.json");
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.out.find("nan.txt:2: non-finite value"), std::string::npos) << r.out;
   std::ifstream in(dir + "/out.json");

@@ -3,34 +3,21 @@
 // that ours-prior beats the prior it starts from.
 #include <gtest/gtest.h>
 
-#include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "tests/testing/command.h"
 #include "tests/testing/test_data.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-struct CliRun {
-  int code;
-  std::string out;  // stdout + stderr
-};
-
-CliRun run(const std::string& args) {
-  const std::string cmd = std::string(TESSERA_CLI) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  CliRun r{-1, ""};
-  if (!p) return r;
-  std::array<char, 4096> buf{};
-  while (fgets(buf.data(), buf.size(), p)) r.out += buf.data();
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+tessera::testing::CommandResult run(const std::string& args) {
+  return tessera::testing::runCommand(std::string(TESSERA_CLI) + " " + args);
 }
 
 // 36 frames (1.2 s, so that the RPE over 1 s has pairs) of push-clear at 640x480, generated once
@@ -38,7 +25,7 @@ CliRun run(const std::string& args) {
 const std::string& sequence() {
   static const std::string dir = [] {
     const std::string d = tessera::testing::makeTempDir("cli-run-seq");
-    const CliRun r = run("synth --preset push-clear --frames 36 --out " + d);
+    const tessera::testing::CommandResult r = run("synth --preset push-clear --frames 36 --out " + d);
     EXPECT_EQ(r.code, 0) << r.out;
     return d;
   }();
@@ -67,7 +54,7 @@ std::size_t pngCount(const std::string& dir) {
 
 TEST(CliRun, WritesTrajectoryLabelsAndRunJsonAndEvaluates) {
   const std::string out = tessera::testing::makeTempDir("cli-run-ours");
-  const CliRun r = run("run " + sequence() + " --out " + out);
+  const tessera::testing::CommandResult r = run("run " + sequence() + " --out " + out);
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("ours-prior"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("ATE"), std::string::npos) << r.out;
@@ -102,7 +89,7 @@ TEST(CliRun, OursPriorBeatsPriorOnly) {
   const std::string a = tessera::testing::makeTempDir("cli-run-a");
   const std::string b = tessera::testing::makeTempDir("cli-run-b");
   ASSERT_EQ(run("run " + sequence() + " --out " + a + " --variant ours-prior").code, 0);
-  const CliRun r = run("run " + sequence() + " --out " + b + " --variant prior-only");
+  const tessera::testing::CommandResult r = run("run " + sequence() + " --out " + b + " --variant prior-only");
   ASSERT_EQ(r.code, 0) << r.out;
   const double ours = readJson(a + "/run.json")["eval"]["ate"]["rmse"].get<double>();
   const double prior = readJson(b + "/run.json")["eval"]["ate"]["rmse"].get<double>();
@@ -112,7 +99,7 @@ TEST(CliRun, OursPriorBeatsPriorOnly) {
 
 TEST(CliRun, FrameRangeStartsAtTheGroundTruthOfItsFirstFrame) {
   const std::string out = tessera::testing::makeTempDir("cli-run-frames");
-  const CliRun r =
+  const tessera::testing::CommandResult r =
       run("run " + sequence() + " --out " + out + " --variant opencv-rgbd --frames 5:12");
   ASSERT_EQ(r.code, 0) << r.out;
   const std::vector<std::string> traj = dataLines(out + "/trajectory.txt");
@@ -142,7 +129,7 @@ TEST(CliRun, PriorWithNanRowIsAnErrorNamingFileAndLine) {
     out << l << "\n";
   }
   out.close();
-  const CliRun r = run("run " + sequence() + " --out " + dir + "/o --prior " + dir + "/prior.txt");
+  const tessera::testing::CommandResult r = run("run " + sequence() + " --out " + dir + "/o --prior " + dir + "/prior.txt");
   EXPECT_EQ(r.code, 1) << r.out;
   EXPECT_NE(r.out.find(dir + "/prior.txt:4"), std::string::npos) << r.out;
 }
@@ -157,7 +144,7 @@ TEST(CliRun, PriorMissingAFrameIsAnErrorNamingTheFrame) {
     out << l << "\n";
   }
   out.close();
-  const CliRun r = run("run " + sequence() + " --out " + dir + "/o --variant prior-only --prior " +
+  const tessera::testing::CommandResult r = run("run " + sequence() + " --out " + dir + "/o --variant prior-only --prior " +
                        dir + "/prior.txt");
   EXPECT_EQ(r.code, 1) << r.out;
   EXPECT_NE(r.out.find("prior.txt: no pose within 0.02"), std::string::npos) << r.out;
@@ -172,17 +159,17 @@ TEST(CliRun, VariantNeedingAPriorFailsClearlyWithoutOne) {
   }
   fs::create_directory_symlink(sequence() + "/rgb", dir + "/rgb");
   fs::create_directory_symlink(sequence() + "/depth", dir + "/depth");
-  const CliRun r = run("run " + dir + " --out " + dir + "/o --variant ours-prior");
+  const tessera::testing::CommandResult r = run("run " + dir + " --out " + dir + "/o --variant ours-prior");
   EXPECT_EQ(r.code, 1) << r.out;
   EXPECT_NE(r.out.find("needs an odometry prior: pass --prior FILE"), std::string::npos) << r.out;
   // `ours` needs none, and without masks/ there is no IoU.
-  const CliRun ours = run("run " + dir + " --out " + dir + "/o --variant ours --frames 0:4");
+  const tessera::testing::CommandResult ours = run("run " + dir + " --out " + dir + "/o --variant ours --frames 0:4");
   ASSERT_EQ(ours.code, 0) << ours.out;
   EXPECT_EQ(ours.out.find("IoU"), std::string::npos) << ours.out;
 }
 
 TEST(CliRun, UnknownVariantIsRejected) {
-  const CliRun r = run("run " + sequence() + " --out /tmp/x --variant best");
+  const tessera::testing::CommandResult r = run("run " + sequence() + " --out /tmp/x --variant best");
   EXPECT_NE(r.code, 0);
   EXPECT_NE(r.out.find("--variant"), std::string::npos) << r.out;
 }

@@ -2,14 +2,13 @@
 // decodable, clear errors for bad arguments.
 #include <gtest/gtest.h>
 
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
 #include "tests/segment/synthetic_scene.h"
+#include "tests/testing/command.h"
 #include "tests/testing/test_data.h"
 
 namespace tessera::segment {
@@ -17,21 +16,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct CliRun {
-  int code;
-  std::string out;  // stdout + stderr
-};
-
-CliRun run(const std::string& args) {
-  const std::string cmd = std::string(TESSERA_CLI) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  CliRun r{-1, ""};
-  if (!p) return r;
-  std::array<char, 4096> buf{};
-  while (fgets(buf.data(), buf.size(), p)) r.out += buf.data();
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+tessera::testing::CommandResult run(const std::string& args) {
+  return tessera::testing::runCommand(std::string(TESSERA_CLI) + " " + args);
 }
 
 // A two-frame TUM-layout sequence of the box scene (16-bit depth at 5000 units per metre; no
@@ -107,7 +93,7 @@ void checkFrameJson(const std::string& path) {
 TEST(CliSegment, WritesOverlayAndJsonPerFrame) {
   const std::string seq = writeSyntheticSequence();
   const std::string out = tessera::testing::makeTempDir("cli-segment-out");
-  const CliRun r = run("segment " + seq + " --out " + out);
+  const tessera::testing::CommandResult r = run("segment " + seq + " --out " + out);
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("frame 1:"), std::string::npos) << r.out;
   for (const char* stem : {"000000", "000001"}) {
@@ -144,28 +130,28 @@ TEST(CliSegment, WritesOverlayAndJsonPerFrame) {
 TEST(CliSegment, FrameRangeAndBadArguments) {
   const std::string seq = writeSyntheticSequence();
   const std::string out = tessera::testing::makeTempDir("cli-segment-range");
-  const CliRun one = run("segment " + seq + " --out " + out + " --frames 1:2 --no-overlay");
+  const tessera::testing::CommandResult one = run("segment " + seq + " --out " + out + " --frames 1:2 --no-overlay");
   ASSERT_EQ(one.code, 0) << one.out;
   EXPECT_TRUE(fs::exists(out + "/000001.json"));
   EXPECT_FALSE(fs::exists(out + "/000000.json"));
   EXPECT_FALSE(fs::exists(out + "/000001.png"));
 
-  const CliRun bad = run("segment " + seq + " --out " + out + " --frames 2:x");
+  const tessera::testing::CommandResult bad = run("segment " + seq + " --out " + out + " --frames 2:x");
   EXPECT_EQ(bad.code, 1);
   EXPECT_NE(bad.out.find("--frames '2:x'"), std::string::npos) << bad.out;
-  const CliRun empty = run("segment " + seq + " --out " + out + " --frames 5:9");
+  const tessera::testing::CommandResult empty = run("segment " + seq + " --out " + out + " --frames 5:9");
   EXPECT_EQ(empty.code, 1);
   EXPECT_NE(empty.out.find("selects no frame"), std::string::npos) << empty.out;
-  const CliRun missing = run("segment " + seq + "/nope --out " + out);
+  const tessera::testing::CommandResult missing = run("segment " + seq + "/nope --out " + out);
   EXPECT_EQ(missing.code, 1);
   EXPECT_NE(missing.out.find("nope"), std::string::npos) << missing.out;
   const std::string yaml = out + "/opts.yaml";
   std::ofstream(yaml) << "block_sise: 8\n";
-  const CliRun typo = run("segment " + seq + " --out " + out + " --options " + yaml);
+  const tessera::testing::CommandResult typo = run("segment " + seq + " --out " + out + " --options " + yaml);
   EXPECT_EQ(typo.code, 1);
   EXPECT_NE(typo.out.find("block_sise"), std::string::npos) << typo.out;
   EXPECT_NE(run("segment " + seq).code, 0) << "--out is required";
-  const CliRun no_gt = run("segment " + seq + " --out " + out + " --evaluate");
+  const tessera::testing::CommandResult no_gt = run("segment " + seq + " --out " + out + " --evaluate");
   EXPECT_EQ(no_gt.code, 1);
   EXPECT_NE(no_gt.out.find("scene.json"), std::string::npos) << no_gt.out;
 }
@@ -174,11 +160,11 @@ TEST(CliSegment, EvaluateScoresASyntheticSequence) {
   // A tiny tessera synth sequence (3 frames, 160 x 120, ~1 s): metrics.json has every section
   // and the numbers are within their ranges; the static body follows the camera.
   const std::string seq = tessera::testing::makeTempDir("cli-segment-eval-seq");
-  const CliRun synth =
+  const tessera::testing::CommandResult synth =
       run("synth --preset transfer --out " + seq + " --frames 3 --width 160 --height 120");
   ASSERT_EQ(synth.code, 0) << synth.out;
   const std::string out = tessera::testing::makeTempDir("cli-segment-eval-out");
-  const CliRun r = run("segment " + seq + " --out " + out + " --evaluate --no-overlay");
+  const tessera::testing::CommandResult r = run("segment " + seq + " --out " + out + " --evaluate --no-overlay");
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("association: precision"), std::string::npos) << r.out;
   std::ifstream in(out + "/metrics.json");
@@ -199,7 +185,7 @@ TEST(CliSegment, EvaluateScoresASyntheticSequence) {
 TEST(CliSegment, CabinetKeyframes) {
   TESSERA_REQUIRE_DATA(seq, "tum-fr3-cabinet-keyframes");
   const std::string out = tessera::testing::makeTempDir("cli-segment-cabinet");
-  const CliRun r = run("segment " + seq + " --out " + out + " --frames 10:12");
+  const tessera::testing::CommandResult r = run("segment " + seq + " --out " + out + " --frames 10:12");
   ASSERT_EQ(r.code, 0) << r.out;
   checkFrameJson(out + "/000010.json");
   checkFrameJson(out + "/000011.json");
