@@ -5,12 +5,12 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <opencv2/core/utility.hpp>
 
 #include "slam/core/error.h"
+#include "slam/core/stopwatch.h"
 
 namespace tessera::motion {
 
@@ -80,18 +80,7 @@ void mergeDisconnectedBodies(PlaneGrouping& g, const std::vector<PlaneObservatio
   }
 }
 
-class Stopwatch {
- public:
-  double lap() {
-    const auto now = std::chrono::steady_clock::now();
-    const double ms = std::chrono::duration<double, std::milli>(now - start_).count();
-    start_ = now;
-    return ms;
-  }
-
- private:
-  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
-};
+using core::Stopwatch;
 
 // Runs body(i) for i in [0, n), over cv::parallel_for_ when asked. Every call writes only its
 // own outputs, so the schedule cannot change the result.

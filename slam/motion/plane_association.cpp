@@ -1,12 +1,12 @@
 #include "slam/motion/plane_association.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <tuple>
 
 #include "slam/core/error.h"
+#include "slam/core/stopwatch.h"
 
 namespace tessera::motion {
 
@@ -70,7 +70,7 @@ PlaneAssociation associatePlanes(const segment::FrameSegmentation& prev,
                                  const AssociationOptions& opt,
                                  const std::optional<core::SE3>& T_cur_prev,
                                  const cv::Mat& prev_depth) {
-  const auto t0 = std::chrono::steady_clock::now();
+  core::Stopwatch clock;
   if (prev.segment_labels.size() != cur.segment_labels.size()) {
     throw core::ParameterError("associatePlanes: the two frames have different sizes");
   }
@@ -120,7 +120,7 @@ PlaneAssociation associatePlanes(const segment::FrameSegmentation& prev,
     a.jaccard[c] = -neg_j;
     used_prev[p] = 1;
   }
-  a.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  a.ms = clock.lap();
   return a;
 }
 

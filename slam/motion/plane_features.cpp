@@ -1,11 +1,11 @@
 #include "slam/motion/plane_features.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
 #include "slam/core/error.h"
+#include "slam/core/stopwatch.h"
 
 namespace tessera::motion {
 
@@ -66,7 +66,7 @@ FeatureExtractor::FeatureExtractor(const FeatureOptions& o) : opt_(o) {
 FrameFeatures FeatureExtractor::extract(const cv::Mat& bgr, const cv::Mat& depth,
                                         const core::Intrinsics& K,
                                         const segment::FrameSegmentation& seg) const {
-  const auto t0 = std::chrono::steady_clock::now();
+  core::Stopwatch clock;
   if (depth.type() != CV_32F || seg.segment_labels.size() != depth.size() ||
       (bgr.size() != depth.size())) {
     throw core::ParameterError("FeatureExtractor: image, depth and segmentation sizes differ");
@@ -112,7 +112,7 @@ FrameFeatures FeatureExtractor::extract(const cv::Mat& bgr, const cv::Mat& depth
   }
   f.descriptors.create(static_cast<int>(keep.size()), desc.cols > 0 ? desc.cols : 32, CV_8U);
   for (std::size_t k = 0; k < keep.size(); ++k) desc.row(keep[k]).copyTo(f.descriptors.row(static_cast<int>(k)));
-  f.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  f.ms = clock.lap();
   return f;
 }
 

@@ -1,7 +1,7 @@
 #include "slam/segment/frame_segmenter.h"
 
 #include "slam/core/error.h"
-#include "slam/segment/stopwatch.h"
+#include "slam/core/stopwatch.h"
 
 namespace tessera::segment {
 
@@ -25,8 +25,8 @@ void FrameSegmenter::segment(const cv::Mat& bgr, const cv::Mat& depth, const cor
                                "), got " + std::to_string(bgr.cols) + "x" +
                                std::to_string(bgr.rows));
   }
-  Stopwatch total;
-  Stopwatch sw;
+  core::Stopwatch total;
+  core::Stopwatch sw;
   backProjectDepth(depth, K, o.parallel, cloud_);
   const double cloud_ms = sw.lap();
   PlaneExtraction& pe = plane_result_;

@@ -7,7 +7,7 @@
 #include "slam/segment/plane_fragments.h"
 #include "slam/segment/plane_growing.h"
 #include "slam/segment/plane_refinement.h"
-#include "slam/segment/stopwatch.h"
+#include "slam/core/stopwatch.h"
 
 namespace tessera::segment {
 
@@ -26,7 +26,7 @@ std::string PlaneExtraction::summary() const {
 PlaneExtraction extractPlanes(const cv::Mat& depth, const core::Intrinsics& K,
                               const SegmentOptions& options) {
   options.validate();
-  Stopwatch sw;
+  core::Stopwatch sw;
   const OrganizedCloud cloud = backProjectDepth(depth, K, options.parallel);
   const double cloud_ms = sw.lap();
   PlaneExtraction r = extractPlanes(cloud, options);
@@ -47,7 +47,7 @@ PlaneExtractor::PlaneExtractor(const SegmentOptions& options) : options_(options
 
 void PlaneExtractor::extract(const OrganizedCloud& cloud, PlaneExtraction& r) {
   const SegmentOptions& o = options_;
-  Stopwatch sw;
+  core::Stopwatch sw;
   const int w = cloud.width(), h = cloud.height();
   const int min_pixels = o.minPlanePixelsFor(w, h);
   r.planes.clear();

@@ -7,7 +7,7 @@
 #include <string>
 
 #include "slam/core/error.h"
-#include "slam/segment/stopwatch.h"
+#include "slam/core/stopwatch.h"
 #include "slam/track/dense_residuals.h"
 #include "slam/track/gamma_step.h"
 #include "slam/track/prior_terms.h"
@@ -138,7 +138,7 @@ cv::Mat TrackResult::pixelGamma(const segment::FrameSegmentation& seg) const {
 JointTracker::JointTracker(const TrackOptions& options) : options_(options) { options_.validate(); }
 
 TrackResult JointTracker::track(const TrackInput& in) {
-  segment::Stopwatch total_clock, clock;
+  core::Stopwatch total_clock, clock;
   const TrackOptions& o = options_;
   validateInput(in, o);
   const FramePyramid& prev = *in.prev;
@@ -256,7 +256,7 @@ TrackResult JointTracker::track(const TrackInput& in) {
   const std::vector<double> no_gamma;
   const std::vector<double>& gamma_px = G ? gamma : no_gamma;
   for (int l = levels - 1; l >= 0 && !numeric_failure; --l) {
-    segment::Stopwatch level_clock;
+    core::Stopwatch level_clock;
     const PyramidLevel& Lp = prev.level(l);
     const PyramidLevel& Lc = cur.level(l);
     const LevelPixels px = collectPixels(Lp, Lc, labels[static_cast<size_t>(l)], G, o);

@@ -16,7 +16,7 @@
 #include "datasets/tum_sequence.h"
 #include "slam/motion/plane_features.h"
 #include "slam/segment/frame_segmenter.h"
-#include "slam/segment/stopwatch.h"
+#include "slam/core/stopwatch.h"
 
 #ifdef TESSERA_HAVE_OPENCV_RGBD
 #include <opencv2/rgbd.hpp>
@@ -30,7 +30,7 @@
 
 namespace {
 
-using tessera::segment::Stopwatch;
+using tessera::core::Stopwatch;
 
 struct Frame {
   cv::Mat bgr, depth;

@@ -16,7 +16,7 @@
 
 #include "datasets/tum_sequence.h"
 #include "slam/segment/frame_segmenter.h"
-#include "slam/segment/stopwatch.h"
+#include "slam/core/stopwatch.h"
 #include "slam/track/dense_residuals.h"
 #include "slam/track/joint_tracker.h"
 #include "tests/track/track_scene.h"
@@ -134,7 +134,7 @@ void runTrack(benchmark::State& state, const std::vector<Pair>& pairs, bool esti
   std::size_t k = 0;
   for (auto _ : state) {
     const Pair& p = pairs[k++ % pairs.size()];
-    segment::Stopwatch sw;
+    core::Stopwatch sw;
     const track::FramePyramid built = track::FramePyramid::build(p.bgr_cur, p.depth_cur, p.K, o);
     pyramid.push_back(sw.lap());
     benchmark::DoNotOptimize(built.levels());

@@ -2,7 +2,7 @@
 // Wall-clock milliseconds for the per-stage timings of the result structs.
 #include <chrono>
 
-namespace tessera::segment {
+namespace tessera::core {
 
 class Stopwatch {
  public:
@@ -19,4 +19,4 @@ class Stopwatch {
   std::chrono::steady_clock::time_point start_;
 };
 
-}  // namespace tessera::segment
+}  // namespace tessera::core
