@@ -7,6 +7,7 @@
 #include <functional>
 #include <map>
 
+#include "slam/core/yaml_options.h"
 #include "slam/core/error.h"
 
 namespace tessera::segment {
@@ -140,30 +141,8 @@ void SegmentOptions::validate() const {
 
 SegmentOptions SegmentOptions::fromYaml(const std::string& path) {
   SegmentOptions o;
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::Exception& e) {
-    throw core::InputError(path, std::string("cannot read YAML: ") + e.what());
-  }
-  if (root.IsNull()) return o;
-  if (!root.IsMap()) throw core::InputError(path, "expected a map of SegmentOptions fields");
-  for (const auto& kv : root) {
-    const std::string key = kv.first.as<std::string>();
-    const auto it = setters().find(key);
-    if (it == setters().end())
-      throw core::InputError(path, "unknown SegmentOptions field '" + key + "'");
-    try {
-      it->second(o, kv.second);
-    } catch (const YAML::Exception& e) {
-      throw core::InputError(path, "bad value for '" + key + "': " + e.what());
-    }
-  }
-  try {
-    o.validate();
-  } catch (const core::ParameterError& e) {
-    throw core::InputError(path, e.what());
-  }
+  core::applyYamlFields(path, core::loadYamlMap(path, "SegmentOptions"), setters(), "SegmentOptions", o);
+  core::validateLoaded(path, o);
   return o;
 }
 

@@ -10,6 +10,7 @@
 #include <functional>
 #include <vector>
 
+#include "slam/core/yaml_options.h"
 #include "slam/core/atomic_file.h"
 #include "slam/core/error.h"
 
@@ -259,14 +260,8 @@ void SystemOptions::validate() const {
 
 SystemOptions SystemOptions::fromYaml(const std::string& path) {
   SystemOptions o;
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::Exception& e) {
-    throw core::InputError(path, std::string("cannot read YAML: ") + e.what());
-  }
+  const YAML::Node root = core::loadYamlMap(path, "SystemOptions");
   if (root.IsNull()) return o;
-  if (!root.IsMap()) throw core::InputError(path, "expected a map of SystemOptions sections");
   for (const auto& kv : root) {
     const std::string key = kv.first.as<std::string>();
     const YAML::Node& v = kv.second;
@@ -307,11 +302,7 @@ SystemOptions SystemOptions::fromYaml(const std::string& path) {
       throw core::InputError(path, e.what());
     }
   }
-  try {
-    o.validate();
-  } catch (const core::ParameterError& e) {
-    throw core::InputError(path, e.what());
-  }
+  core::validateLoaded(path, o);
   return o;
 }
 

@@ -6,6 +6,7 @@
 #include <functional>
 #include <map>
 
+#include "slam/core/yaml_options.h"
 #include "slam/core/error.h"
 
 namespace tessera::track {
@@ -153,31 +154,8 @@ void TrackOptions::validate() const {
 
 TrackOptions TrackOptions::fromYaml(const std::string& path) {
   TrackOptions o;
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::Exception& e) {
-    throw core::InputError(path, std::string("cannot read YAML: ") + e.what());
-  }
-  if (root.IsNull()) return o;
-  if (!root.IsMap()) throw core::InputError(path, "expected a map of TrackOptions fields");
-  for (const auto& kv : root) {
-    const std::string key = kv.first.as<std::string>();
-    const auto it = yamlSetters().find(key);
-    if (it == yamlSetters().end()) {
-      throw core::InputError(path, "unknown TrackOptions field '" + key + "'");
-    }
-    try {
-      it->second(o, kv.second);
-    } catch (const YAML::Exception& e) {
-      throw core::InputError(path, "bad value for '" + key + "': " + e.what());
-    }
-  }
-  try {
-    o.validate();
-  } catch (const core::ParameterError& e) {
-    throw core::InputError(path, e.what());
-  }
+  core::applyYamlFields(path, core::loadYamlMap(path, "TrackOptions"), yamlSetters(), "TrackOptions", o);
+  core::validateLoaded(path, o);
   return o;
 }
 
