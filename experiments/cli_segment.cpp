@@ -14,6 +14,7 @@
 
 #include "datasets/tum_sequence.h"
 #include "experiments/cli.h"
+#include "experiments/frame_range.h"
 #include "experiments/json_output.h"
 #include "experiments/segment_evaluation.h"
 #include "slam/core/atomic_file.h"
@@ -36,34 +37,6 @@ struct SegmentArgs {
   bool no_motion = false;
   bool evaluate = false;
 };
-
-// "A:B" (A inclusive, B exclusive, either may be empty) clamped to [0, n).
-std::pair<std::size_t, std::size_t> parseFrames(const std::string& spec, std::size_t n) {
-  if (spec.empty()) return {0, n};
-  const auto colon = spec.find(':');
-  auto number = [&](const std::string& s, std::size_t fallback) -> std::size_t {
-    if (s.empty()) return fallback;
-    std::size_t used = 0;
-    long long v = -1;
-    try {
-      v = std::stoll(s, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != s.size() || v < 0) {
-      throw core::ParameterError("--frames '" + spec + "': expected A:B with frame indices >= 0");
-    }
-    return static_cast<std::size_t>(v);
-  };
-  if (colon == std::string::npos) {
-    const std::size_t a = number(spec, 0);
-    return {std::min(a, n), std::min(a + 1, n)};
-  }
-  const std::size_t a = number(spec.substr(0, colon), 0);
-  const std::size_t b = number(spec.substr(colon + 1), n);
-  if (b < a) throw core::ParameterError("--frames '" + spec + "': B must not be below A");
-  return {std::min(a, n), std::min(b, n)};
-}
 
 nlohmann::ordered_json vec(const core::Vec3& v) { return {v.x(), v.y(), v.z()}; }
 
@@ -212,7 +185,7 @@ void runSegment(const SegmentArgs& a) {
   const datasets::TumSequence seq(a.dir, so);
   const segment::SegmentOptions opt =
       a.options.empty() ? segment::SegmentOptions{} : segment::SegmentOptions::fromYaml(a.options);
-  const auto [first, last] = parseFrames(a.frames, seq.size());
+  const auto [first, last] = parseFrameRange(a.frames, seq.size());
   if (first >= last) {
     throw core::ParameterError("--frames '" + a.frames + "' selects no frame of " + a.dir + " (" +
                                std::to_string(seq.size()) + " frames)");
