@@ -243,6 +243,11 @@ TEST(JointTracker, ReliableAgreementRewardKeepsNoisyStaticStaticAndFindsTheBox) 
     ASSERT_TRUE(r.valid) << r.message;
     EXPECT_GE(r.static_share, 0.95) << report(c, r);
     EXPECT_LT(translationError(r.T_prev_cur, c.pair.cameraMotion()), 0.003) << report(c, r);
+    // The reward is what keeps this scene static: without it the same noise reads as motion.
+    TrackOptions off = o;
+    off.reliable_agreement_reward = 0.0;
+    const TrackResult r0 = JointTracker(off).track(in);
+    EXPECT_LT(r0.static_share, r.static_share) << report(c, r0);
   }
   {
     const testing::TrackCase& c = bigBoxCase();
