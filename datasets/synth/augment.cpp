@@ -294,22 +294,15 @@ AugmentResult augmentSequence(const AugmentOptions& o) {
     writePng(dir + "/surfaces/" + name, surface, o.png_compression, png);
   }
 
-  core::writeFileAtomically(dir + "/rgb.txt", formatImageList(names, "rgb", "color images", "tessera augment"));
-  core::writeFileAtomically(dir + "/depth.txt", formatImageList(names, "depth", "depth maps", "tessera augment"));
   SequenceTrajectories traj;
   traj.groundtruth = gt;
   traj.groundtruth_header = "camera-to-world ground truth of " + o.sequence_dir +
                             " at the frame stamps (tessera augment)";
   traj.objects = std::move(objects);
-  for (std::size_t k = 0; k < traj.objects.size(); ++k) {
-    traj.object_ids.push_back(model.objectInstanceId(k));
-    traj.object_names.push_back(scene.objects[k].name);
-  }
   traj.object_note = "ground-truth world frame";
-  traj.prior_drift = scene.prior_drift;
   traj.prior_seed = deriveSeed(o.seed, "prior");
   traj.tool = "tessera augment";
-  writeSequenceTrajectories(dir, traj);
+  writeSequenceTrajectories(dir, model, names, traj);
   K.toYaml(dir + "/intrinsics.yaml");
 
   nlohmann::ordered_json j;

@@ -219,21 +219,14 @@ GenerationResult generateSequence(const Scene& input, const GeneratorOptions& op
   result.dynamic_share_mean = n > 0 ? sum / n : 0.0;
 
   const std::string& dir = opt.out_dir;
-  core::writeFileAtomically(dir + "/rgb.txt", formatImageList(names, "rgb", "color images", "tessera synth"));
-  core::writeFileAtomically(dir + "/depth.txt", formatImageList(names, "depth", "depth maps", "tessera synth"));
   SequenceTrajectories traj;
   traj.groundtruth = gt;
   traj.groundtruth_header = "camera-to-world ground truth (tessera synth, scene " + scene.name + ")";
   traj.objects = std::move(objects);
-  for (std::size_t k = 0; k < traj.objects.size(); ++k) {
-    traj.object_ids.push_back(model.objectInstanceId(k));
-    traj.object_names.push_back(scene.objects[k].name);
-  }
   traj.object_note = "while it exists";
-  traj.prior_drift = scene.prior_drift;
   traj.prior_seed = deriveSeed(scene.seed, "prior");
   traj.tool = "tessera synth";
-  writeSequenceTrajectories(dir, traj);
+  writeSequenceTrajectories(dir, model, names, traj);
   K.toYaml(dir + "/intrinsics.yaml");
   core::writeFileAtomically(dir + "/scene.yaml", sceneToYaml(scene));
   SceneJsonInputs json_in{&model, &result, n, opt.png_compression, renderer.description()};

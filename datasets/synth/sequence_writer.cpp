@@ -79,14 +79,20 @@ void prepareSequenceFolder(const std::string& dir) {
   }
 }
 
-void writeSequenceTrajectories(const std::string& dir, const SequenceTrajectories& t) {
-  if (t.objects.size() != t.object_ids.size() || t.objects.size() != t.object_names.size()) {
-    throw core::ParameterError("writeSequenceTrajectories: objects, ids and names differ in size");
+void writeSequenceTrajectories(const std::string& dir, const SceneModel& model,
+                               const std::vector<std::string>& names,
+                               const SequenceTrajectories& t) {
+  if (t.objects.size() != model.objectCount()) {
+    throw core::ParameterError("writeSequenceTrajectories: one trajectory per object expected");
   }
+  core::writeFileAtomically(dir + "/rgb.txt", formatImageList(names, "rgb", "color images", t.tool));
+  core::writeFileAtomically(dir + "/depth.txt", formatImageList(names, "depth", "depth maps", t.tool));
   datasets::writeTumTrajectory(dir + "/groundtruth.txt", t.groundtruth, t.groundtruth_header);
+  const Scene& scene = model.scene();
   for (std::size_t k = 0; k < t.objects.size(); ++k) {
-    const std::string path = dir + "/objects/" + std::to_string(t.object_ids[k]) + ".txt";
-    const std::string header = "object-to-world pose of '" + t.object_names[k] +
+    const std::string path =
+        dir + "/objects/" + std::to_string(model.objectInstanceId(k)) + ".txt";
+    const std::string header = "object-to-world pose of '" + scene.objects[k].name +
                                "' (origin: centre of the stack's base), " + t.object_note;
     if (t.objects[k].empty()) {
       core::writeFileAtomically(path, "# " + header + "\n");
@@ -95,12 +101,13 @@ void writeSequenceTrajectories(const std::string& dir, const SequenceTrajectorie
     }
   }
   datasets::DriftOptions drift;
-  drift.drift_trans = t.prior_drift;
+  drift.drift_trans = scene.prior_drift;
   drift.seed = t.prior_seed;
   const datasets::DriftingPrior prior = datasets::makeDriftingPrior(t.groundtruth, drift);
   datasets::writeTumTrajectory(
-      dir + "/prior/" + priorFileName(t.prior_drift), prior.prior,
-      fmt::format("odometry-like prior: ground truth + drift {} m/s ({})", t.prior_drift, t.tool));
+      dir + "/prior/" + priorFileName(scene.prior_drift), prior.prior,
+      fmt::format("odometry-like prior: ground truth + drift {} m/s ({})", scene.prior_drift,
+                  t.tool));
 }
 
 }  // namespace tessera::synth

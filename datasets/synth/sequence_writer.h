@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "datasets/synth/scene_model.h"
 #include "slam/core/trajectory.h"
 
 namespace tessera::synth {
@@ -49,20 +50,21 @@ void prepareSequenceFolder(const std::string& dir);
 struct SequenceTrajectories {
   core::Trajectory groundtruth;  ///< camera-to-world at the frame stamps
   std::string groundtruth_header;
-  /// World pose of every moving object while it exists (may be empty), its instance id (the
-  /// objects/<id>.txt name), its scene name.
+  /// World pose of every object of the scene model while it exists (may be empty), in the
+  /// model's object order.
   std::vector<core::Trajectory> objects;
-  std::vector<int> object_ids;
-  std::vector<std::string> object_names;
   /// Appended to each object file's header: what the pose and its stamps cover.
   std::string object_note;
-  double prior_drift = 0.07;    ///< m/s, prior/drift-<value>.txt
   std::uint64_t prior_seed = 1;
-  std::string tool;             ///< "tessera synth" or "tessera augment", for the headers
+  std::string tool;  ///< "tessera synth" or "tessera augment", for the headers
 };
 
-/// Writes groundtruth.txt, objects/<id>.txt (a header-only file for an object that never
-/// appears) and the drifting odometry prior prior/drift-<m/s>.txt (datasets/drifting_prior.h).
-void writeSequenceTrajectories(const std::string& dir, const SequenceTrajectories& t);
+/// Writes rgb.txt and depth.txt (the frames' image `names`), groundtruth.txt, objects/<id>.txt
+/// (instance ids and names from `model`; a header-only file for an object that never appears)
+/// and the drifting odometry prior prior/drift-<m/s>.txt at the scene's prior drift
+/// (datasets/drifting_prior.h).
+void writeSequenceTrajectories(const std::string& dir, const SceneModel& model,
+                               const std::vector<std::string>& names,
+                               const SequenceTrajectories& t);
 
 }  // namespace tessera::synth
