@@ -70,6 +70,13 @@ void SegmentationAccumulator::add(const SegmentationFrame& frame) {
     }
   }
   const bool valid16 = use_valid && frame.valid.type() == CV_16UC1;
+  std::vector<char> resting;
+  if (!frame.resting_ids.empty()) {
+    resting.assign(65536, 0);
+    for (int id : frame.resting_ids) {
+      if (id > 0 && id < 65536) resting[static_cast<std::size_t>(id)] = 1;
+    }
+  }
 
   FrameIou f;
   f.name = frame.name;
@@ -96,7 +103,7 @@ void SegmentationAccumulator::add(const SegmentationFrame& frame) {
       if (!counted) continue;
       ++f.pixels;
       const bool pred_dynamic = isDynamicPrediction(p);
-      const bool gt_dynamic = g != 0;
+      const bool gt_dynamic = g != 0 && (resting.empty() || !resting[g]);
       f.intersection += (pred_dynamic && gt_dynamic) ? 1 : 0;
       f.union_count += (pred_dynamic || gt_dynamic) ? 1 : 0;
       ++pred_area_[p];

@@ -26,6 +26,9 @@ struct SegmentationFrame {
   cv::Mat pred;             ///< CV_16UC1 prediction (0 static, 1..65534 dynamic, 65535 unknown)
   cv::Mat gt;               ///< CV_16UC1 ground truth (0 static, k > 0 instance k)
   cv::Mat valid;            ///< optional CV_8UC1 or CV_16UC1 (raw depth): nonzero = valid depth
+  /// GT ids counted as static by the binary static/dynamic IoU in this frame (objects standing
+  /// still, eval/object_motion.h); the per-object IoU ignores it. Empty: every id != 0 dynamic.
+  std::vector<int> resting_ids;
   std::string pred_source;  ///< file names for error messages (name is used when empty)
   std::string gt_source;
   std::string valid_source;

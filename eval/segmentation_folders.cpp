@@ -44,6 +44,8 @@ SegmentationFolderResult evaluateSegmentationFolders(const std::string& pred_dir
                    : depths.empty()            ? "labelled"
                                                : "valid-depth";
 
+  out.gt_rule = opt.moving_objects ? "moving" : "instances";
+
   std::vector<int> pred_of_mask(masks.size(), -1);
   for (const auto& [m, p] : matchImageFiles(masks, preds, opt.max_difference)) {
     pred_of_mask[m] = static_cast<int>(p);
@@ -60,6 +62,13 @@ SegmentationFolderResult evaluateSegmentationFolders(const std::string& pred_dir
       out.gt_visibility.push_back({*masks[m].stamp, nonzeroLabels(f.gt)});
     }
     if (!matched) continue;
+    if (opt.moving_objects) {
+      if (!masks[m].stamp) {
+        throw core::InputError(masks[m].path,
+                               "the rule \"moving\" needs numeric mask names (stamps)");
+      }
+      f.resting_ids = restingObjects(*opt.moving_objects, *masks[m].stamp, opt.object_motion);
+    }
     const ImageFile& pred = preds[pred_of_mask[m]];
     f.pred_source = pred.path;
     f.pred = readLabelImage(pred.path, "predicted label image");

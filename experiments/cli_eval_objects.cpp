@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "datasets/object_trajectories.h"
 #include "datasets/tum_trajectory.h"
 #include "eval/image_folder.h"
 #include "eval/label_image.h"
@@ -38,23 +39,6 @@ std::optional<int> parseId(const std::string& s) {
   const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
   if (s.empty() || ec != std::errc() || ptr != s.data() + s.size() || v <= 0) return std::nullopt;
   return v;
-}
-
-// objects/<id>.txt, one TUM trajectory of object-to-world poses per object.
-std::map<int, core::Trajectory> readObjectTrajectories(const std::string& dir) {
-  if (!fs::is_directory(dir)) throw core::InputError(dir, "folder not found");
-  std::map<int, core::Trajectory> objects;
-  for (const auto& entry : fs::directory_iterator(dir)) {
-    if (!entry.is_regular_file() || entry.path().extension() != ".txt") continue;
-    const std::optional<int> id = parseId(entry.path().stem().string());
-    if (!id) {
-      throw core::InputError(entry.path().string(),
-                             "object trajectory files must be named <id>.txt with a positive "
-                             "integer id");
-    }
-    objects[*id] = datasets::readTumTrajectory(entry.path().string());
-  }
-  return objects;
 }
 
 std::map<int, int> parseMatches(const std::vector<std::string>& specs) {
@@ -130,8 +114,8 @@ void runObjects(const ObjectsArgs& a) {
   eval::ObjectAteInput in;
   in.gt_camera = datasets::readTumTrajectory((fs::path(a.gt) / "groundtruth.txt").string());
   in.est_camera = datasets::readTumTrajectory((fs::path(a.run) / "trajectory.txt").string());
-  in.gt_objects = readObjectTrajectories((fs::path(a.gt) / "objects").string());
-  in.est_objects = readObjectTrajectories((fs::path(a.run) / "objects").string());
+  in.gt_objects = datasets::readObjectTrajectories((fs::path(a.gt) / "objects").string());
+  in.est_objects = datasets::readObjectTrajectories((fs::path(a.run) / "objects").string());
   if (in.gt_objects.empty()) {
     throw core::InputError((fs::path(a.gt) / "objects").string(),
                            "no <id>.txt object trajectories");

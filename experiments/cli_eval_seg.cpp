@@ -2,10 +2,13 @@
 // ground-truth masks (docs/labels.md), printed one metric per line like the TUM scripts'
 // --verbose output and optionally saved as JSON (docs/json-schemas.md).
 #include <cstdio>
+#include <filesystem>
+#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "datasets/object_trajectories.h"
 #include "eval/segmentation_folders.h"
 #include "experiments/cli.h"
 #include "experiments/json_output.h"
@@ -17,6 +20,7 @@ namespace {
 struct SegArgs {
   std::string pred, gt, valid_depth, json;
   bool all_pixels = false;
+  bool moving = false;
 };
 
 // Ids are >= 1; "no match" is JSON null rather than a sentinel a reader could mistake for an id.
@@ -51,6 +55,7 @@ nlohmann::ordered_json segToJson(const eval::SegmentationFolderResult& f) {
   j["label_images"] = f.pred_files;
   j["masks"] = f.gt_files;
   j["pixel_rule"] = f.pixel_rule;
+  j["gt_rule"] = f.gt_rule;
   j["counted_pixels"] = r.counted_pixels;
   j["static_dynamic_iou"] = {{"pooled", r.dynamic_iou_pooled},
                              {"mean", r.dynamic_iou_mean},
@@ -91,6 +96,15 @@ nlohmann::ordered_json segToJson(const eval::SegmentationFolderResult& f) {
 void runSeg(const SegArgs& a) {
   eval::SegmentationFolderOptions opt;
   opt.segmentation.all_pixels = a.all_pixels;
+  std::map<int, core::Trajectory> objects;
+  if (a.moving) {
+    // GT_DIR is the sequence (with masks/ and objects/) or its masks/ folder.
+    namespace fs = std::filesystem;
+    const fs::path seq =
+        fs::is_directory(fs::path(a.gt) / "masks") ? fs::path(a.gt) : fs::path(a.gt).parent_path();
+    objects = datasets::readObjectTrajectories((seq / "objects").string());
+    opt.moving_objects = &objects;
+  }
   const eval::SegmentationFolderResult f =
       eval::evaluateSegmentationFolders(a.pred, a.gt, a.valid_depth, opt);
   const eval::SegmentationResult& r = f.segmentation;
@@ -98,6 +112,7 @@ void runSeg(const SegArgs& a) {
   std::printf("label_images %zu files\n", f.pred_files);
   std::printf("masks %zu files\n", f.gt_files);
   std::printf("pixel_rule %s\n", f.pixel_rule.c_str());
+  std::printf("gt_rule %s\n", f.gt_rule.c_str());
   std::printf("counted_pixels %llu px\n", static_cast<unsigned long long>(r.counted_pixels));
   std::printf("static_dynamic_iou.pooled %f\n", r.dynamic_iou_pooled);
   std::printf("static_dynamic_iou.mean %f\n", r.dynamic_iou_mean);
@@ -121,6 +136,9 @@ void registerEvalSegCommand(CLI::App& eval) {
                 "depth PNGs (folder or sequence with depth/): count only pixels with depth > 0");
   c->add_flag("--all-pixels", args->all_pixels,
               "count every pixel (default: valid depth if given, else prediction != 65535)");
+  c->add_flag("--moving", args->moving,
+              "binary IoU: an object is dynamic only in frames where it moves (its pose in "
+              "objects/<id>.txt beside masks/ changed), people always (default: every instance)");
   c->add_option("--json", args->json, "write the metrics as JSON");
   c->callback([args] { runSeg(*args); });
 }

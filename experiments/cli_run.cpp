@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
@@ -16,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "datasets/object_trajectories.h"
 #include "datasets/tum_sequence.h"
 #include "datasets/tum_trajectory.h"
 #include "eval/ate.h"
@@ -252,20 +254,39 @@ void runRun(const RunArgs& a) {
     }
   }
   if (fs::is_directory(fs::path(a.dir) / "masks")) {
-    try {
-      const eval::SegmentationFolderResult seg =
-          eval::evaluateSegmentationFolders(a.out, a.dir, a.dir);
-      const eval::SegmentationResult& s = seg.segmentation;
-      ev["iou"] = {{"pixel_rule", seg.pixel_rule},
+    // Two ground-truth rules (docs/labels.md): every object instance is dynamic ("iou"), or
+    // only while it moves ("iou_moving", when the sequence has objects/<id>.txt).
+    std::map<int, core::Trajectory> objects;
+    const fs::path objects_dir = fs::path(a.dir) / "objects";
+    if (fs::is_directory(objects_dir)) {
+      try {
+        objects = datasets::readObjectTrajectories(objects_dir.string());
+      } catch (const core::Error& e) {
+        ev["iou_moving_error"] = e.what();
+      }
+    }
+    for (const bool moving : {false, true}) {
+      if (moving && objects.empty()) break;
+      const char* key = moving ? "iou_moving" : "iou";
+      try {
+        eval::SegmentationFolderOptions so;
+        if (moving) so.moving_objects = &objects;
+        const eval::SegmentationFolderResult seg =
+            eval::evaluateSegmentationFolders(a.out, a.dir, a.dir, so);
+        const eval::SegmentationResult& s = seg.segmentation;
+        ev[key] = {{"pixel_rule", seg.pixel_rule},
+                   {"gt_rule", seg.gt_rule},
                    {"frames", s.frames},
                    {"pooled", numberOrNull(s.dynamic_iou_pooled)},
                    {"mean", numberOrNull(s.dynamic_iou_mean)},
                    {"frames_with_union", s.frames_with_union}};
-      std::snprintf(buf, sizeof buf, ", IoU %.3f", s.dynamic_iou_pooled);
-      summary_eval += buf;
-    } catch (const core::Error& e) {
-      ev["iou"] = nullptr;
-      ev["iou_error"] = e.what();
+        std::snprintf(buf, sizeof buf, moving ? " (moving %.3f)" : ", IoU %.3f",
+                      s.dynamic_iou_pooled);
+        summary_eval += buf;
+      } catch (const core::Error& e) {
+        ev[key] = nullptr;
+        ev[std::string(key) + "_error"] = e.what();
+      }
     }
   }
 

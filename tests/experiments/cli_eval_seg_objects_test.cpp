@@ -73,6 +73,29 @@ TEST(CliEvalSeg, HandComputedIou) {
   EXPECT_NEAR(j.at("static_dynamic_iou").at("mean").get<double>(), 80.0 / 120.0, 1e-12);
 }
 
+TEST(CliEvalSeg, MovingRuleUsesTheObjectPoses) {
+  Fixture f;
+  // The object moves in every frame: the "moving" rule gives the same IoU.
+  const auto [code, out] = run("eval seg " + f.runDir + " " + f.gt + " --moving");
+  ASSERT_EQ(code, 0) << out;
+  EXPECT_NE(out.find("gt_rule moving"), std::string::npos) << out;
+  EXPECT_NE(out.find("static_dynamic_iou.pooled 0.666667"), std::string::npos) << out;
+  // Object poses that never change: the object stands still in every frame, so nothing in the
+  // ground truth is dynamic and the prediction's 100 px per frame are all false positives.
+  {
+    std::ofstream obj(f.gt + "/objects/3.txt");
+    for (int i = 0; i < 10; ++i) obj << stampName(i) << " 0 0 2 0 0 0 1\n";
+  }
+  const auto [code2, out2] = run("eval seg " + f.runDir + " " + f.gt + "/masks --moving");
+  ASSERT_EQ(code2, 0) << out2;
+  EXPECT_NE(out2.find("static_dynamic_iou.pooled 0.000000"), std::string::npos) << out2;
+  // Without objects/ the rule cannot be applied: one error naming the folder.
+  fs::remove_all(f.gt + "/objects");
+  const auto [code3, out3] = run("eval seg " + f.runDir + " " + f.gt + " --moving");
+  EXPECT_EQ(code3, 1);
+  EXPECT_NE(out3.find(f.gt + "/objects"), std::string::npos) << out3;
+}
+
 TEST(CliEvalObjects, MatchesByMaskAndComputesAnchoredAte) {
   Fixture f;
   const auto [code, out] = run("eval objects " + f.gt + " " + f.runDir + " --align none --json " +

@@ -81,6 +81,11 @@ TEST(CliRun, WritesTrajectoryLabelsAndRunJsonAndEvaluates) {
   EXPECT_TRUE(j["eval"]["rpe"]["trans"].contains("rmse"));
   EXPECT_EQ(j["eval"]["iou"]["frames"], 36);
   EXPECT_EQ(j["eval"]["iou"]["pixel_rule"], "valid-depth");
+  EXPECT_EQ(j["eval"]["iou"]["gt_rule"], "instances");
+  // The synthetic sequence has objects/<id>.txt: the "moving" rule is evaluated too.
+  EXPECT_EQ(j["eval"]["iou_moving"]["gt_rule"], "moving");
+  EXPECT_EQ(j["eval"]["iou_moving"]["frames"], 36);
+  EXPECT_NE(r.out.find("(moving "), std::string::npos) << r.out;
   EXPECT_TRUE(j["parameters"]["track"].contains("static_threshold"));
   EXPECT_EQ(j["frames"]["fallback"].size(), 1u);  // the first frame
 }
