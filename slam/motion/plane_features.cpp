@@ -19,46 +19,70 @@ bool strongerFirst(const cv::KeyPoint& a, const cv::KeyPoint& b) {
 }
 
 int scaledFeatures(int max_features, int width, int height) {
-  return std::max(50, static_cast<int>(std::lround(max_features * (width * height) / (640.0 * 480.0))));
+  return std::max(50,
+                  static_cast<int>(std::lround(max_features * (width * height) / (640.0 * 480.0))));
+}
+
+// distributeKeypoints on indices: the selected indices of `kps`, strongest first.
+std::vector<int> distributeKeypointIndices(const std::vector<cv::KeyPoint>& kps, int max_features,
+                                           int width, int height, int grid_cols, int grid_rows) {
+  std::vector<int> order(kps.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+  // Two keypoints of one detection never tie on (response, position, octave): FAST's
+  // non-maximum suppression leaves one corner per pixel and level. The index decides anyway, so
+  // that the order is total whatever the input.
+  auto stronger = [&kps](int a, int b) {
+    if (strongerFirst(kps[a], kps[b])) return true;
+    if (strongerFirst(kps[b], kps[a])) return false;
+    return a < b;
+  };
+  std::sort(order.begin(), order.end(), stronger);
+  if (static_cast<int>(order.size()) <= max_features) return order;
+  const int cells = grid_cols * grid_rows;
+  const int quota = (max_features + cells - 1) / cells;
+  std::vector<int> used(cells, 0);
+  std::vector<char> taken(order.size(), 0);
+  std::vector<int> out;
+  out.reserve(max_features);
+  for (std::size_t r = 0; r < order.size() && static_cast<int>(out.size()) < max_features; ++r) {
+    const cv::KeyPoint& k = kps[order[r]];
+    const int cx = std::clamp(static_cast<int>(k.pt.x * grid_cols / width), 0, grid_cols - 1);
+    const int cy = std::clamp(static_cast<int>(k.pt.y * grid_rows / height), 0, grid_rows - 1);
+    int& u = used[cy * grid_cols + cx];
+    if (u < quota) {
+      ++u;
+      taken[r] = 1;
+      out.push_back(order[r]);
+    }
+  }
+  for (std::size_t r = 0; r < order.size() && static_cast<int>(out.size()) < max_features; ++r) {
+    if (!taken[r]) out.push_back(order[r]);
+  }
+  std::sort(out.begin(), out.end(), stronger);
+  return out;
 }
 
 }  // namespace
 
 std::vector<cv::KeyPoint> distributeKeypoints(std::vector<cv::KeyPoint> kps, int max_features,
                                               int width, int height, int grid_cols, int grid_rows) {
-  std::sort(kps.begin(), kps.end(), strongerFirst);
-  if (static_cast<int>(kps.size()) <= max_features) return kps;
-  const int cells = grid_cols * grid_rows;
-  const int quota = (max_features + cells - 1) / cells;
-  std::vector<int> used(cells, 0);
-  std::vector<char> taken(kps.size(), 0);
+  const std::vector<int> idx =
+      distributeKeypointIndices(kps, max_features, width, height, grid_cols, grid_rows);
   std::vector<cv::KeyPoint> out;
-  out.reserve(max_features);
-  for (std::size_t i = 0; i < kps.size() && static_cast<int>(out.size()) < max_features; ++i) {
-    const int cx = std::clamp(static_cast<int>(kps[i].pt.x * grid_cols / width), 0, grid_cols - 1);
-    const int cy = std::clamp(static_cast<int>(kps[i].pt.y * grid_rows / height), 0, grid_rows - 1);
-    int& u = used[cy * grid_cols + cx];
-    if (u < quota) {
-      ++u;
-      taken[i] = 1;
-      out.push_back(kps[i]);
-    }
-  }
-  for (std::size_t i = 0; i < kps.size() && static_cast<int>(out.size()) < max_features; ++i) {
-    if (!taken[i]) out.push_back(kps[i]);
-  }
-  std::sort(out.begin(), out.end(), strongerFirst);
+  out.reserve(idx.size());
+  for (int i : idx) out.push_back(kps[i]);
   return out;
 }
 
 FeatureExtractor::FeatureExtractor(const FeatureOptions& o) : opt_(o) {
   if (o.max_features < 1 || o.levels < 1 || !(o.scale_factor > 1.0) || o.grid_cols < 1 ||
       o.grid_rows < 1) {
-    throw core::ParameterError("FeatureOptions: max_features, levels, grid must be >= 1, scale > 1");
+    throw core::ParameterError(
+        "FeatureOptions: max_features, levels, grid must be >= 1, scale > 1");
   }
   // Detect twice the budget, then distribute: the grid keeps weak-texture planes supplied.
-  orb_ = cv::ORB::create(2 * o.max_features, static_cast<float>(o.scale_factor), o.levels, 31, 0,
-                         2, cv::ORB::HARRIS_SCORE, 31, o.fast_threshold);
+  orb_ = cv::ORB::create(2 * o.max_features, static_cast<float>(o.scale_factor), o.levels, 31, 0, 2,
+                         cv::ORB::HARRIS_SCORE, 31, o.fast_threshold);
   orb_low_ = cv::ORB::create(2 * o.max_features, static_cast<float>(o.scale_factor), o.levels, 31,
                              0, 2, cv::ORB::HARRIS_SCORE, 31, o.fast_threshold_min);
 }
@@ -80,38 +104,51 @@ FrameFeatures FeatureExtractor::extract(const cv::Mat& bgr, const cv::Mat& depth
   // Only where a segment exists (valid depth): features without depth are useless for eq. 2.
   cv::Mat mask = seg.segment_labels >= 0;
   const int wanted = scaledFeatures(opt_.max_features, depth.cols, depth.rows);
-  std::vector<cv::KeyPoint> kps;
-  orb_->detect(gray, kps, mask);
-  if (static_cast<int>(kps.size()) < wanted / 2) {
-    kps.clear();
-    orb_low_->detect(gray, kps, mask);
+  // One ORB pass detects and describes: detect() then compute() built, bordered and (for the
+  // descriptors) blurred the 8-level pyramid twice. A descriptor depends only on its keypoint
+  // and the blurred pyramid, so describing every detected keypoint and keeping the rows of the
+  // ones the grid selects gives the same bits as describing only those (tested); the extra
+  // descriptors (at most `2 max_features` detected) cost far less than a second pyramid.
+  std::vector<cv::KeyPoint> all;
+  cv::Mat all_desc;
+  orb_->detectAndCompute(gray, mask, all, all_desc);
+  if (static_cast<int>(all.size()) < wanted / 2) {
+    all.clear();
+    orb_low_->detectAndCompute(gray, mask, all, all_desc);
   }
-  kps = distributeKeypoints(std::move(kps), wanted, depth.cols, depth.rows, opt_.grid_cols,
-                            opt_.grid_rows);
+  std::vector<int> sel = distributeKeypointIndices(all, wanted, depth.cols, depth.rows,
+                                                   opt_.grid_cols, opt_.grid_rows);
+  // Coarse-to-fine order as ORB's compute() returned it (grouped by octave, strongest first
+  // within one): matching and the RANSACs downstream see the keypoints in the order they did
+  // with detect + compute, so the pipeline's output is unchanged bit for bit.
+  std::stable_sort(sel.begin(), sel.end(),
+                   [&all](int a, int b) { return all[a].octave < all[b].octave; });
   FrameFeatures f;
-  cv::Mat desc;
-  orb_->compute(gray, kps, desc);  // may drop keypoints near the border
   f.per_plane.assign(seg.planes.size(), {});
-  f.keypoints.reserve(kps.size());
-  std::vector<int> keep;
-  keep.reserve(kps.size());
-  for (std::size_t i = 0; i < kps.size(); ++i) {
-    const int u = std::clamp(static_cast<int>(std::lround(kps[i].pt.x)), 0, depth.cols - 1);
-    const int v = std::clamp(static_cast<int>(std::lround(kps[i].pt.y)), 0, depth.rows - 1);
+  f.keypoints.reserve(sel.size());
+  std::vector<int> keep;  // rows of all_desc
+  keep.reserve(sel.size());
+  for (const int i : sel) {
+    const cv::KeyPoint& kp = all[i];
+    const int u = std::clamp(static_cast<int>(std::lround(kp.pt.x)), 0, depth.cols - 1);
+    const int v = std::clamp(static_cast<int>(std::lround(kp.pt.y)), 0, depth.rows - 1);
     const float z = depth.at<float>(v, u);
     const int s = seg.segment_labels.at<int>(v, u);
     if (!(z > 0.f) || !std::isfinite(z) || s < 0) continue;
-    const double scale = std::pow(opt_.scale_factor, kps[i].octave);
+    const double scale = std::pow(opt_.scale_factor, kp.octave);
     const int idx = static_cast<int>(f.keypoints.size());
-    f.keypoints.push_back(kps[i]);
-    f.points.push_back(K.backProject(kps[i].pt.x, kps[i].pt.y, z));
-    f.covariances.push_back(opt_.noise.pointCovariance(K, kps[i].pt.x, kps[i].pt.y, z, scale));
+    f.keypoints.push_back(kp);
+    f.points.push_back(K.backProject(kp.pt.x, kp.pt.y, z));
+    f.covariances.push_back(opt_.noise.pointCovariance(K, kp.pt.x, kp.pt.y, z, scale));
     f.segment.push_back(s);
     if (seg.isPlane(s)) f.per_plane[s].push_back(idx);
-    keep.push_back(static_cast<int>(i));
+    keep.push_back(i);
   }
-  f.descriptors.create(static_cast<int>(keep.size()), desc.cols > 0 ? desc.cols : 32, CV_8U);
-  for (std::size_t k = 0; k < keep.size(); ++k) desc.row(keep[k]).copyTo(f.descriptors.row(static_cast<int>(k)));
+  f.descriptors.create(static_cast<int>(keep.size()), all_desc.cols > 0 ? all_desc.cols : 32,
+                       CV_8U);
+  for (std::size_t k = 0; k < keep.size(); ++k) {
+    all_desc.row(keep[k]).copyTo(f.descriptors.row(static_cast<int>(k)));
+  }
   f.ms = clock.lap();
   return f;
 }

@@ -3,6 +3,8 @@
 #include <Eigen/Eigenvalues>
 #include <map>
 #include <opencv2/core/utility.hpp>
+#include <opencv2/features2d.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "slam/motion/feature_matching.h"
 #include "slam/motion/plane_association.h"
@@ -89,7 +91,8 @@ TEST_F(MotionFixture, MatchesAgreeWithTheTrueMotion) {
   ASSERT_GT(m.size(), 150u);
   const SE3 T = pair_.T_cur_prev();
   int inliers = 0;
-  for (const auto& k : m) inliers += (T * f_prev_.points[k.prev] - f_cur_.points[k.cur]).norm() < 0.06;
+  for (const auto& k : m)
+    inliers += (T * f_prev_.points[k.prev] - f_cur_.points[k.cur]).norm() < 0.06;
   EXPECT_GT(inliers, static_cast<int>(0.9 * m.size())) << inliers << " of " << m.size();
   for (std::size_t i = 1; i < m.size(); ++i) EXPECT_LT(m[i - 1].cur, m[i].cur);
 }
@@ -105,15 +108,93 @@ TEST_F(MotionFixture, DeterministicAcrossThreadCounts) {
   for (std::size_t k = 0; k < a.size(); ++k) EXPECT_EQ(a.points[k], f_prev_.points[k]);
 }
 
+// The reference the one-pass extractor must reproduce: ORB detect, the grid, then ORB compute
+// on the kept keypoints (a second pyramid), as FeatureExtractor did before; then the depth and
+// segment filter. Returns the kept keypoints and their descriptors.
+std::pair<std::vector<cv::KeyPoint>, cv::Mat> detectThenCompute(
+    const FeatureOptions& o, const cv::Mat& bgr, const cv::Mat& depth,
+    const segment::FrameSegmentation& seg) {
+  auto make = [&](int threshold) {
+    return cv::ORB::create(2 * o.max_features, static_cast<float>(o.scale_factor), o.levels, 31, 0,
+                           2, cv::ORB::HARRIS_SCORE, 31, threshold);
+  };
+  const cv::Ptr<cv::ORB> orb = make(o.fast_threshold);
+  cv::Mat gray;
+  cv::cvtColor(bgr, gray, cv::COLOR_BGR2GRAY);
+  const cv::Mat mask = seg.segment_labels >= 0;
+  std::vector<cv::KeyPoint> kps;
+  orb->detect(gray, kps, mask);
+  if (static_cast<int>(kps.size()) < o.max_features / 2)
+    make(o.fast_threshold_min)->detect(gray, kps, mask);
+  kps = distributeKeypoints(kps, o.max_features, gray.cols, gray.rows, o.grid_cols, o.grid_rows);
+  cv::Mat desc;
+  orb->compute(gray, kps, desc);
+  std::vector<cv::KeyPoint> out;
+  cv::Mat out_desc;
+  for (std::size_t i = 0; i < kps.size(); ++i) {
+    const int u = static_cast<int>(std::lround(kps[i].pt.x)),
+              v = static_cast<int>(std::lround(kps[i].pt.y));
+    if (!(depth.at<float>(v, u) > 0.f) || seg.segment_labels.at<int>(v, u) < 0) continue;
+    out.push_back(kps[i]);
+    out_desc.push_back(desc.row(static_cast<int>(i)));
+  }
+  return {out, out_desc};
+}
+
+void expectSameFeatures(const FrameFeatures& f, const std::vector<cv::KeyPoint>& kps,
+                        const cv::Mat& desc) {
+  ASSERT_EQ(f.size(), kps.size());
+  for (std::size_t k = 0; k < kps.size(); ++k) {
+    EXPECT_EQ(f.keypoints[k].pt, kps[k].pt) << k;
+    EXPECT_EQ(f.keypoints[k].octave, kps[k].octave) << k;
+    EXPECT_EQ(f.keypoints[k].angle, kps[k].angle) << k;
+    EXPECT_EQ(f.keypoints[k].response, kps[k].response) << k;
+  }
+  ASSERT_EQ(f.descriptors.size(), desc.size());
+  EXPECT_EQ(cv::norm(f.descriptors, desc, cv::NORM_HAMMING), 0.0);
+}
+
+// One ORB pass (detectAndCompute, then the grid picks descriptor rows) gives the keypoints,
+// order and descriptor bits of detect + grid + compute, with and without the low-threshold
+// retry (a FAST threshold of 120 finds fewer than half the wanted corners and forces it).
+TEST_F(MotionFixture, OnePassFeaturesEqualDetectThenCompute) {
+  build(cameraMotion(0.05, 2.0));
+  for (const int threshold : {20, 120}) {
+    FeatureOptions o;
+    o.fast_threshold = threshold;
+    const FeatureExtractor extractor(o);
+    const FrameFeatures f = extractor.extract(pair_.prev.bgr, pair_.prev.depth, pair_.K, seg_prev_);
+    const auto [kps, desc] = detectThenCompute(o, pair_.prev.bgr, pair_.prev.depth, seg_prev_);
+    ASSERT_GT(kps.size(), 300u) << threshold;
+    SCOPED_TRACE(threshold);
+    expectSameFeatures(f, kps, desc);
+  }
+}
+
+// A caller that already has the grey image (System shares it with the frame pyramid) gets the
+// same features as from the colour image.
+TEST_F(MotionFixture, GreyInputGivesTheSameFeatures) {
+  build(cameraMotion(0.05, 2.0));
+  cv::Mat gray;
+  cv::cvtColor(pair_.prev.bgr, gray, cv::COLOR_BGR2GRAY);
+  const FrameFeatures g = extractor_.extract(gray, pair_.prev.depth, pair_.K, seg_prev_);
+  ASSERT_EQ(g.size(), f_prev_.size());
+  expectSameFeatures(g, f_prev_.keypoints, f_prev_.descriptors);
+  for (std::size_t k = 0; k < g.size(); ++k) {
+    EXPECT_EQ(g.points[k], f_prev_.points[k]);
+    EXPECT_EQ(g.segment[k], f_prev_.segment[k]);
+  }
+}
+
 TEST_F(MotionFixture, PlaneAssociationFollowsSurfaces) {
   for (const bool with_prior : {false, true}) {
     // 30 Hz at 0.6 m/s and 30 deg/s: a brisk robot.
     build(cameraMotion(0.02, 1.0));
     const std::vector<int> gt_prev = planeSurfaces(seg_prev_, pair_.prev.surface);
     const std::vector<int> gt_cur = planeSurfaces(seg_cur_, pair_.cur.surface);
-    const PlaneAssociation a =
-        with_prior ? associatePlanes(seg_prev_, seg_cur_, pair_.K, {}, pair_.T_cur_prev(), pair_.prev.depth)
-                   : associatePlanes(seg_prev_, seg_cur_, pair_.K);
+    const PlaneAssociation a = with_prior ? associatePlanes(seg_prev_, seg_cur_, pair_.K, {},
+                                                            pair_.T_cur_prev(), pair_.prev.depth)
+                                          : associatePlanes(seg_prev_, seg_cur_, pair_.K);
     int matched = 0, possible = 0;
     for (std::size_t c = 0; c < gt_cur.size(); ++c) {
       const bool exists = std::count(gt_prev.begin(), gt_prev.end(), gt_cur[c]) >= 1;
@@ -124,7 +205,7 @@ TEST_F(MotionFixture, PlaneAssociationFollowsSurfaces) {
         EXPECT_GT(a.jaccard[c], 0.5);
       }
     }
-      EXPECT_GE(possible, 5);
+    EXPECT_GE(possible, 5);
     EXPECT_EQ(matched, possible) << "prior " << with_prior;
   }
 }
@@ -168,7 +249,8 @@ TEST(PlaneIdTracker, KeepsIdsOfMatchedPlanes) {
 
 TEST(DistributeKeypoints, RespectsCellQuotaAndIsOrderIndependent) {
   std::vector<cv::KeyPoint> kps;
-  for (int i = 0; i < 100; ++i) kps.emplace_back(cv::Point2f(1.0f + i * 0.01f, 1.0f), 7.f, -1, 100.f - i);
+  for (int i = 0; i < 100; ++i)
+    kps.emplace_back(cv::Point2f(1.0f + i * 0.01f, 1.0f), 7.f, -1, 100.f - i);
   for (int i = 0; i < 10; ++i) kps.emplace_back(cv::Point2f(630.f, 470.f - i), 7.f, -1, 1.f);
   std::vector<cv::KeyPoint> shuffled(kps.rbegin(), kps.rend());
   const auto a = distributeKeypoints(kps, 20, 640, 480, 2, 2);
