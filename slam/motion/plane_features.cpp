@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <opencv2/imgproc.hpp>
 
 #include "slam/core/error.h"
@@ -90,19 +91,33 @@ FeatureExtractor::FeatureExtractor(const FeatureOptions& o) : opt_(o) {
 FrameFeatures FeatureExtractor::extract(const cv::Mat& bgr, const cv::Mat& depth,
                                         const core::Intrinsics& K,
                                         const segment::FrameSegmentation& seg) const {
-  core::Stopwatch clock;
-  if (depth.type() != CV_32F || seg.segment_labels.size() != depth.size() ||
-      (bgr.size() != depth.size())) {
+  if (seg.segment_labels.size() != depth.size()) {
     throw core::ParameterError("FeatureExtractor: image, depth and segmentation sizes differ");
   }
-  cv::Mat gray;
-  if (bgr.channels() == 3) {
-    cv::cvtColor(bgr, gray, cv::COLOR_BGR2GRAY);
-  } else {
-    gray = bgr;
+  return attach(detect(bgr, depth), depth, K, seg);
+}
+
+OrbFeatures FeatureExtractor::detect(const cv::Mat& image, const cv::Mat& depth) const {
+  core::Stopwatch clock;
+  if (depth.type() != CV_32F || image.size() != depth.size()) {
+    throw core::ParameterError(
+        "FeatureExtractor: image and depth sizes differ or depth not CV_32F");
   }
-  // Only where a segment exists (valid depth): features without depth are useless for eq. 2.
-  cv::Mat mask = seg.segment_labels >= 0;
+  cv::Mat gray;
+  if (image.channels() == 3) {
+    cv::cvtColor(image, gray, cv::COLOR_BGR2GRAY);
+  } else {
+    gray = image;
+  }
+  // Only where the depth is valid (= where a segment exists): features without depth are
+  // useless for eq. 2. The same predicate as the segmenter's (NaN fails both comparisons).
+  cv::Mat mask(depth.size(), CV_8UC1);
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  for (int v = 0; v < depth.rows; ++v) {
+    const float* d = depth.ptr<float>(v);
+    uchar* m = mask.ptr<uchar>(v);
+    for (int u = 0; u < depth.cols; ++u) m[u] = (d[u] > 0.0f && d[u] < kInf) ? 255 : 0;
+  }
   const int wanted = scaledFeatures(opt_.max_features, depth.cols, depth.rows);
   // One ORB pass detects and describes: detect() then compute() built, bordered and (for the
   // descriptors) blurred the 8-level pyramid twice. A descriptor depends only on its keypoint
@@ -123,13 +138,34 @@ FrameFeatures FeatureExtractor::extract(const cv::Mat& bgr, const cv::Mat& depth
   // with detect + compute, so the pipeline's output is unchanged bit for bit.
   std::stable_sort(sel.begin(), sel.end(),
                    [&all](int a, int b) { return all[a].octave < all[b].octave; });
+  OrbFeatures out;
+  out.keypoints.reserve(sel.size());
+  out.descriptors.create(static_cast<int>(sel.size()), all_desc.cols > 0 ? all_desc.cols : 32,
+                         CV_8U);
+  for (std::size_t k = 0; k < sel.size(); ++k) {
+    out.keypoints.push_back(all[sel[k]]);
+    all_desc.row(sel[k]).copyTo(out.descriptors.row(static_cast<int>(k)));
+  }
+  out.ms = clock.lap();
+  return out;
+}
+
+FrameFeatures FeatureExtractor::attach(const OrbFeatures& orb, const cv::Mat& depth,
+                                       const core::Intrinsics& K,
+                                       const segment::FrameSegmentation& seg) const {
+  core::Stopwatch clock;
+  if (depth.type() != CV_32F || seg.segment_labels.size() != depth.size() ||
+      orb.descriptors.rows != static_cast<int>(orb.keypoints.size())) {
+    throw core::ParameterError(
+        "FeatureExtractor: depth and segmentation sizes differ, or keypoints and descriptors");
+  }
   FrameFeatures f;
   f.per_plane.assign(seg.planes.size(), {});
-  f.keypoints.reserve(sel.size());
-  std::vector<int> keep;  // rows of all_desc
-  keep.reserve(sel.size());
-  for (const int i : sel) {
-    const cv::KeyPoint& kp = all[i];
+  f.keypoints.reserve(orb.keypoints.size());
+  std::vector<int> keep;  // rows of orb.descriptors
+  keep.reserve(orb.keypoints.size());
+  for (std::size_t i = 0; i < orb.keypoints.size(); ++i) {
+    const cv::KeyPoint& kp = orb.keypoints[i];
     const int u = std::clamp(static_cast<int>(std::lround(kp.pt.x)), 0, depth.cols - 1);
     const int v = std::clamp(static_cast<int>(std::lround(kp.pt.y)), 0, depth.rows - 1);
     const float z = depth.at<float>(v, u);
@@ -142,14 +178,14 @@ FrameFeatures FeatureExtractor::extract(const cv::Mat& bgr, const cv::Mat& depth
     f.covariances.push_back(opt_.noise.pointCovariance(K, kp.pt.x, kp.pt.y, z, scale));
     f.segment.push_back(s);
     if (seg.isPlane(s)) f.per_plane[s].push_back(idx);
-    keep.push_back(i);
+    keep.push_back(static_cast<int>(i));
   }
-  f.descriptors.create(static_cast<int>(keep.size()), all_desc.cols > 0 ? all_desc.cols : 32,
-                       CV_8U);
+  f.descriptors.create(static_cast<int>(keep.size()),
+                       orb.descriptors.cols > 0 ? orb.descriptors.cols : 32, CV_8U);
   for (std::size_t k = 0; k < keep.size(); ++k) {
-    all_desc.row(keep[k]).copyTo(f.descriptors.row(static_cast<int>(k)));
+    orb.descriptors.row(keep[k]).copyTo(f.descriptors.row(static_cast<int>(k)));
   }
-  f.ms = clock.lap();
+  f.ms = orb.ms + clock.lap();
   return f;
 }
 

@@ -21,9 +21,17 @@ struct FrameFeatures {
   /// Keypoint indices per plane (size P of the segmentation); super-pixel keypoints are only in
   /// `segment`.
   std::vector<std::vector<int>> per_plane;
-  double ms = 0;  ///< wall-clock time of extraction
+  double ms = 0;  ///< wall-clock time of extraction (detect + attach)
 
   std::size_t size() const { return keypoints.size(); }
+};
+
+/// The ORB keypoints and descriptors of one frame before they are tied to its segmentation:
+/// the grid's selection, in ORB's coarse-to-fine order (by octave, strongest first within one).
+struct OrbFeatures {
+  std::vector<cv::KeyPoint> keypoints;  ///< level-0 pixel coordinates
+  cv::Mat descriptors;                  ///< CV_8U, one 32-byte row per keypoint
+  double ms = 0;                        ///< wall-clock time of detect()
 };
 
 /// Owns the ORB detector (created once, reused for every frame).
@@ -33,8 +41,20 @@ class FeatureExtractor {
 
   /// `bgr` CV_8UC3 or grey CV_8UC1; `depth` CV_32F metres (0/NaN = invalid); `seg` of the same
   /// frame. Only keypoints with valid depth on a segment are kept. Deterministic.
+  /// = attach(detect(bgr, depth), depth, K, seg).
   FrameFeatures extract(const cv::Mat& bgr, const cv::Mat& depth, const core::Intrinsics& K,
                         const segment::FrameSegmentation& seg) const;
+
+  /// The ORB pass alone (nearly all of extract's time). ORB looks only where the depth is valid
+  /// (> 0 and finite), which is exactly where a segmentation has a segment (the invariant of
+  /// segment::FrameSegmentation::segment_labels), so it needs no segmentation: System runs it
+  /// beside the segmenter. `image` CV_8UC3 BGR or CV_8UC1 grey (the same features either way).
+  OrbFeatures detect(const cv::Mat& image, const cv::Mat& depth) const;
+
+  /// Ties `orb` (of this frame) to `seg`: 3D point, covariance and segment of every keypoint;
+  /// drops keypoints whose rounded pixel has no valid depth or no segment.
+  FrameFeatures attach(const OrbFeatures& orb, const cv::Mat& depth, const core::Intrinsics& K,
+                       const segment::FrameSegmentation& seg) const;
 
   const FeatureOptions& options() const { return opt_; }
 

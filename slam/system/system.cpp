@@ -7,6 +7,7 @@
 #include <set>
 
 #include <opencv2/core/utility.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "slam/core/error.h"
 #include "slam/motion/feature_matching.h"
@@ -243,6 +244,19 @@ FrameResult System::track(const FrameInput& in) {
   }
 
   // ---- dense variants: stages 1-5 -----------------------------------------------------------
+  // One grey image for ORB and the dense solver's pyramid (both would convert the same way).
+  cv::Mat grey;
+  cv::cvtColor(in.bgr, grey, cv::COLOR_BGR2GRAY);
+  // The ORB pass needs only the image and the depth (FeatureExtractor::detect), so with more
+  // than one OpenCV thread it runs on a second thread beside the segmentation, which is mostly
+  // sequential; the keypoints are tied to the segments afterwards (attach). Declared before its
+  // future: a throwing segmenter waits for the pass (std::async's future joins) before
+  // `orb_cur` goes away.
+  motion::OrbFeatures orb_cur;
+  const bool parallel = cv::getNumThreads() > 1;
+  auto orbPass = [&] { orb_cur = s.extractor->detect(grey, depth); };
+  std::future<void> orb_done;
+  if (s.extractor && parallel) orb_done = std::async(std::launch::async, orbPass);
   auto t0 = Clock::now();
   if (s.segmenter) {
     s.segmenter->segment(in.bgr, depth, K_, s.seg_cur);
@@ -272,11 +286,15 @@ FrameResult System::track(const FrameInput& in) {
   // reads only this frame's inputs and the reference, so the result does not depend on it.
   auto featureChain = [&] {
     if (!s.extractor) return;
-    auto t = Clock::now();
-    feat_cur = s.extractor->extract(in.bgr, depth, K_, seg);
-    r.timings.features = msSince(t);
+    if (orb_done.valid()) {
+      orb_done.get();  // rethrows the ORB pass's exception
+    } else {
+      orbPass();
+    }
+    feat_cur = s.extractor->attach(orb_cur, depth, K_, seg);
+    r.timings.features = feat_cur.ms;  // ORB pass (beside the segmentation) + attach
     if (can_estimate) {
-      t = Clock::now();
+      const auto t = Clock::now();
       matches = motion::matchFeatures(s.feat_ref, feat_cur, options_.matching);
       r.timings.matching = msSince(t);
     }
@@ -292,10 +310,10 @@ FrameResult System::track(const FrameInput& in) {
     }
     t = Clock::now();
     pyramid = std::make_unique<track::FramePyramid>(
-        track::FramePyramid::build(in.bgr, depth, K_, options_.track));
+        track::FramePyramid::build(grey, depth, K_, options_.track));
     r.timings.pyramid = msSince(t);
   };
-  if (s.extractor && cv::getNumThreads() > 1) {
+  if (s.extractor && parallel) {
     std::future<void> features_done = std::async(std::launch::async, featureChain);
     std::exception_ptr other_error;
     try {

@@ -45,10 +45,12 @@ struct FrameInput {
   std::optional<core::SE3> odometry;
 };
 
-/// Wall-clock milliseconds per stage of one frame (0 for a stage the variant skips).
+/// Wall-clock milliseconds per stage of one frame (0 for a stage the variant skips). Stages that
+/// run side by side overlap (ORB beside `segment`, features + matching beside association +
+/// pyramid, with more than one OpenCV thread), so they add up to more than `total`.
 struct StageTimings {
   double segment = 0;      ///< stage 1
-  double features = 0;     ///< ORB extraction
+  double features = 0;     ///< the ORB pass (beside stage 1) + tying keypoints to segments
   double matching = 0;     ///< keypoint matching
   double association = 0;  ///< plane association and ids
   double multimotion = 0;  ///< stages 3-4

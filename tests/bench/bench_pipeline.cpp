@@ -3,13 +3,15 @@
 // (7-Scenes kitchen, TUM fr1/desk 9 frames; skipped with a message when absent). One benchmark
 // iteration = one frame; the System runs over the frames in order and starts afresh at the end
 // of the sequence (outside the timing), so every iteration is a steady-state frame t >= 1.
-// Counters: mean ms per stage per frame. Run: build/bin/bench_pipeline
+// Counters: mean ms per stage per frame. BM_Features*: stage 2a alone (CPU column), keypoints per
+// frame. Run: build/bin/bench_pipeline
 #include <benchmark/benchmark.h>
 
 #include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <opencv2/core/utility.hpp>
 #include <string>
 #include <vector>
 
@@ -17,6 +19,8 @@
 #include "datasets/synth/presets.h"
 #include "datasets/tum_sequence.h"
 #include "datasets/tum_trajectory.h"
+#include "slam/motion/plane_features.h"
+#include "slam/segment/frame_segmenter.h"
 #include "slam/system/system.h"
 
 namespace {
@@ -118,7 +122,45 @@ void BM_Fr1Desk(benchmark::State& state, system::Variant v) {
   runPipeline(state, real("tum-fr1-desk-9", 9), v);
 }
 
+// Stage 2a alone (FeatureExtractor::extract = the ORB pass + attach) on every frame of a
+// sequence, segmented once outside the timing; one OpenCV thread, so the CPU column is the
+// stage's own cost, which a loaded machine inflates far less than the wall time.
+void runFeatures(benchmark::State& state, const Sequence& s) {
+  if (!s.missing.empty()) {
+    state.SkipWithError(s.missing.c_str());
+    return;
+  }
+  const int threads = cv::getNumThreads();
+  cv::setNumThreads(1);
+  segment::FrameSegmenter segmenter;
+  std::vector<segment::FrameSegmentation> segs(s.frames.size());
+  for (std::size_t i = 0; i < s.frames.size(); ++i) {
+    segmenter.segment(s.frames[i].rgb, s.frames[i].depth, s.K, segs[i]);
+  }
+  const motion::FeatureExtractor extractor;
+  std::size_t i = 0, keypoints = 0, n = 0;
+  for (auto _ : state) {
+    const datasets::TumFrame& f = s.frames[i % s.frames.size()];
+    const motion::FrameFeatures features =
+        extractor.extract(f.rgb, f.depth, s.K, segs[i % s.frames.size()]);
+    benchmark::DoNotOptimize(features.keypoints.data());
+    keypoints += features.size();
+    ++n;
+    ++i;
+  }
+  state.counters["keypoints"] = n ? static_cast<double>(keypoints) / n : 0;
+  cv::setNumThreads(threads);
+}
+
+void BM_FeaturesSynthetic(benchmark::State& state) { runFeatures(state, synthetic()); }
+void BM_FeaturesKitchen(benchmark::State& state) {
+  runFeatures(state, real("7scenes-kitchen-1000", 60));
+}
+
 }  // namespace
+
+BENCHMARK(BM_FeaturesSynthetic)->Unit(benchmark::kMillisecond)->Iterations(80);
+BENCHMARK(BM_FeaturesKitchen)->Unit(benchmark::kMillisecond)->Iterations(120);
 
 using tessera::system::Variant;
 BENCHMARK_CAPTURE(BM_Synthetic, ours_prior, Variant::kOursPrior)

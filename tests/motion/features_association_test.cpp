@@ -156,7 +156,8 @@ void expectSameFeatures(const FrameFeatures& f, const std::vector<cv::KeyPoint>&
 
 // One ORB pass (detectAndCompute, then the grid picks descriptor rows) gives the keypoints,
 // order and descriptor bits of detect + grid + compute, with and without the low-threshold
-// retry (a FAST threshold of 120 finds fewer than half the wanted corners and forces it).
+// retry (a FAST threshold of 120 finds fewer than half the wanted corners and forces it). The
+// reference masks ORB by the segmentation (labels >= 0), the extractor by valid depth.
 TEST_F(MotionFixture, OnePassFeaturesEqualDetectThenCompute) {
   build(cameraMotion(0.05, 2.0));
   for (const int threshold : {20, 120}) {
