@@ -18,6 +18,7 @@
 #include "slam/system/body_tracks.h"
 #include "slam/system/frame_labels.h"
 #include "slam/system/opencv_odometry.h"
+#include "slam/system/plane_motion_history.h"
 #include "slam/track/joint_tracker.h"
 
 namespace tessera::system {
@@ -102,6 +103,7 @@ struct System::State {
   cv::Mat depth_ref;
   motion::PlaneIdTracker plane_ids;
   BodyTrackIds body_tracks;
+  PlaneMotionHistory history;  // used only with track.history_weight > 0
   std::unique_ptr<track::JointTracker> tracker;
   std::unique_ptr<track::FramePyramid> pyramid_ref;
   std::unique_ptr<OpenCvOdometry> peer;
@@ -118,6 +120,8 @@ System::System(const SystemOptions& options, const core::Intrinsics& K, const co
   if (variantUsesMultimotion(v)) {
     state_->extractor = std::make_unique<motion::FeatureExtractor>(options_.features);
   }
+  state_->history = PlaneMotionHistory(PlaneMotionHistoryOptions{
+      options_.track.history_window, options_.track.history_sigma_floor});
   if (variantUsesDenseSolver(v))
     state_->tracker = std::make_unique<track::JointTracker>(options_.track);
   if (v == Variant::kOpenCvRgbd || v == Variant::kOpenCvRgbdIcp) {
@@ -278,6 +282,8 @@ FrameResult System::track(const FrameInput& in) {
   motion::FrameFeatures feat_cur;
   track::SegmentPriors priors;
   std::vector<int> body_of_plane(seg.planes.size(), -1);
+  std::vector<core::SE3> mm_bodies_T;
+  std::vector<core::Mat6> mm_bodies_cov;
   std::vector<motion::KeypointMatch> matches;
   std::optional<motion::PlaneAssociation> assoc;
   std::unique_ptr<track::FramePyramid> pyramid;
@@ -346,6 +352,12 @@ FrameResult System::track(const FrameInput& in) {
         priors.bodies.push_back(body);
       }
       for (const motion::PlaneEdgeScore& e : mm.edges) priors.plane_edge_b.push_back(e.score);
+      mm_bodies_T.clear();
+      mm_bodies_cov.clear();
+      for (const motion::RigidBody& b : mm.bodies) {
+        mm_bodies_T.push_back(b.prior.T);
+        mm_bodies_cov.push_back(b.prior.reliable ? b.prior.covariance : core::Mat6::Zero());
+      }
       r.bodies = static_cast<int>(mm.bodies.size());
     } else {
       s.plane_ids.update(nullptr, seg.planes.size());
@@ -355,6 +367,20 @@ FrameResult System::track(const FrameInput& in) {
   core::SE3 T;
   bool measured = false;
   std::vector<double> gamma(seg.numSegments(), 1.0);
+  const std::vector<int> plane_id_now = s.plane_ids.ids();
+  // Multi-frame motion evidence of every plane's track, from the frames before this one; the
+  // centroid is placed in the world by the warm start (the solver has not run yet).
+  if (can_estimate && s.extractor && options_.track.history_weight > 0) {
+    const core::SE3 Tw = s.reference_pose * prior_T.value_or(velocity_T);
+    priors.history_frames.assign(seg.planes.size(), 0);
+    priors.history_d2.assign(seg.planes.size(), 0.0);
+    for (std::size_t i = 0; i < seg.planes.size() && i < plane_id_now.size(); ++i) {
+      const PlaneMotionHistory::Evidence e =
+          s.history.evidence(plane_id_now[i], Tw * seg.planes[i].centroid);
+      priors.history_frames[i] = e.frames;
+      priors.history_d2[i] = e.d2;
+    }
+  }
   if (can_estimate) {
     t0 = Clock::now();
     track::TrackInput ti;
@@ -371,6 +397,16 @@ FrameResult System::track(const FrameInput& in) {
     T = tr.T_prev_cur;
     if (tr.valid) {
       measured = true;
+      if (s.extractor && options_.track.history_weight > 0) {
+        std::vector<PlaneMotionHistory::Observation> obs;
+        for (std::size_t i = 0; i < seg.planes.size() && i < plane_id_now.size(); ++i) {
+          const int b = body_of_plane.empty() ? -1 : body_of_plane[i];
+          if (b < 0 || b >= static_cast<int>(mm_bodies_T.size())) continue;
+          obs.push_back({plane_id_now[i], mm_bodies_T[b], mm_bodies_cov[b],
+                         mm_bodies_T[b] * seg.planes[i].centroid});
+        }
+        s.history.update(obs, s.reference_pose, T);
+      }
       if (options_.track.estimate_gamma) {
         gamma = tr.gamma;
         r.static_share = tr.static_share;

@@ -95,6 +95,11 @@ void validateInput(const TrackInput& in, const TrackOptions& o) {
                                  std::to_string(p.plane_edge_b.size()) + " entries for " +
                                  std::to_string(s.plane_graph.edges.size()) + " plane edges");
     }
+    if (!p.history_d2.empty() && (p.history_d2.size() != s.planes.size() ||
+                                  p.history_frames.size() != s.planes.size())) {
+      throw core::ParameterError("JointTracker::track: priors.history_d2 / history_frames need " +
+                                 std::to_string(s.planes.size()) + " entries (one per plane)");
+    }
     for (const auto& b : p.bodies) {
       if (!b.T.isValid(1e-4)) {
         throw core::ParameterError("JointTracker::track: a body prior is not a valid SE(3)");
@@ -374,6 +379,19 @@ TrackResult JointTracker::track(const TrackInput& in) {
           for (int i : b.planes) {
             rho_p[static_cast<size_t>(i)] = rp;
             if (b.measured) residual_w[static_cast<size_t>(i)] = o.reliable_plane_residual_weight;
+          }
+        }
+        // Multi-frame evidence of the plane's track (a displacement over the window, or none).
+        if (o.history_weight > 0 && !in.priors.history_d2.empty()) {
+          for (int i = 0; i < P; ++i) {
+            const size_t k = static_cast<size_t>(i);
+            const int f = in.priors.history_frames[k];
+            if (f < o.history_min_frames) continue;
+            const double d2 = in.priors.history_d2[k];
+            const double ramp = std::min(1.0, static_cast<double>(f) / o.history_window);
+            rho_p[k] += o.history_weight * ramp *
+                        (std::log1p(d2 / o.history_chi2) -
+                         o.history_reward * std::exp(-d2 / o.history_chi2));
           }
         }
         const double kb_sp = o.superpixel_kb > 0 ? o.superpixel_kb : o.kb;

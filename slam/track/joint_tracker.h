@@ -44,6 +44,11 @@ struct SegmentPriors {
   /// b_ij per edge of the current frame's plane graph, in its edge order; empty = all 1
   /// (variants without multimotion).
   std::vector<double> plane_edge_b;
+  /// Per plane: multi-frame motion evidence of its track (frames accumulated, 0 = none, and the
+  /// Mahalanobis d^2 of its accumulated displacement; slam/system/plane_motion_history.h).
+  /// Empty = none (the history term of TrackOptions then does nothing).
+  std::vector<int> history_frames;
+  std::vector<double> history_d2;
 };
 
 struct TrackInput {

@@ -53,6 +53,12 @@ namespace tessera::track {
   X(double, reliable_agreement_reward)       \
   X(double, reliable_plane_residual_weight)  \
   X(double, superpixel_kb)                   \
+  X(double, history_weight)                  \
+  X(double, history_chi2)                    \
+  X(double, history_reward)                  \
+  X(int, history_min_frames)                 \
+  X(int, history_window)                     \
+  X(double, history_sigma_floor)             \
   X(double, body_sigma_floor_translation)    \
   X(double, body_sigma_floor_rotation_deg)   \
   X(double, body_sigma_unknown_translation)  \
@@ -138,6 +144,13 @@ void TrackOptions::validate() const {
   require(nonNegative(reliable_plane_residual_weight), "reliable_plane_residual_weight",
           "must be non-negative");
   require(nonNegative(superpixel_kb), "superpixel_kb", "must be non-negative (0: kb)");
+  require(nonNegative(history_weight), "history_weight", "must be non-negative (0: off)");
+  require(positive(history_chi2), "history_chi2", "must be positive");
+  require(nonNegative(history_reward), "history_reward", "must be non-negative");
+  require(history_window >= 1, "history_window", "must be >= 1");
+  require(history_min_frames >= 1 && history_min_frames <= history_window, "history_min_frames",
+          "must be in [1, history_window]");
+  require(positive(history_sigma_floor), "history_sigma_floor", "must be positive");
   require(positive(body_sigma_floor_translation), "body_sigma_floor_translation",
           "must be positive");
   require(positive(body_sigma_floor_rotation_deg), "body_sigma_floor_rotation_deg",

@@ -134,6 +134,30 @@ struct TrackOptions {
   double reliable_plane_residual_weight = 1.0;
   /// kb for super-pixels (0: kb).
   double superpixel_kb = 0.0;
+  // --- multi-frame motion evidence per plane track (slam/system/plane_motion_history.h) ------
+  /// Weight of the history term in the gamma step, in lambda_p units (0: off). Per plane with
+  /// a track of f >= history_min_frames frames: (f / history_window) x
+  /// [log(1 + d^2 / chi2) - history_reward exp(-d^2 / chi2)], d^2 the Mahalanobis norm of the
+  /// plane's accumulated displacement in the world over the window (3 dof). Static planes of
+  /// 7-Scenes kitchen: d^2 median 1.8, 90 % 6.1 (a calibrated chi-square with 3 dof has 2.4 /
+  /// 6.3); moving stacks of overtake: median 20, 44 % above 50; resting stacks <= 0.2.
+  double history_weight = 0.0;
+  /// 9 = 3 sigma in 3 dof: the term changes sign at d^2 ~ 6.8 with the reward below (above the
+  /// 90 % point of a static plane), and reaches +1 at d^2 = 16, +1.9 at 50.
+  double history_chi2 = 9.0;
+  /// Agreement reward of the history term: a plane that stayed put over the window is evidence
+  /// for static (1.5: -1.05 at the static median d^2 1.8, enough to outweigh a plane residual
+  /// merely above the frame's mean, whose term is -0.3..+0.3).
+  double history_reward = 1.5;
+  /// A track needs this many frames before its history counts (a few frames of noise are not
+  /// evidence either way); the weight then ramps up to 1 at history_window frames.
+  int history_min_frames = 5;
+  /// Frames accumulated per plane track (15 = 0.5 s at 30 Hz: a box at 10 cm/s moves 5 cm,
+  /// ~4 times the accumulated noise; longer windows mix a stop with the motion before it).
+  int history_window = 15;
+  /// Standard deviation floor of one frame's plane displacement, m (stage 4's per-frame
+  /// accuracy, 1-4 mm on rendered and real pairs; docs/motion.md).
+  double history_sigma_floor = 0.0025;
   /// Standard-deviation floors added to the body covariance, m and deg: RANSAC covariances of
   /// 100+ ORB points are often sub-millimetre, which would make a 1 mm disagreement "10 sigma".
   /// 3 mm / 0.2 deg is the measured per-frame accuracy of stage 4's body priors (static body

@@ -267,6 +267,41 @@ TEST(JointTracker, ReliableAgreementRewardKeepsNoisyStaticStaticAndFindsTheBox) 
   }
 }
 
+TEST(JointTracker, PlaneHistoryTermKeepsStillPlanesStaticAndMarksMovedOnesDynamic) {
+  // The noisy static scene labels part of itself dynamic from one frame pair; a full window of
+  // history with the static median d^2 (1.8) keeps every plane static, and a history of d^2 50
+  // (a plane that moved ~7 sigma over the window) on the planes of one body marks them dynamic.
+  TrackOptions o = tuned();
+  o.history_weight = 1.0;
+  const testing::TrackCase c = noisyStaticCase();
+  TrackInput in = c.input();
+  in.priors = c.priors();
+  in.odometry = c.pair.cameraMotion();
+  const size_t P = c.seg.planes.size();
+  in.priors.history_frames.assign(P, o.history_window);
+  in.priors.history_d2.assign(P, 1.8);
+  const TrackResult still = JointTracker(o).track(in);
+  ASSERT_TRUE(still.valid) << still.message;
+  for (size_t i = 0; i < P; ++i) EXPECT_GE(still.gamma[i], 0.5) << i << "\n" << report(c, still);
+  TrackOptions off = o;
+  off.history_weight = 0.0;
+  const TrackResult without = JointTracker(off).track(in);
+  EXPECT_LT(without.static_share, still.static_share) << report(c, without);
+  // Too short a history does nothing.
+  in.priors.history_frames.assign(P, o.history_min_frames - 1);
+  const TrackResult young = JointTracker(o).track(in);
+  EXPECT_EQ(young.gamma, without.gamma);
+
+  in.priors.history_frames.assign(P, o.history_window);
+  in.priors.history_d2.assign(P, 1.8);
+  ASSERT_GE(P, 2u);
+  in.priors.history_d2[0] = 50.0;
+  const TrackResult moved = JointTracker(o).track(in);
+  ASSERT_TRUE(moved.valid) << moved.message;
+  EXPECT_LT(moved.gamma[0], 0.5) << report(c, moved);
+  EXPECT_LT(moved.gamma[0], still.gamma[0]);
+}
+
 TEST(JointTracker, NullOrMismatchedInputThrows) {
   const testing::TrackCase& c = staticCase();
   JointTracker tracker;
@@ -292,6 +327,10 @@ TEST(JointTracker, NullOrMismatchedInputThrows) {
   EXPECT_THROW(tracker.track(in), core::ParameterError);
   in = c.input();
   in.priors.plane_edge_b.assign(c.seg.plane_graph.edges.size() + 3, 1.0);
+  EXPECT_THROW(tracker.track(in), core::ParameterError);
+  in = c.input();
+  in.priors.history_d2.assign(c.seg.planes.size() + 1, 0.0);
+  in.priors.history_frames.assign(c.seg.planes.size() + 1, 1);
   EXPECT_THROW(tracker.track(in), core::ParameterError);
 }
 
