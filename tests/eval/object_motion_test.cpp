@@ -47,7 +47,7 @@ TEST(ObjectMotion, RestingWhenNeitherNeighbouringStepMoves) {
 TEST(ObjectMotion, StampToleranceAndThresholds) {
   const auto o = objects();
   EXPECT_EQ(restingObjects(o, 0.015), (std::vector<int>{1, 2, 3}));  // within 0.02 s
-  EXPECT_TRUE(restingObjects(o, 0.5).empty());                        // no sample near: dynamic
+  EXPECT_TRUE(restingObjects(o, 0.5).empty());                       // no sample near: dynamic
   ObjectMotionOptions strict;
   strict.min_translation = 1e-4;
   strict.min_rotation_deg = 0.01;
