@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <numeric>
+#include <cmath>
 #include <queue>
 
 #include "slam/segment/plane_thresholds.h"
@@ -40,7 +41,9 @@ class Clusterer {
       : grid_(grid),
         o_(o),
         merge_cos_(cosDeg(o.merge_max_angle_deg)),
+        excess_min_pixels_(o.merge_excess_min_pixels * grid.block_size * grid.block_size / 100.0),
         m_(s.moments),
+        sse_(s.sse),
         normal_(s.normals),
         normal_stale_(s.stale),
         parent_(s.parent),
@@ -50,6 +53,7 @@ class Clusterer {
     BlockClustering out;
     const int nb = grid_.cols * grid_.rows;
     m_.resize(nb);
+    sse_.resize(nb);
     normal_.resize(nb);
     normal_stale_.assign(nb, 0);
     parent_.resize(nb);
@@ -57,6 +61,7 @@ class Clusterer {
     for (int b = 0; b < nb; ++b) {
       if (grid_.status[b] != BlockStatus::kPlanar) continue;
       m_[b] = grid_.moments[b];
+      sse_[b] = m_[b].n * m_[b].planeMse();
       normal_[b] = grid_.normal[b];
       ++out.initial_nodes;
     }
@@ -105,6 +110,7 @@ class Clusterer {
       }
       // The smaller id survives, so numbering does not depend on the merge order's details.
       m_[ra] += m_[rb];
+      sse_[ra] = m_[ra].n * mse;
       normal_stale_[ra] = 1;
       parent_[rb] = ra;
       ++out.merges;
@@ -147,18 +153,53 @@ class Clusterer {
     return normal_[r];
   }
 
-  // The merge test on two roots: normals agree and the union's MSE is below T_mse at its depth.
+  // The merge test on two roots: normals agree, the union's MSE is below T_mse at its depth, and
+  // the residual the union adds to its parts is explained by noise plus what a nearly flat real
+  // surface adds (SegmentOptions::merge_excess_*): PEAC's absolute test alone lets a person's
+  // torso (curvature radius 0.3-0.7 m) become a plane at 2-3 m, where the noise allowance of
+  // T_mse exceeds the torso's sagitta.
   bool acceptable(int a, int b, double& mse) {
     if (normal(a).dot(normal(b)) < merge_cos_) return false;
     const PlaneMoments m = m_[a] + m_[b];
     mse = m.planeMse();
-    return mse <= mseThreshold(m.sz / m.n, o_.mse_sigma, o_.mse_eps_merge);
+    const double z = m.sz / m.n;
+    if (mse > mseThreshold(z, o_.mse_sigma, o_.mse_eps_merge)) return false;
+    if (o_.merge_excess_noise_k < 0.0) return true;
+    // Small regions are left to T_mse: their excess is dominated by structured noise, and a
+    // refused candidate never comes back, so refusing early fragments flat surfaces.
+    if (std::min(m_[a].n, m_[b].n) < excess_min_pixels_) return true;
+    const double excess = m.n * mse - sse_[a] - sse_[b];
+    const double n_eff = m_[a].n * m_[b].n / m.n;
+    const double sigma = o_.mse_sigma * z * z + o_.mse_eps_init;
+    const double k = o_.merge_excess_noise_k;
+    const double noise = 3.0 * k * k * sigma * sigma;
+    const double floor = o_.merge_excess_rms + o_.merge_excess_rms_rel * z * z;
+    if (excess <= n_eff * floor * floor + noise) return true;
+    // The residual a curved surface adds grows with its curvature times the square of its extent
+    // across the curvature; the union's smaller in-plane variance measures that extent (a strip
+    // of a cylinder is narrow across its axis).
+    const double tau = floor + o_.merge_max_curvature * smallerInPlaneVariance(m, mse);
+    return excess <= n_eff * tau * tau + noise;
+  }
+
+  // The middle eigenvalue of the union's covariance, given the smallest (lambda): the other two
+  // are the roots of x^2 - (trace - lambda) x + (M2 - lambda (trace - lambda)), M2 the sum of the
+  // principal 2x2 minors.
+  static double smallerInPlaneVariance(const PlaneMoments& m, double lambda) {
+    const core::Mat3 c = m.covariance();
+    const double t = c.trace() - lambda;
+    const double m2 = c(0, 0) * c(1, 1) - c(0, 1) * c(0, 1) + c(0, 0) * c(2, 2) -
+                      c(0, 2) * c(0, 2) + c(1, 1) * c(2, 2) - c(1, 2) * c(1, 2);
+    const double p = m2 - lambda * t;
+    return std::max(0.0, 0.5 * (t - std::sqrt(std::max(0.0, t * t - 4.0 * p))));
   }
 
   const BlockGrid& grid_;
   const SegmentOptions& o_;
   const double merge_cos_;
+  const double excess_min_pixels_;  // merge_excess_min_pixels scaled with the block area
   std::vector<PlaneMoments>& m_;  // per root: moments of the region
+  std::vector<double>& sse_;      // per root: n * MSE of the region
   std::vector<core::Vec3>& normal_;
   std::vector<std::uint8_t>& normal_stale_;
   std::vector<int>& parent_;  // union-find over blocks

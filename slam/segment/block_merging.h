@@ -33,6 +33,7 @@ struct MergeCandidate {
 /// Buffers of clusterBlocks, kept by a caller that runs it every frame.
 struct MergeScratch {
   std::vector<PlaneMoments> moments;  ///< per root: moments of the region
+  std::vector<double> sse;            ///< per root: n * plane-fit MSE of the region, m^2
   std::vector<core::Vec3> normals;    ///< per root: plane normal, toward the camera
   std::vector<std::uint8_t> stale;    ///< per root: normal needs a re-fit
   std::vector<int> parent;            ///< union-find over blocks

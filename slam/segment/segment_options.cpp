@@ -65,6 +65,11 @@ const std::map<std::string, Setter>& setters() {
       {"init_depth_near", field(&SegmentOptions::init_depth_near)},
       {"init_depth_far", field(&SegmentOptions::init_depth_far)},
       {"merge_max_angle_deg", field(&SegmentOptions::merge_max_angle_deg)},
+      {"merge_excess_rms", field(&SegmentOptions::merge_excess_rms)},
+      {"merge_excess_rms_rel", field(&SegmentOptions::merge_excess_rms_rel)},
+      {"merge_max_curvature", field(&SegmentOptions::merge_max_curvature)},
+      {"merge_excess_min_pixels", field(&SegmentOptions::merge_excess_min_pixels)},
+      {"merge_excess_noise_k", field(&SegmentOptions::merge_excess_noise_k)},
       {"min_plane_pixels", field(&SegmentOptions::min_plane_pixels)},
       {"refine_sigma", field(&SegmentOptions::refine_sigma)},
       {"refine_eps", field(&SegmentOptions::refine_eps)},
@@ -106,6 +111,15 @@ void SegmentOptions::validate() const {
     throw core::ParameterError("SegmentOptions.init_depth_far must exceed init_depth_near");
   }
   requireAngle(merge_max_angle_deg, "merge_max_angle_deg");
+  requireNonNegative(merge_excess_rms, "merge_excess_rms");
+  requireNonNegative(merge_excess_rms_rel, "merge_excess_rms_rel");
+  requireNonNegative(merge_max_curvature, "merge_max_curvature");
+  if (merge_excess_min_pixels < 0) {
+    throw core::ParameterError("SegmentOptions.merge_excess_min_pixels must be >= 0");
+  }
+  if (!std::isfinite(merge_excess_noise_k)) {
+    throw core::ParameterError("SegmentOptions.merge_excess_noise_k must be finite");
+  }
   if (min_plane_pixels < 1)
     throw core::ParameterError("SegmentOptions.min_plane_pixels must be >= 1");
   requireNonNegative(refine_sigma, "refine_sigma");

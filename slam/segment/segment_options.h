@@ -48,6 +48,37 @@ struct SegmentOptions {
   /// 60 deg). Loose on purpose: the merged-MSE test is the real criterion, this one only stops
   /// two parallel offset planes with a degenerate small region from merging.
   double merge_max_angle_deg = 60.0;
+  /// Excess-residual test of a merge (ours, not PEAC's). dSSE = n_u mse_u - n_a mse_a - n_b mse_b
+  /// (>= 0) is what two regions lose by sharing one plane. Two pieces of one ideal plane lose only
+  /// noise, about 3 sigma(z)^2 (3 plane parameters); pieces of a curved surface lose a geometric
+  /// deviation on every pixel of the smaller part. The merge is refused when
+  /// dSSE > n_eff tau^2 + 3 k^2 sigma(z)^2, n_eff = n_a n_b / (n_a + n_b) (about the smaller part),
+  /// sigma(z) = mse_sigma z^2 + mse_eps_init, tau = merge_excess_rms + merge_max_curvature
+  /// lambda_mid, lambda_mid the union's smaller in-plane variance (m^2). The residual of a
+  /// surface of curvature kappa grows like kappa * extent^2, so tau allows a fixed curvature, not
+  /// a fixed residual: real Kinect planes add 5-15 mm RMS when two large parts merge (depth
+  /// distortion over metres), a torso at 2 m adds 3-6 mm over decimetres. This floor, metres:
+  /// the residual any merge may add regardless of extent (quantisation bands of real depth).
+  double merge_excess_rms = 0.002;
+  /// See merge_excess_rms, 1/m (times z^2): the floor grows like Kinect v1's disparity
+  /// quantisation, whose bands (step z^2 / (f b 8) = 2.9e-3 z^2 m) are structured, not white:
+  /// one band's RMS is 0.84e-3 z^2, 16 mm at 4.4 m, where regions in different bands differ by
+  /// far more than the white-noise term allows.
+  double merge_excess_rms_rel = 1.0e-3;
+  /// See merge_excess_rms: the largest curvature, 1/m, of a surface still taken for a plane. A
+  /// person's torso has 1.4-3.3 /m (radii 0.3-0.7 m); real walls, desks and cabinets on Kinect
+  /// v1 data measured 0.1-0.4 /m (docs/segment.md).
+  double merge_max_curvature = 0.8;
+  /// The excess test applies only when both regions have at least this many points at VGA
+  /// (scaled with the block area): below, the excess is dominated by structured noise, and a
+  /// refused candidate is never queued again, so refusing small merges fragments flat surfaces.
+  int merge_excess_min_pixels = 1000;
+  /// Chi-square margin k of the noise part of the excess test (k^2 3 sigma^2): 3 = a 3-sigma
+  /// fluctuation of a 3-dof chi-square never refuses a merge. Negative disables the whole
+  /// excess test (PEAC's behaviour), the default: with 3 it raised the precision on `sitting`
+  /// and `stop-restart` by 0.12-0.13 but cost 2-5 planes on the real frames and 1.6 points of
+  /// planar share on fr1-desk (docs/segment.md), which the brief forbids.
+  double merge_excess_noise_k = -1.0;
   /// Minimum pixels of a plane at VGA (PEAC: 3000), scaled by (width*height)/(640*480): smaller
   /// regions are too small for ORB features and reliable per-plane motion later.
   int min_plane_pixels = 3000;
