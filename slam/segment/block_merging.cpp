@@ -1,8 +1,8 @@
 #include "slam/segment/block_merging.h"
 
 #include <algorithm>
-#include <numeric>
 #include <cmath>
+#include <numeric>
 #include <queue>
 
 #include "slam/segment/plane_thresholds.h"
@@ -198,8 +198,8 @@ class Clusterer {
   const SegmentOptions& o_;
   const double merge_cos_;
   const double excess_min_pixels_;  // merge_excess_min_pixels scaled with the block area
-  std::vector<PlaneMoments>& m_;  // per root: moments of the region
-  std::vector<double>& sse_;      // per root: n * MSE of the region
+  std::vector<PlaneMoments>& m_;    // per root: moments of the region
+  std::vector<double>& sse_;        // per root: n * MSE of the region
   std::vector<core::Vec3>& normal_;
   std::vector<std::uint8_t>& normal_stale_;
   std::vector<int>& parent_;  // union-find over blocks

@@ -31,8 +31,8 @@ Scene twistedStack(double distance, double twist_deg, double step) {
   const core::Vec3 twisted(1.2 * std::cos(a), 0, 1.2 * std::sin(a));
   const core::Vec3 centre(0, -0.275, distance - step);
   s.faces.push_back({centre - 0.5 * twisted - 0.5 * down, twisted, down});  // 1 upper front
-  s.faces.push_back({core::Vec3(-4, -2, distance + 1.2), core::Vec3(8, 0, 0),
-                     core::Vec3(0, 4, 0)});  // 2 wall
+  s.faces.push_back(
+      {core::Vec3(-4, -2, distance + 1.2), core::Vec3(8, 0, 0), core::Vec3(0, 4, 0)});  // 2 wall
   return s;
 }
 
@@ -133,8 +133,8 @@ TEST(MergeExcess, CurvedSurfaceIsNotOnePlane) {
       }
       ASSERT_GT(cylinder, 10000);
       for (std::size_t i = 0; i < pe.planes.size(); ++i) {
-        // PEAC alone puts 44 % of it into one plane, the test cuts it into strips of <= 27 %. (It does
-        // not remove them: a 0.15 m radius still gives strips of 42 %, flat within the noise.)
+        // PEAC alone puts 44 % of it into one plane, the test cuts it into strips of <= 27 %. (It
+        // does not remove them: a 0.15 m radius still gives strips of 42 %, flat within the noise.)
         EXPECT_LT(on[i], 0.3 * cylinder)
             << "radius " << radius << ", seed " << seed << ": plane " << i << " has " << on[i]
             << " of " << cylinder << " cylinder pixels";
