@@ -176,11 +176,16 @@ struct TrackOptions {
   /// lambda_c of H = lambda_c (1 - alpha_s) rho_Huber(|S (xi_c - xi~_c)|^2) (StaticFusion's
   /// lambda_prior 0.5), in units of the mean robust residual per pixel.
   double lambda_prior = 0.5;
-  /// Scales S of the twist difference, m and deg. One frame of the paper's prior drift is
-  /// 2.4 mm and 0.76 deg (7.3 cm/s and 0.4 rad/s at 30 Hz); the scales are ~4 and ~2 times that,
-  /// so the prior decides what the static pixels leave open but does not pull a well-observed
-  /// motion by millimetres (with 5 mm, a 6 mm-off prior moved a correct solve by 4 mm on the
-  /// rendered big-box pair).
+  /// Scales S of the twist difference, m and deg. One frame of the paper's translational prior
+  /// drift is 2.4 mm (7.3 cm/s at 30 Hz); the translation scale is ~4 times that, so the prior
+  /// decides what the static pixels leave open but does not pull a well-observed motion by
+  /// millimetres (with 5 mm, a 6 mm-off prior moved a correct solve by 4 mm on the rendered
+  /// big-box pair). The rotation scale was set from the paper's printed "0.4 rad/s" (0.76 deg
+  /// per frame); datasets/drifting_prior reads that as 0.4 deg/s (0.013 deg per frame), so for
+  /// our priors 1.5 deg is ~100x looser than the prior's rotational accuracy. Measured on the
+  /// augmented kitchen (docs/run.md): 0.1 deg brings ours-prior's rotational RPE down to the
+  /// prior's (0.40-0.44 deg/s) but the ATE moves both ways (0.0878 -> 0.0852, 0.1421 -> 0.1272,
+  /// no-object control 0.0420 -> 0.0513 m), so the default stays until a drift sweep decides.
   double prior_translation_scale = 0.01;
   double prior_rotation_scale_deg = 1.5;
   /// Huber threshold on |S e| (unitless): quadratic within one scale, linear beyond.
