@@ -24,14 +24,16 @@ for v in ours-prior prior-only opencv-rgbd; do
   echo "$line"
   summaries+=("$line")
 done
-# The summary line reads "... ATE <m> m, RPE <m/s> m/s <deg/s> deg/s, IoU <x> -> DIR".
+# The summary line reads "... ATE <m> m, RPE <m/s> m/s <deg/s> deg/s, IoU <x> (moving <y>) -> DIR".
+# IoU: every stack instance counts dynamic; moving: a stack only while it moves (docs/labels.md).
 field() { sed -n "s/.*$1 \([0-9.na-]*\).*/\1/p" <<<"$2"; }
 echo
-printf '%-12s %10s %12s %12s %8s\n' variant "ATE [m]" "RPE [m/s]" "RPE [deg/s]" IoU
+printf '%-12s %10s %12s %12s %8s %8s\n' variant "ATE [m]" "RPE [m/s]" "RPE [deg/s]" IoU moving
 for i in "${!summaries[@]}"; do
   l="${summaries[$i]}"
-  printf '%-12s %10s %12s %12s %8s\n' "$(cut -d' ' -f1 <<<"$l")" "$(field ATE "$l")" \
-    "$(field RPE "$l")" "$(sed -n 's/.* m\/s \([0-9.]*\) deg\/s.*/\1/p' <<<"$l")" "$(field IoU "$l")"
+  printf '%-12s %10s %12s %12s %8s %8s\n' "$(cut -d' ' -f1 <<<"$l")" "$(field ATE "$l")" \
+    "$(field RPE "$l")" "$(sed -n 's/.* m\/s \([0-9.]*\) deg\/s.*/\1/p' <<<"$l")" \
+    "$(field IoU "$l")" "$(sed -n 's/.*(moving \([0-9.na-]*\)).*/\1/p' <<<"$l")"
 done
 echo
 
