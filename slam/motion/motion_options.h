@@ -23,6 +23,14 @@ struct FeatureOptions {
   int grid_rows = 6;
   /// Depth-noise model for the 3D keypoint covariances.
   core::DepthNoiseModel noise;
+  /// A keypoint on a plane is dropped when its depth sample is farther than this many axial
+  /// sigmas from the plane's depth along its ray (0: off, the default). Measured with 3
+  /// (ours-prior presets 120 frames / `ours` real, ATE cm): 7-Scenes kitchen 0-299 5.29 -> 5.06,
+  /// fr1/desk-9 1.56 -> 1.49, pass-behind 3.55 -> 3.29, long-loop 4.43 -> 4.28, overtake 5.61
+  /// -> 5.51, but transfer 1.37 -> 1.65, robot-turn 1.68 -> 1.84, stop-restart 3.67 -> 3.76;
+  /// static share unchanged (0.49 -> 0.50 on kitchen). Replacing the depth by the plane's
+  /// (instead of dropping) gave kitchen 4.85 but overtake 7.09. Off until a wider sweep decides.
+  double plane_depth_gate = 0.0;
 };
 
 struct MatchOptions {

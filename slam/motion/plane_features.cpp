@@ -81,6 +81,9 @@ FeatureExtractor::FeatureExtractor(const FeatureOptions& o) : opt_(o) {
     throw core::ParameterError(
         "FeatureOptions: max_features, levels, grid must be >= 1, scale > 1");
   }
+  if (!(o.plane_depth_gate >= 0.0)) {
+    throw core::ParameterError("FeatureOptions: plane_depth_gate must be >= 0 (0: off)");
+  }
   // Detect twice the budget, then distribute: the grid keeps weak-texture planes supplied.
   orb_ = cv::ORB::create(2 * o.max_features, static_cast<float>(o.scale_factor), o.levels, 31, 0, 2,
                          cv::ORB::HARRIS_SCORE, 31, o.fast_threshold);
@@ -171,6 +174,17 @@ FrameFeatures FeatureExtractor::attach(const OrbFeatures& orb, const cv::Mat& de
     const float z = depth.at<float>(v, u);
     const int s = seg.segment_labels.at<int>(v, u);
     if (!(z > 0.f) || !std::isfinite(z) || s < 0) continue;
+    if (opt_.plane_depth_gate > 0 && seg.isPlane(s)) {
+      // The plane's depth along the keypoint's ray, from thousands of pixels: a corner whose
+      // own depth sample is off it (a depth edge, colour and depth not registered) would put a
+      // biased 3D point into the plane's motion.
+      const segment::Plane& pl = seg.planes[static_cast<std::size_t>(s)];
+      const double nr = pl.normal.dot(K.backProject(kp.pt.x, kp.pt.y, 1.0));
+      if (nr < -1e-9 &&
+          std::abs(-pl.d / nr - z) > opt_.plane_depth_gate * opt_.noise.axialSigma(z)) {
+        continue;
+      }
+    }
     const double scale = std::pow(opt_.scale_factor, kp.octave);
     const int idx = static_cast<int>(f.keypoints.size());
     f.keypoints.push_back(kp);

@@ -43,6 +43,7 @@ const std::vector<Field<motion::FeatureOptions>>& featureFields() {
       field("fast_threshold_min", &F::fast_threshold_min),
       field("grid_cols", &F::grid_cols),
       field("grid_rows", &F::grid_rows),
+      field("plane_depth_gate", &F::plane_depth_gate),
       {"noise_axial_a", [](F& o, const YAML::Node& n) { o.noise.axial_a = n.as<double>(); },
        [](const F& o) { return nlohmann::ordered_json(o.noise.axial_a); }},
       {"noise_axial_b", [](F& o, const YAML::Node& n) { o.noise.axial_b = n.as<double>(); },
@@ -241,6 +242,9 @@ void SystemOptions::validate() const {
   opencv.validate();
   if (!(min_valid_depth_fraction >= 0.0 && min_valid_depth_fraction < 1.0)) {
     throw core::ParameterError("SystemOptions.min_valid_depth_fraction must be in [0, 1)");
+  }
+  if (!(features.plane_depth_gate >= 0.0)) {
+    throw core::ParameterError("SystemOptions.features.plane_depth_gate must be >= 0 (0: off)");
   }
   if (features.max_features < 1 || features.levels < 1 || !(features.scale_factor > 1.0) ||
       features.grid_cols < 1 || features.grid_rows < 1) {

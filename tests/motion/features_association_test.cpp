@@ -1,11 +1,13 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <map>
 #include <opencv2/core/utility.hpp>
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "slam/core/error.h"
 #include "slam/motion/feature_matching.h"
 #include "slam/motion/plane_association.h"
 #include "slam/motion/plane_features.h"
@@ -185,6 +187,39 @@ TEST_F(MotionFixture, GreyInputGivesTheSameFeatures) {
     EXPECT_EQ(g.points[k], f_prev_.points[k]);
     EXPECT_EQ(g.segment[k], f_prev_.segment[k]);
   }
+}
+
+// The plane depth gate drops exactly the plane keypoints whose depth sample is off their plane:
+// depth biased by 20 cm on the left half (as a depth edge or unregistered depth would be) loses
+// those keypoints, the right half keeps the same keypoints and points as without the gate.
+TEST_F(MotionFixture, PlaneDepthGateDropsKeypointsOffTheirPlane) {
+  build(cameraMotion(0.05, 2.0));
+  cv::Mat depth = pair_.prev.depth.clone();
+  const int half = depth.cols / 2;
+  depth(cv::Rect(0, 0, half, depth.rows)) += 0.2;
+  const FrameFeatures plain = extractor_.extract(pair_.prev.bgr, depth, pair_.K, seg_prev_);
+  FeatureOptions o;
+  o.plane_depth_gate = 3.0;
+  const FrameFeatures gated =
+      FeatureExtractor(o).extract(pair_.prev.bgr, depth, pair_.K, seg_prev_);
+  std::size_t left_on_planes = 0, right = 0;
+  std::vector<std::pair<float, float>> kept;
+  for (std::size_t k = 0; k < gated.size(); ++k) {
+    const bool on_plane = seg_prev_.isPlane(gated.segment[k]);
+    if (gated.keypoints[k].pt.x < half - 1 && on_plane) ++left_on_planes;
+    kept.push_back({gated.keypoints[k].pt.x, gated.keypoints[k].pt.y});
+  }
+  EXPECT_EQ(left_on_planes, 0u);
+  for (std::size_t k = 0; k < plain.size(); ++k) {
+    if (plain.keypoints[k].pt.x <= half + 1) continue;
+    ++right;
+    const std::pair<float, float> p{plain.keypoints[k].pt.x, plain.keypoints[k].pt.y};
+    EXPECT_NE(std::find(kept.begin(), kept.end(), p), kept.end()) << p.first << " " << p.second;
+  }
+  EXPECT_GT(right, 100u);
+  EXPECT_LT(gated.size(), plain.size());
+  o.plane_depth_gate = -1.0;
+  EXPECT_THROW(FeatureExtractor{o}, core::ParameterError);
 }
 
 TEST_F(MotionFixture, PlaneAssociationFollowsSurfaces) {
