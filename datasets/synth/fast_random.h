@@ -47,17 +47,13 @@ class Ziggurat {
  public:
   Ziggurat() : t_(tables()) {}
   double operator()(SplitMix64& rng) const {
-    const Tables& t = t_;
     for (;;) {
       const std::uint64_t bits = rng.next();
-      const unsigned i = static_cast<unsigned>(bits & 127u);
-      const bool negative = (bits >> 7) & 1u;
-      const double u = static_cast<double>(bits >> 11) * 0x1.0p-53;
-      const double x = u * t.x[i];
-      // Inside the rectangle that lies entirely under the density: accept at once.
-      if (u < t.ratio[i]) return negative ? -x : x;
       double z;
-      if (outside(i, x, rng, z)) return negative ? -z : z;
+      if (inLayer(static_cast<unsigned>(bits & 127u), (bits >> 7) & 1u,
+                  static_cast<double>(bits >> 11) * 0x1.0p-53, rng, z)) {
+        return z;
+      }
     }
   }
 
@@ -84,14 +80,25 @@ class Ziggurat {
     std::array<double, kLayers> ratio{};
   };
   double fromBits32(std::uint32_t bits, SplitMix64& rng) const {
-    const unsigned i = bits & 127u;
-    const bool negative = (bits >> 7) & 1u;
-    const double u = static_cast<double>(bits >> 8) * 0x1.0p-24;
-    const double x = u * t_.x[i];
-    if (u < t_.ratio[i]) return negative ? -x : x;
     double z;
-    if (outside(i, x, rng, z)) return negative ? -z : z;
+    if (inLayer(bits & 127u, (bits >> 7) & 1u, static_cast<double>(bits >> 8) * 0x1.0p-24, rng,
+                z)) {
+      return z;
+    }
     return (*this)(rng);  // rejected in the wedge: a fresh variate
+  }
+  /// One ziggurat step: layer i, sign, position u in [0, 1) of the layer's width. True with the
+  /// variate in z, false when rejected in the wedge (the caller draws again).
+  bool inLayer(unsigned i, bool negative, double u, SplitMix64& rng, double& z) const {
+    const double x = u * t_.x[i];
+    // Inside the rectangle that lies entirely under the density: accept at once.
+    if (u < t_.ratio[i]) {
+      z = negative ? -x : x;
+      return true;
+    }
+    if (!outside(i, x, rng, z)) return false;
+    if (negative) z = -z;
+    return true;
   }
   /// A point of layer i at |x| beyond the inner rectangle: the tail (layer 0, always accepted)
   /// or the wedge (accepted with a second draw). Without this the tails would be too light.

@@ -31,6 +31,9 @@ struct FeatureOptions {
   /// static share unchanged (0.49 -> 0.50 on kitchen). Replacing the depth by the plane's
   /// (instead of dropping) gave kitchen 4.85 but overtake 7.09. Off until a wider sweep decides.
   double plane_depth_gate = 0.0;
+
+  /// Throws core::ParameterError naming the invalid field.
+  void validate() const;
 };
 
 struct MatchOptions {

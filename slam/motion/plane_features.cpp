@@ -76,14 +76,7 @@ std::vector<cv::KeyPoint> distributeKeypoints(std::vector<cv::KeyPoint> kps, int
 }
 
 FeatureExtractor::FeatureExtractor(const FeatureOptions& o) : opt_(o) {
-  if (o.max_features < 1 || o.levels < 1 || !(o.scale_factor > 1.0) || o.grid_cols < 1 ||
-      o.grid_rows < 1) {
-    throw core::ParameterError(
-        "FeatureOptions: max_features, levels, grid must be >= 1, scale > 1");
-  }
-  if (!(o.plane_depth_gate >= 0.0)) {
-    throw core::ParameterError("FeatureOptions: plane_depth_gate must be >= 0 (0: off)");
-  }
+  o.validate();
   // Detect twice the budget, then distribute: the grid keeps weak-texture planes supplied.
   orb_ = cv::ORB::create(2 * o.max_features, static_cast<float>(o.scale_factor), o.levels, 31, 0, 2,
                          cv::ORB::HARRIS_SCORE, 31, o.fast_threshold);

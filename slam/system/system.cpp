@@ -282,8 +282,6 @@ FrameResult System::track(const FrameInput& in) {
   motion::FrameFeatures feat_cur;
   track::SegmentPriors priors;
   std::vector<int> body_of_plane(seg.planes.size(), -1);
-  std::vector<core::SE3> mm_bodies_T;
-  std::vector<core::Mat6> mm_bodies_cov;
   std::vector<motion::KeypointMatch> matches;
   std::optional<motion::PlaneAssociation> assoc;
   std::unique_ptr<track::FramePyramid> pyramid;
@@ -352,12 +350,6 @@ FrameResult System::track(const FrameInput& in) {
         priors.bodies.push_back(body);
       }
       for (const motion::PlaneEdgeScore& e : mm.edges) priors.plane_edge_b.push_back(e.score);
-      mm_bodies_T.clear();
-      mm_bodies_cov.clear();
-      for (const motion::RigidBody& b : mm.bodies) {
-        mm_bodies_T.push_back(b.prior.T);
-        mm_bodies_cov.push_back(b.prior.reliable ? b.prior.covariance : core::Mat6::Zero());
-      }
       r.bodies = static_cast<int>(mm.bodies.size());
     } else {
       s.plane_ids.update(nullptr, seg.planes.size());
@@ -367,7 +359,7 @@ FrameResult System::track(const FrameInput& in) {
   core::SE3 T;
   bool measured = false;
   std::vector<double> gamma(seg.numSegments(), 1.0);
-  const std::vector<int> plane_id_now = s.plane_ids.ids();
+  const std::vector<int>& plane_id_now = s.plane_ids.ids();
   // Multi-frame motion evidence of every plane's track, from the frames before this one; the
   // centroid is placed in the world by the warm start (the solver has not run yet).
   if (can_estimate && s.extractor && options_.track.history_weight > 0) {
@@ -398,12 +390,15 @@ FrameResult System::track(const FrameInput& in) {
     if (tr.valid) {
       measured = true;
       if (s.extractor && options_.track.history_weight > 0) {
+        // Each plane's step is its body's measured motion (an unreliable body: not measured).
         std::vector<PlaneMotionHistory::Observation> obs;
         for (std::size_t i = 0; i < seg.planes.size() && i < plane_id_now.size(); ++i) {
-          const int b = body_of_plane.empty() ? -1 : body_of_plane[i];
-          if (b < 0 || b >= static_cast<int>(mm_bodies_T.size())) continue;
-          obs.push_back({plane_id_now[i], mm_bodies_T[b], mm_bodies_cov[b],
-                         mm_bodies_T[b] * seg.planes[i].centroid});
+          const int b = ti.priors.body_of_plane[i];
+          if (b < 0) continue;
+          const track::SegmentPriors::Body& body = ti.priors.bodies[static_cast<std::size_t>(b)];
+          obs.push_back({plane_id_now[i], body.T,
+                         body.reliable ? body.covariance : core::Mat6::Zero(),
+                         body.T * seg.planes[i].centroid});
         }
         s.history.update(obs, s.reference_pose, T);
       }

@@ -243,15 +243,7 @@ void SystemOptions::validate() const {
   if (!(min_valid_depth_fraction >= 0.0 && min_valid_depth_fraction < 1.0)) {
     throw core::ParameterError("SystemOptions.min_valid_depth_fraction must be in [0, 1)");
   }
-  if (!(features.plane_depth_gate >= 0.0)) {
-    throw core::ParameterError("SystemOptions.features.plane_depth_gate must be >= 0 (0: off)");
-  }
-  if (features.max_features < 1 || features.levels < 1 || !(features.scale_factor > 1.0) ||
-      features.grid_cols < 1 || features.grid_rows < 1) {
-    throw core::ParameterError(
-        "SystemOptions.features: max_features, levels, grid_cols, grid_rows must be >= 1 and "
-        "scale_factor > 1");
-  }
+  features.validate();
   if (!(matching.ratio > 0.0 && matching.ratio <= 1.0) || matching.max_hamming < 0) {
     throw core::ParameterError("SystemOptions.matching: ratio in (0, 1], max_hamming >= 0");
   }
