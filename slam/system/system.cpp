@@ -4,10 +4,9 @@
 #include <cmath>
 #include <exception>
 #include <future>
-#include <set>
-
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
+#include <set>
 
 #include "slam/core/error.h"
 #include "slam/motion/feature_matching.h"
@@ -120,8 +119,8 @@ System::System(const SystemOptions& options, const core::Intrinsics& K, const co
   if (variantUsesMultimotion(v)) {
     state_->extractor = std::make_unique<motion::FeatureExtractor>(options_.features);
   }
-  state_->history = PlaneMotionHistory(PlaneMotionHistoryOptions{
-      options_.track.history_window, options_.track.history_sigma_floor});
+  state_->history = PlaneMotionHistory(
+      PlaneMotionHistoryOptions{options_.track.history_window, options_.track.history_sigma_floor});
   if (variantUsesDenseSolver(v))
     state_->tracker = std::make_unique<track::JointTracker>(options_.track);
   if (v == Variant::kOpenCvRgbd || v == Variant::kOpenCvRgbdIcp) {
