@@ -4,6 +4,8 @@
 #include <cmath>
 #include <exception>
 #include <future>
+#include <limits>
+#include <map>
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 #include <set>
@@ -25,6 +27,52 @@ namespace tessera::system {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+// Per pixel the value of its segment (CV_32F, NaN for pixels without a segment or value).
+cv::Mat segmentValueImage(const cv::Mat& labels, const std::vector<double>& value) {
+  cv::Mat out(labels.size(), CV_32FC1);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (int v = 0; v < labels.rows; ++v) {
+    const int* l = labels.ptr<int>(v);
+    float* o = out.ptr<float>(v);
+    for (int u = 0; u < labels.cols; ++u) {
+      o[u] = l[u] >= 0 && l[u] < static_cast<int>(value.size())
+                 ? static_cast<float>(value[static_cast<std::size_t>(l[u])])
+                 : nan;
+    }
+  }
+  return out;
+}
+
+// The previous frame's evidence for every current segment: a plane whose track id was seen
+// takes its own value; every other segment the mean of the previous frame's per-pixel values
+// over its pixels (at 30 Hz a surface moves a few pixels between frames). NaN = none.
+std::vector<double> carriedEvidence(const segment::FrameSegmentation& seg, const cv::Mat& previous,
+                                    const std::map<int, double>& by_id,
+                                    const std::vector<int>& plane_ids) {
+  const int n = seg.numSegments();
+  std::vector<double> sum(static_cast<std::size_t>(n), 0.0), count(sum.size(), 0.0);
+  const cv::Mat& L = seg.segment_labels;
+  for (int v = 0; v < L.rows; ++v) {
+    const int* l = L.ptr<int>(v);
+    const float* e = previous.ptr<float>(v);
+    for (int u = 0; u < L.cols; ++u) {
+      if (l[u] >= 0 && l[u] < n && std::isfinite(e[u])) {
+        sum[static_cast<std::size_t>(l[u])] += e[u];
+        count[static_cast<std::size_t>(l[u])] += 1.0;
+      }
+    }
+  }
+  std::vector<double> out(sum.size(), std::numeric_limits<double>::quiet_NaN());
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    if (count[i] > 0) out[i] = sum[i] / count[i];
+  }
+  for (std::size_t i = 0; i < plane_ids.size() && i < seg.planes.size(); ++i) {
+    const auto it = by_id.find(plane_ids[i]);
+    if (it != by_id.end()) out[i] = it->second;
+  }
+  return out;
+}
 
 double msSince(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
@@ -103,6 +151,10 @@ struct System::State {
   motion::PlaneIdTracker plane_ids;
   BodyTrackIds body_tracks;
   PlaneMotionHistory history;  // used only with track.history_weight > 0
+  // The last tracked frame's gamma evidence (track.temporal_decay > 0): per plane track id, and
+  // per pixel (CV_32F, NaN = none) for surfaces without a track (super-pixels, new planes).
+  std::map<int, double> evidence_by_id;
+  cv::Mat evidence_image;
   std::unique_ptr<track::JointTracker> tracker;
   std::unique_ptr<track::FramePyramid> pyramid_ref;
   std::unique_ptr<OpenCvOdometry> peer;
@@ -372,6 +424,13 @@ FrameResult System::track(const FrameInput& in) {
       priors.history_d2[i] = e.d2;
     }
   }
+  if (can_estimate && options_.track.temporal_decay > 0 && !s.evidence_image.empty() &&
+      s.evidence_image.size() == seg.segment_labels.size()) {
+    priors.carried_evidence = carriedEvidence(seg, s.evidence_image, s.evidence_by_id,
+                                              s.extractor ? plane_id_now : std::vector<int>{});
+  }
+  s.evidence_image.release();  // set again below only by a valid solve
+  s.evidence_by_id.clear();
   if (can_estimate) {
     t0 = Clock::now();
     track::TrackInput ti;
@@ -404,6 +463,15 @@ FrameResult System::track(const FrameInput& in) {
       if (options_.track.estimate_gamma) {
         gamma = tr.gamma;
         r.static_share = tr.static_share;
+      }
+      if (options_.track.temporal_decay > 0) {
+        s.evidence_by_id.clear();
+        for (std::size_t i = 0; i < seg.planes.size() && i < plane_id_now.size(); ++i) {
+          if (s.extractor && i < tr.evidence.size() && std::isfinite(tr.evidence[i])) {
+            s.evidence_by_id[plane_id_now[i]] = tr.evidence[i];
+          }
+        }
+        s.evidence_image = segmentValueImage(seg.segment_labels, tr.evidence);
       }
     } else {
       r.tracked = false;

@@ -95,8 +95,8 @@ void validateInput(const TrackInput& in, const TrackOptions& o) {
                                  std::to_string(p.plane_edge_b.size()) + " entries for " +
                                  std::to_string(s.plane_graph.edges.size()) + " plane edges");
     }
-    if (!p.history_d2.empty() && (p.history_d2.size() != s.planes.size() ||
-                                  p.history_frames.size() != s.planes.size())) {
+    if (!p.history_d2.empty() &&
+        (p.history_d2.size() != s.planes.size() || p.history_frames.size() != s.planes.size())) {
       throw core::ParameterError("JointTracker::track: priors.history_d2 / history_frames need " +
                                  std::to_string(s.planes.size()) + " entries (one per plane)");
     }
@@ -120,6 +120,57 @@ struct BodyTerm {
   std::vector<int> planes;
   bool measured = false;  // reliable with a covariance (stage 4 measured its motion)
 };
+
+// TrackOptions::initial_from_bodies: the start of the coarse-to-fine solve among the given
+// initial motion and the measured body priors (those within the odometry gate when there is an
+// odometry prior), by the robust cost of every pixel on one coarse level. A keypoint RANSAC
+// motion of the background is usually millimetres from the truth while the warm start (prior or
+// constant velocity) can be centimetres off, and the first levels' gamma decisions are made at
+// the start: judged from a wrong start, static planes look dynamic and never pull back.
+core::SE3 selectInitialMotion(const TrackInput& in, const std::vector<BodyTerm>& bodies,
+                              const std::vector<cv::Mat>& labels, bool G, const TrackOptions& o) {
+  const int levels = in.cur->levels();
+  const int l = std::min(levels - 1, o.initial_select_level);
+  const LevelPixels px =
+      collectPixels(in.prev->level(l), in.cur->level(l), labels[static_cast<size_t>(l)], G, o);
+  if (px.size() < kMinLevelPixels) return in.initial;
+  std::vector<core::SE3> cand{in.initial};
+  for (const BodyTerm& b : bodies) {
+    if (!b.measured) continue;
+    if (in.odometry) {
+      const core::Vec6 e = twistDifference(b.T, *in.odometry);
+      const double st = o.prior_translation_scale, sr = o.prior_rotation_scale_deg * kDegToRad;
+      const double x =
+          std::sqrt(e.head<3>().squaredNorm() / (st * st) + e.tail<3>().squaredNorm() / (sr * sr));
+      if (!(x <= o.initial_prior_gate)) continue;
+    }
+    cand.push_back(b.T);
+  }
+  if (cand.size() == 1) return in.initial;
+  Residuals r;
+  computeResiduals(px, in.prev->level(l), in.initial, o, r);
+  double abs_sum = 0, n = 0;
+  for (size_t k = 0; k < r.photometric.size(); ++k) {
+    if (!std::isnan(r.photometric[k])) abs_sum += std::abs(r.photometric[k]), n += 1;
+    if (!std::isnan(r.geometric[k])) abs_sum += std::abs(r.geometric[k]), n += 1;
+  }
+  const double c = std::max(kMinCauchyScale, o.cauchy_c_factor * (n > 0 ? abs_sum / n : 0));
+  // A residual missing under a candidate (warped out of view, across an occlusion) costs what a
+  // residual of 3 c costs, so that losing pixels is not rewarded.
+  const double missing = cauchy(3.0 * c, c);
+  size_t best = 0;
+  double best_cost = std::numeric_limits<double>::infinity();
+  for (size_t i = 0; i < cand.size(); ++i) {
+    if (i > 0) computeResiduals(px, in.prev->level(l), cand[i], o, r);
+    double cost = 0;
+    for (size_t k = 0; k < r.photometric.size(); ++k) {
+      cost += std::isnan(r.photometric[k]) ? missing : cauchy(r.photometric[k], c);
+      cost += std::isnan(r.geometric[k]) ? missing : cauchy(r.geometric[k], c);
+    }
+    if (cost < best_cost) best_cost = cost, best = i;
+  }
+  return cand[best];
+}
 
 }  // namespace
 
@@ -244,11 +295,35 @@ TrackResult JointTracker::track(const TrackInput& in) {
 
   // --- coarse to fine --------------------------------------------------------------------------
   core::SE3 T = in.initial;
+  if (o.initial_from_bodies && !bodies.empty() && levels > 0) {
+    T = selectInitialMotion(in, bodies, labels, G, o);
+    res.initial_candidate = T.matrix() == in.initial.matrix() ? -1 : 0;
+  }
   std::vector<double>& gamma = res.gamma;
   double alpha_s = 1.0, Fhat = 0.0;
   int finest_pixels = 0;
   Residuals r;
   std::vector<double> seg_sum(static_cast<size_t>(nseg)), seg_cnt(static_cast<size_t>(nseg));
+  // Likelihood-ratio evidence (TrackOptions::ratio_weight): per plane up to two alternative
+  // motions, its measured body's prior (slot 0) and its own dense fit (slot 1).
+  constexpr int kHyp = 2;
+  std::vector<std::optional<core::SE3>> hyp_T[kHyp];
+  bool use_ratio = false;
+  const bool dense_fit = G && o.ratio_dense_fit && o.ratio_weight > 0.0;
+  if (G && o.ratio_weight > 0.0) {
+    for (auto& h : hyp_T) h.assign(static_cast<size_t>(nseg), std::nullopt);
+    use_ratio = dense_fit && P > 0;
+    for (int i = 0; i < P; ++i) {
+      const size_t k = static_cast<size_t>(i);
+      const int bi = body_of_plane[k];
+      if (o.ratio_body_motion && bi >= 0 && bodies[static_cast<size_t>(bi)].measured) {
+        hyp_T[0][k] = bodies[static_cast<size_t>(bi)].T;
+        use_ratio = true;
+      }
+    }
+  }
+  const size_t PH = use_ratio ? static_cast<size_t>(P) * kHyp : 0;
+  std::vector<double> seg_sum_b(PH), seg_sum_t(PH), seg_cnt_b(PH);
   auto staticShare = [&]() {
     if (!G) return 1.0;
     double s = 0;
@@ -258,6 +333,7 @@ TrackResult JointTracker::track(const TrackInput& in) {
     return s;
   };
   bool numeric_failure = false;
+  double c_last = 0;  // the Cauchy scale of the last alternation (of the coarser level)
   const std::vector<double> no_gamma;
   const std::vector<double>& gamma_px = G ? gamma : no_gamma;
   for (int l = levels - 1; l >= 0 && !numeric_failure; --l) {
@@ -269,6 +345,40 @@ TrackResult JointTracker::track(const TrackInput& in) {
     if (px.size() < kMinLevelPixels) {
       res.timings.level_ms[static_cast<size_t>(l)] = level_clock.lap();
       continue;
+    }
+    // Ratio evidence: the residuals under each plane's alternative motions, once per level (they
+    // do not change during the level; only the Cauchy scale does).
+    Residuals hyp_res[kHyp];
+    if (dense_fit && c_last > 0) {
+      // Every plane's own dense motion on this level: a few damped IRLS Gauss-Newton steps on
+      // its pixels alone from the current xi_c (the generalised likelihood ratio's alternative).
+      std::vector<int> count(static_cast<size_t>(P), 0);
+      for (int k = 0; k < px.size(); ++k) {
+        const int sg = px.segment[static_cast<size_t>(k)];
+        if (sg >= 0 && sg < P) ++count[static_cast<size_t>(sg)];
+      }
+      std::vector<std::optional<core::SE3>>& fit = hyp_T[1];
+      fit.assign(static_cast<size_t>(nseg), std::nullopt);
+      for (int i = 0; i < P; ++i) {
+        if (count[static_cast<size_t>(i)] >= o.ratio_fit_min_pixels)
+          fit[static_cast<size_t>(i)] = T;
+      }
+      for (int it = 0; it < o.ratio_fit_iterations; ++it) {
+        const std::vector<SegmentNormalEquations> ne =
+            segmentNormalEquations(px, Lp, fit, c_last, o);
+        for (int i = 0; i < P; ++i) {
+          const size_t k = static_cast<size_t>(i);
+          if (!fit[k] || ne[k].residuals < 6) continue;
+          core::Mat6 H = ne[k].H;
+          const double damp = 1e-3 * H.trace() / 6.0 + 1e-12;
+          for (int d = 0; d < 6; ++d) H(d, d) += damp;
+          const core::Vec6 delta = -Eigen::LDLT<core::Mat6>(H).solve(ne[k].g);
+          if (delta.allFinite()) fit[k] = core::SE3::exp(delta) * *fit[k];
+        }
+      }
+    }
+    if (use_ratio) {
+      for (int h = 0; h < kHyp; ++h) computeSegmentResiduals(px, Lp, hyp_T[h], o, hyp_res[h]);
     }
     // Residuals of the last Gauss-Newton pass are reused when its update was negligible (the
     // pass already warped every pixel at that estimate).
@@ -304,10 +414,14 @@ TrackResult JointTracker::track(const TrackInput& in) {
       }
       const double c =
           std::max(kMinCauchyScale, o.cauchy_c_factor * (abs_w > 0 ? abs_sum / abs_w : 0));
+      c_last = c;
       const double c_e =
           std::max(kMinCauchyScale, o.cauchy_c_factor * (ev_n > 0 ? ev_sum / ev_n : 0));
       std::fill(seg_sum.begin(), seg_sum.end(), 0.0);
       std::fill(seg_cnt.begin(), seg_cnt.end(), 0.0);
+      std::fill(seg_sum_b.begin(), seg_sum_b.end(), 0.0);
+      std::fill(seg_sum_t.begin(), seg_sum_t.end(), 0.0);
+      std::fill(seg_cnt_b.begin(), seg_cnt_b.end(), 0.0);
       double F_sum = 0, F_w = 0, E_sum = 0;
       int E_n = 0;
       for (int k = 0; k < px.size(); ++k) {
@@ -325,6 +439,24 @@ TrackResult JointTracker::track(const TrackInput& in) {
         if (sgi >= 0 && sgi < nseg) {
           seg_sum[static_cast<size_t>(sgi)] += E;
           seg_cnt[static_cast<size_t>(sgi)] += 1.0;
+        }
+        if (use_ratio && sgi >= 0 && sgi < P) {
+          for (int h = 0; h < kHyp; ++h) {
+            // Both motions on the same residual types of the same pixel, so that a residual
+            // existing under one warp only (out of view, occlusion) does not decide.
+            const Residuals& rh = hyp_res[h];
+            if (rh.photometric.empty()) continue;
+            const float ah = rh.photometric[q], bh = rh.geometric[q];
+            const bool useI = !std::isnan(a) && !std::isnan(ah);
+            const bool useD = !std::isnan(b) && !std::isnan(bh);
+            if (!useI && !useD) continue;
+            const size_t si = static_cast<size_t>(sgi) * kHyp + static_cast<size_t>(h);
+            seg_sum_t[si] += (useI ? cauchy(a * px.evidence_I[q], c_e) : 0.0) +
+                             (useD ? cauchy(b * px.evidence_D[q], c_e) : 0.0);
+            seg_sum_b[si] += (useI ? cauchy(ah * px.evidence_I[q], c_e) : 0.0) +
+                             (useD ? cauchy(bh * px.evidence_D[q], c_e) : 0.0);
+            seg_cnt_b[si] += 1.0;
+          }
         }
       }
       // F^: the mean robust residual per static-weighted pixel, the unit of the G_p and H terms
@@ -362,6 +494,19 @@ TrackResult JointTracker::track(const TrackInput& in) {
       }
       const double Ehat = std::max({Eref, Enoise, floorF});
 
+      // The plane's log-likelihood ratio per pixel in E^ units: > 0 when one of its alternative
+      // motions explains it better than xi_c does (NaN: no alternative measured on this level).
+      auto planeRatio = [&](int i) {
+        double best = std::numeric_limits<double>::quiet_NaN();
+        for (int h = 0; h < kHyp; ++h) {
+          const size_t si = static_cast<size_t>(i) * kHyp + static_cast<size_t>(h);
+          if (seg_cnt_b[si] > 0) {
+            const double lr = (seg_sum_t[si] - seg_sum_b[si]) / seg_cnt_b[si] / Ehat;
+            if (!(lr <= best)) best = lr;
+          }
+        }
+        return best;
+      };
       if (G) {
         // Linear coefficient per segment, in units of E^ per pixel share.
         std::vector<double> rho_p(static_cast<size_t>(P), 0.0);
@@ -401,10 +546,30 @@ TrackResult JointTracker::track(const TrackInput& in) {
             gp.share[k] = share[k];
             double lin = seg_sum[k] / seg_cnt[k] / Ehat - o.lambda_np * (i < P ? o.kb : kb_sp);
             if (i < P && residual_w[k] != 1.0) lin *= residual_w[k];
-            gp.linear[k] = lin + (i < P ? o.lambda_p * rho_p[k] : 0.0);
+            double rho_w = 1.0;
+            const double ratio = use_ratio && i < P ? planeRatio(i) : std::nan("");
+            if (!std::isnan(ratio)) {
+              lin = o.ratio_kb_weight * lin + o.ratio_weight * ratio - o.lambda_np * o.ratio_margin;
+              rho_w = o.ratio_rho_weight;
+            }
+            gp.linear[k] = lin + (i < P ? rho_w * o.lambda_p * rho_p[k] : 0.0);
+            if (o.temporal_decay > 0 && k < in.priors.carried_evidence.size() &&
+                std::isfinite(in.priors.carried_evidence[k])) {
+              gp.linear[k] += o.temporal_decay * in.priors.carried_evidence[k];
+            }
           } else {
             gp.share[k] = 0.0;  // no evidence on this level: follows its neighbours
             gp.linear[k] = 0.0;
+          }
+        }
+        if (l == 0) {
+          res.evidence.assign(static_cast<size_t>(nseg), std::numeric_limits<double>::quiet_NaN());
+          for (int i = 0; i < nseg; ++i) {
+            const size_t k = static_cast<size_t>(i);
+            if (gp.share[k] > 0) {
+              res.evidence[k] = std::clamp(gp.linear[k], -o.temporal_clamp,
+                                           o.temporal_static_only ? 0.0 : o.temporal_clamp);
+            }
           }
         }
         const std::vector<double> before = gamma;

@@ -49,6 +49,10 @@ struct SegmentPriors {
   /// Empty = none (the history term of TrackOptions then does nothing).
   std::vector<int> history_frames;
   std::vector<double> history_d2;
+  /// Per segment: the evidence (TrackResult::evidence) the same surface ended the previous
+  /// frame with, NaN = none. Empty = none. Added x TrackOptions::temporal_decay to this frame's
+  /// evidence (a decaying sum of per-frame log-odds).
+  std::vector<double> carried_evidence;
 };
 
 struct TrackInput {
@@ -80,9 +84,16 @@ struct TrackResult {
   std::vector<double> gamma;
   /// Share of valid pixels whose segment has gamma >= options.static_threshold (alpha_s).
   double static_share = 1.0;
+  /// Per segment: the linear coefficient of its gamma in the last gamma step at the finest
+  /// level (> 0 pushes to dynamic; carried evidence included), NaN where the segment had no
+  /// residual there. What the next frame carries over (SegmentPriors::carried_evidence).
+  std::vector<double> evidence;
   /// Weight the H term ended with, lambda_c (1 - alpha_s) (0 without odometry).
   double prior_weight = 0;
   int gauss_newton_iterations = 0;  ///< over all levels
+  /// TrackOptions::initial_from_bodies: -1 = the solve started at TrackInput::initial, 0 = at
+  /// a body prior.
+  int initial_candidate = -1;
   /// False when the solve could not be trusted (too few valid residuals at the finest level);
   /// T_prev_cur is then the odometry prior if given, else `initial`.
   bool valid = true;

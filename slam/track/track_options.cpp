@@ -6,8 +6,8 @@
 #include <functional>
 #include <map>
 
-#include "slam/core/yaml_options.h"
 #include "slam/core/error.h"
+#include "slam/core/yaml_options.h"
 
 namespace tessera::track {
 
@@ -52,6 +52,20 @@ namespace tessera::track {
   X(double, prior_agreement_reward)          \
   X(double, reliable_agreement_reward)       \
   X(double, reliable_plane_residual_weight)  \
+  X(double, ratio_weight)                    \
+  X(double, ratio_margin)                    \
+  X(double, ratio_rho_weight)                \
+  X(double, ratio_kb_weight)                 \
+  X(bool, ratio_body_motion)                 \
+  X(bool, ratio_dense_fit)                   \
+  X(int, ratio_fit_iterations)               \
+  X(int, ratio_fit_min_pixels)               \
+  X(bool, initial_from_bodies)               \
+  X(int, initial_select_level)               \
+  X(double, initial_prior_gate)              \
+  X(double, temporal_decay)                  \
+  X(double, temporal_clamp)                  \
+  X(bool, temporal_static_only)              \
   X(double, superpixel_kb)                   \
   X(double, history_weight)                  \
   X(double, history_chi2)                    \
@@ -143,6 +157,17 @@ void TrackOptions::validate() const {
           "must be non-negative");
   require(nonNegative(reliable_plane_residual_weight), "reliable_plane_residual_weight",
           "must be non-negative");
+  require(nonNegative(ratio_weight), "ratio_weight", "must be non-negative (0: off)");
+  require(std::isfinite(ratio_margin), "ratio_margin", "must be finite");
+  require(ratio_fit_iterations >= 1, "ratio_fit_iterations", "must be >= 1");
+  require(ratio_fit_min_pixels >= 6, "ratio_fit_min_pixels", "must be >= 6");
+  require(nonNegative(ratio_kb_weight), "ratio_kb_weight", "must be non-negative");
+  require(nonNegative(ratio_rho_weight), "ratio_rho_weight", "must be non-negative");
+  require(initial_select_level >= 0, "initial_select_level", "must be >= 0");
+  require(positive(initial_prior_gate), "initial_prior_gate", "must be positive");
+  require(nonNegative(temporal_decay) && temporal_decay < 1.0, "temporal_decay",
+          "must be in [0, 1) (0: off)");
+  require(positive(temporal_clamp), "temporal_clamp", "must be positive");
   require(nonNegative(superpixel_kb), "superpixel_kb", "must be non-negative (0: kb)");
   require(nonNegative(history_weight), "history_weight", "must be non-negative (0: off)");
   require(positive(history_chi2), "history_chi2", "must be positive");
@@ -167,7 +192,8 @@ void TrackOptions::validate() const {
 
 TrackOptions TrackOptions::fromYaml(const std::string& path) {
   TrackOptions o;
-  core::applyYamlFields(path, core::loadYamlMap(path, "TrackOptions"), yamlSetters(), "TrackOptions", o);
+  core::applyYamlFields(path, core::loadYamlMap(path, "TrackOptions"), yamlSetters(),
+                        "TrackOptions", o);
   core::validateLoaded(path, o);
   return o;
 }

@@ -132,6 +132,66 @@ struct TrackOptions {
   /// Weight of the residual evidence (a_i / E^ - lambda_np kb) of planes in a reliable body:
   /// below 1, G_p dominates and the residual only breaks ties (1 = the residual counts fully).
   double reliable_plane_residual_weight = 1.0;
+  // --- dense likelihood-ratio evidence for planes with a measured body prior ------------------
+  /// A plane whose rigid body's motion stage 4 measured (reliable, with a covariance) is judged
+  /// by the DIFFERENCE of its mean robust residual under xi_c and under its body's motion prior
+  /// T_b (a per-plane log-likelihood ratio of "moves with the camera" against "moves with its
+  /// body"), instead of its residual against the frame mean (kb). The frame-mean test is
+  /// relative: whatever makes a surface's residual high at any motion (near range, texture,
+  /// unregistered depth at edges) also makes it "dynamic"; the difference cancels that. 0 = off
+  /// (the kb test for every segment); otherwise the weight of the difference (in E^ units).
+  double ratio_weight = 0.0;
+  /// Static margin of the ratio test, in E^ units per pixel: a plane is pushed to dynamic only
+  /// when xi_c explains it worse than its body's motion by more than this.
+  double ratio_margin = 0.2;
+  /// Weight of the kb test (the residual against the frame mean) kept beside the ratio on
+  /// those planes (0: the ratio alone decides them).
+  double ratio_kb_weight = 0.0;
+  /// The alternative motions: the plane's measured body prior (stage 4) ...
+  bool ratio_body_motion = true;
+  /// ... and the plane's own DENSE motion: a few Gauss-Newton steps on its pixels alone (a
+  /// generalised likelihood ratio that needs no keypoints and no stage 4).
+  bool ratio_dense_fit = false;
+  /// Gauss-Newton steps of that fit per level, and the pixels a plane needs on the level.
+  int ratio_fit_iterations = 3;
+  int ratio_fit_min_pixels = 100;
+  /// Weight of G_p's rho(d^2) on planes judged by the ratio (1 = as every other plane). The
+  /// ratio already measures the body's disagreement with xi_c on the plane's own pixels, so
+  /// rho mostly adds the keypoints' bias on real data.
+  double ratio_rho_weight = 1.0;
+  // --- start of the solve ---------------------------------------------------------------------
+  /// Start the coarse-to-fine solve at the candidate with the lowest robust cost on level
+  /// `initial_select_level`, among TrackInput::initial and the measured body priors (with an
+  /// odometry prior: only bodies within `initial_prior_gate` scaled units of it, so a box moving
+  /// differently from the prior is never a candidate). false = always TrackInput::initial.
+  /// Measured (docs/track.md, "Start of the solve"): TUM fr1/desk-9 `ours` ATE 1.56 -> 0.30 cm
+  /// (the constant-velocity start was centimetres off in this fast sequence, the first levels
+  /// then judged the static planes dynamic and G_p pushed the rest away), 7-Scenes kitchen
+  /// 0-299 5.29 -> 5.23 cm; the presets (ours-prior and ours) and the augmented no-object
+  /// control are unchanged to the printed digits.
+  bool initial_from_bodies = true;
+  /// Level of that comparison (0 = finest; clamped to the coarsest): 2 is 80x60 at QVGA, where
+  /// the comparison costs a fraction of a millisecond and still resolves millimetres.
+  int initial_select_level = 2;
+  /// |S (T_b - prior)| gate, in the H term's scales (prior_translation_scale and
+  /// prior_rotation_scale_deg): 0.6 = 6 mm / 0.9 deg per frame, 2.5x the presets' prior error
+  /// per frame (7 cm/s at 30 Hz) and below a box moving 8-10 mm per frame relative to the
+  /// camera. With 3 (3 cm), overtake's moving stacks were chosen as start: ATE 5.6 -> 11.8 cm.
+  double initial_prior_gate = 0.6;
+  // --- temporal evidence -----------------------------------------------------------------------
+  /// Decay of the evidence carried from the previous frame (SegmentPriors::carried_evidence):
+  /// e_t = e_t(frame) + decay x e_{t-1}, a decaying sum of per-frame log-odds per surface (plane
+  /// track id; slam/system). One frame pair rarely separates a box moving 3-10 mm per frame from
+  /// a static surface with biased residuals; a consistent signal accumulates to 1/(1 - decay)
+  /// times its per-frame size while the per-frame noise grows only by 1/sqrt(1 - decay^2).
+  /// 0 = off.
+  double temporal_decay = 0.0;
+  /// |carried evidence| is clamped to this (E^ units): a surface that starts or stops moving
+  /// flips within a frame or two instead of being held by a long history.
+  double temporal_clamp = 2.0;
+  /// Carry only evidence for static (clamp the carried value at 0 from above): a surface that was
+  /// static keeps a memory of it, while dynamic decisions are made afresh every frame.
+  bool temporal_static_only = false;
   /// kb for super-pixels (0: kb).
   double superpixel_kb = 0.0;
   // --- multi-frame motion evidence per plane track (slam/system/plane_motion_history.h) ------

@@ -3,10 +3,12 @@
 #include <cmath>
 #include <cstdlib>
 #include <limits>
+#include <numeric>
 #include <opencv2/core/utility.hpp>
 
 #include "slam/core/error.h"
 #include "slam/render/look_at.h"
+#include "slam/track/dense_residuals.h"
 #include "tests/track/track_scene.h"
 
 namespace tessera::track {
@@ -300,6 +302,165 @@ TEST(JointTracker, PlaneHistoryTermKeepsStillPlanesStaticAndMarksMovedOnesDynami
   ASSERT_TRUE(moved.valid) << moved.message;
   EXPECT_LT(moved.gamma[0], 0.5) << report(c, moved);
   EXPECT_LT(moved.gamma[0], still.gamma[0]);
+}
+
+// The evidence carried from the previous frame (temporal_decay): returned per segment, ignored
+// when the decay is 0, and moving every gamma in its direction when on.
+TEST(JointTracker, CarriedEvidenceIsReturnedAndShiftsGammaOnlyWhenOn) {
+  const testing::TrackCase& c = bigBoxCase();
+  TrackInput in = c.input();
+  in.priors = c.priors();
+  in.odometry = c.pair.cameraMotion();
+  TrackOptions o = tuned();
+  const TrackResult base = JointTracker(o).track(in);
+  ASSERT_TRUE(base.valid) << base.message;
+  ASSERT_EQ(base.evidence.size(), base.gamma.size());
+  int finite = 0;
+  for (double e : base.evidence) {
+    if (std::isfinite(e)) {
+      ++finite;
+      EXPECT_LE(std::abs(e), o.temporal_clamp);
+    }
+  }
+  EXPECT_GT(finite, static_cast<int>(c.seg.planes.size()) / 2);
+  const size_t n = base.gamma.size();
+  in.priors.carried_evidence.assign(n, 2.0);
+  const TrackResult off = JointTracker(o).track(in);
+  EXPECT_EQ(off.gamma, base.gamma);  // decay 0: carried evidence ignored, bit for bit
+  o.temporal_decay = 0.5;
+  const TrackResult dyn = JointTracker(o).track(in);
+  in.priors.carried_evidence.assign(n, -2.0);
+  const TrackResult stat = JointTracker(o).track(in);
+  in.priors.carried_evidence.assign(n, std::numeric_limits<double>::quiet_NaN());
+  const TrackResult none = JointTracker(o).track(in);
+  EXPECT_EQ(none.gamma, base.gamma);  // NaN = nothing carried
+  // The box's own evidence is far beyond the carried +-1, so only the room can move: toward
+  // dynamic with positive carried evidence, and never away from static with negative.
+  auto sum = [](const std::vector<double>& g) { return std::accumulate(g.begin(), g.end(), 0.0); };
+  EXPECT_LT(sum(dyn.gamma), sum(base.gamma) - 0.5) << report(c, dyn);
+  EXPECT_GE(sum(stat.gamma), sum(base.gamma)) << report(c, stat);
+  for (size_t i = 0; i < n; ++i) {
+    if (!std::isfinite(base.evidence[i])) continue;
+    EXPECT_LE(dyn.gamma[i], stat.gamma[i] + 1e-12) << i;
+  }
+}
+
+// The likelihood-ratio evidence with each plane's own dense fit: on the big-box pair with the
+// true camera motion as prior, the box planes are explained better by their own motion than by
+// xi_c (dynamic), the room's planes are not (static); the per-segment residuals of
+// computeSegmentResiduals equal computeResiduals' where a segment has the same motion.
+TEST(JointTracker, DenseLikelihoodRatioFindsTheBoxAndKeepsTheRoom) {
+  const testing::TrackCase& c = bigBoxCase();
+  TrackInput in = c.input();
+  in.priors = c.priors();
+  in.odometry = c.pair.cameraMotion();
+  TrackOptions o = tuned();
+  o.ratio_weight = 1.0;
+  o.ratio_body_motion = false;
+  o.ratio_dense_fit = true;
+  const TrackResult r = JointTracker(o).track(in);
+  ASSERT_TRUE(r.valid) << r.message;
+  EXPECT_LT(translationError(r.T_prev_cur, c.pair.cameraMotion()), 0.003) << report(c, r);
+  for (size_t i = 0; i < c.seg.planes.size(); ++i) {
+    if (c.seg.planes[i].pixels < 3000) continue;
+    if (c.gt_body[i] == 1) {
+      EXPECT_LT(r.gamma[i], 0.5) << i << "\n" << report(c, r);
+    } else if (c.gt_body[i] == 0) {
+      EXPECT_GE(r.gamma[i], 0.5) << i << "\n" << report(c, r);
+    }
+  }
+  // The same on the noisy static pair: no plane is explained better by its own motion by more
+  // than the margin, so every large plane stays static.
+  const testing::TrackCase sc = noisyStaticCase();
+  TrackInput sin = sc.input();
+  sin.priors = sc.priors();
+  sin.odometry = sc.pair.cameraMotion();
+  const TrackResult rs = JointTracker(o).track(sin);
+  ASSERT_TRUE(rs.valid) << rs.message;
+  for (size_t i = 0; i < sc.seg.planes.size(); ++i) {
+    if (sc.seg.planes[i].pixels >= 3000) {
+      EXPECT_GE(rs.gamma[i], 0.5) << i << "\n" << report(sc, rs);
+    }
+  }
+}
+
+TEST(DenseResiduals, SegmentResidualsEqualTheFullPassWhereTheMotionIsTheSame) {
+  const testing::TrackCase& c = bigBoxCase();
+  const TrackOptions o;
+  const PyramidLevel& Lp = c.prev.level(1);
+  const PyramidLevel& Lc = c.cur.level(1);
+  const cv::Mat& L = c.seg.segment_labels;
+  cv::Mat labels(Lc.depth.size(), CV_32SC1);
+  for (int v = 0; v < labels.rows; ++v) {
+    for (int u = 0; u < labels.cols; ++u) {
+      labels.at<int>(v, u) = L.at<int>(v * L.rows / labels.rows, u * L.cols / labels.cols);
+    }
+  }
+  const LevelPixels px = collectPixels(Lp, Lc, labels, true, o);
+  const SE3 T = c.pair.cameraMotion();
+  Residuals full, part;
+  computeResiduals(px, Lp, T, o, full);
+  std::vector<std::optional<SE3>> per(static_cast<size_t>(c.seg.numSegments()));
+  for (size_t i = 0; i < per.size(); i += 2) per[i] = T;  // every other segment
+  computeSegmentResiduals(px, Lp, per, o, part);
+  ASSERT_EQ(part.photometric.size(), full.photometric.size());
+  int compared = 0;
+  for (int k = 0; k < px.size(); ++k) {
+    const size_t q = static_cast<size_t>(k);
+    const bool has = per[static_cast<size_t>(px.segment[q])].has_value();
+    for (auto [a, b] : {std::pair{part.photometric[q], full.photometric[q]},
+                        std::pair{part.geometric[q], full.geometric[q]}}) {
+      if (!has) {
+        EXPECT_TRUE(std::isnan(a));
+      } else if (std::isnan(b)) {
+        EXPECT_TRUE(std::isnan(a));
+      } else {
+        EXPECT_EQ(a, b);
+        ++compared;
+      }
+    }
+  }
+  EXPECT_GT(compared, 1000);
+  // The per-segment normal equations at the true motion have a near-zero gradient for the room.
+  const std::vector<SegmentNormalEquations> ne = segmentNormalEquations(px, Lp, per, 0.5, o);
+  int checked = 0;
+  for (size_t i = 0; i < ne.size(); ++i) {
+    if (!per[i]) {
+      EXPECT_EQ(ne[i].residuals, 0);
+      continue;
+    }
+    EXPECT_TRUE(ne[i].H.isApprox(ne[i].H.transpose()));
+    checked += ne[i].residuals > 0;
+  }
+  EXPECT_GT(checked, 0);
+}
+
+// initial_from_bodies: from a warm start 3 cm and 1.3 deg off, the solve starts at the static
+// body's prior (2 mm off) and ends at the truth; a body outside the odometry gate is never a
+// candidate.
+TEST(JointTracker, InitialFromBodiesStartsAtTheBestBodyPrior) {
+  const testing::TrackCase& c = staticCase();
+  const SE3 truth = c.pair.cameraMotion();
+  TrackInput in = c.input();
+  in.priors = c.priors();
+  in.initial = SE3::exp((Vec6() << 0.02, -0.015, 0.015, 0.015, -0.015, 0.01).finished()) * truth;
+  TrackOptions o = tuned();
+  o.initial_from_bodies = true;
+  const TrackResult r = JointTracker(o).track(in);
+  ASSERT_TRUE(r.valid) << r.message;
+  EXPECT_EQ(r.initial_candidate, 0);
+  EXPECT_LT(translationError(r.T_prev_cur, truth), 0.001) << report(c, r);
+  EXPECT_GT(r.static_share, 0.97) << report(c, r);
+  // The odometry prior at the far start: the body is ~3 scaled units (1 cm, 1.5 deg) away, outside
+  // a gate of 0.6, so the solve starts where it was told.
+  in.odometry = in.initial;
+  o.initial_prior_gate = 0.6;
+  const TrackResult g = JointTracker(o).track(in);
+  EXPECT_EQ(g.initial_candidate, -1);
+  o.initial_from_bodies = false;
+  const TrackResult off = JointTracker(o).track(in);
+  EXPECT_EQ(off.initial_candidate, -1);
+  EXPECT_TRUE(off.T_prev_cur.matrix() == g.T_prev_cur.matrix());
 }
 
 TEST(JointTracker, NullOrMismatchedInputThrows) {
