@@ -440,6 +440,7 @@ FrameResult System::track(const FrameInput& in) {
     ti.priors = std::move(priors);
     if (ti.priors.body_of_plane.empty()) ti.priors.body_of_plane.assign(seg.planes.size(), -1);
     ti.odometry = prior_T;
+    ti.odometry_measured = variant == Variant::kOursPrior;
     // Warm start: the prior when there is one, else the constant-velocity model.
     ti.initial = prior_T.value_or(velocity_T);
     const track::TrackResult tr = s.tracker->track(ti);

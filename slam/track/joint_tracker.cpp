@@ -137,7 +137,7 @@ core::SE3 selectInitialMotion(const TrackInput& in, const std::vector<BodyTerm>&
   std::vector<core::SE3> cand{in.initial};
   for (const BodyTerm& b : bodies) {
     if (!b.measured) continue;
-    if (in.odometry) {
+    if (in.odometry && in.odometry_measured) {
       const core::Vec6 e = twistDifference(b.T, *in.odometry);
       const double st = o.prior_translation_scale, sr = o.prior_rotation_scale_deg * kDegToRad;
       const double x =

@@ -65,6 +65,10 @@ struct TrackInput {
   SegmentPriors priors;
   /// The odometry prior xi~_c as T_prev_cur (H term); nullopt = no H term.
   std::optional<core::SE3> odometry;
+  /// True when `odometry` is a measurement (wheel odometry, the paper's prior); false for a
+  /// motion model standing in for one (the `ours` variant's constant velocity), which does not
+  /// gate the candidates of TrackOptions::initial_from_bodies.
+  bool odometry_measured = true;
   /// Starting motion (warm start: the prior, or the previous frame's motion).
   core::SE3 initial;
 };

@@ -163,7 +163,8 @@ struct TrackOptions {
   /// Start the coarse-to-fine solve at the candidate with the lowest robust cost on level
   /// `initial_select_level`, among TrackInput::initial and the measured body priors (with an
   /// odometry prior: only bodies within `initial_prior_gate` scaled units of it, so a box moving
-  /// differently from the prior is never a candidate). false = always TrackInput::initial.
+  /// differently from the prior is never a candidate; a motion model standing in for odometry,
+  /// TrackInput::odometry_measured = false, gates nothing). false = always TrackInput::initial.
   /// Measured (docs/track.md, "Start of the solve"): TUM fr1/desk-9 `ours` ATE 1.56 -> 0.30 cm
   /// (the constant-velocity start was centimetres off in this fast sequence, the first levels
   /// then judged the static planes dynamic and G_p pushed the rest away), 7-Scenes kitchen

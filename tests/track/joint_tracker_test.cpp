@@ -457,6 +457,10 @@ TEST(JointTracker, InitialFromBodiesStartsAtTheBestBodyPrior) {
   o.initial_prior_gate = 0.6;
   const TrackResult g = JointTracker(o).track(in);
   EXPECT_EQ(g.initial_candidate, -1);
+  // A motion model standing in for odometry gates nothing.
+  in.odometry_measured = false;
+  EXPECT_EQ(JointTracker(o).track(in).initial_candidate, 0);
+  in.odometry_measured = true;
   o.initial_from_bodies = false;
   const TrackResult off = JointTracker(o).track(in);
   EXPECT_EQ(off.initial_candidate, -1);
