@@ -3,20 +3,23 @@
 // OpenCV's rgbd::RgbdPlane (with RgbdNormals) on the same frames, in the same run.
 // Counters: median ms per stage over the iterations (the time column is the mean), the fastest
 // total, planes found and the share of valid pixels they cover. `total` = stage 1 (`segment`)
-// plus ORB per plane (`orb`), issue 4's budget. Run: build/bin/bench_segment
+// plus ORB per plane (`orb`), issue 4's budget, one after the other (Tessera/) or with the ORB
+// pass beside the segmenter as the pipeline runs it (TesseraBesideOrb/, wall time). Run:
+// build/bin/bench_segment
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
+#include <future>
 #include <map>
 #include <string>
 #include <vector>
 
 #include "datasets/tum_sequence.h"
+#include "slam/core/stopwatch.h"
 #include "slam/motion/plane_features.h"
 #include "slam/segment/frame_segmenter.h"
-#include "slam/core/stopwatch.h"
 
 #ifdef TESSERA_HAVE_OPENCV_RGBD
 #include <opencv2/rgbd.hpp>
@@ -126,6 +129,36 @@ void BM_TesseraSegment(benchmark::State& state, const std::string& folder) {
   }
   s.report(state, "superpixels");
   cv::setNumThreads(threads);
+}
+
+// The same stage as `System::track` schedules it: the ORB pass (it needs only the image and the
+// valid depth) on a second thread beside the segmenter, then `attach` ties the keypoints to the
+// segments. `total` is the wall time of that whole schedule, the latency the pipeline sees.
+void BM_TesseraSegmentBesideOrb(benchmark::State& state, const std::string& folder) {
+  const auto* fs = framesOrSkip(state, folder);
+  if (!fs) return;
+  tessera::segment::FrameSegmenter segmenter;
+  tessera::segment::FrameSegmentation r;
+  const tessera::motion::FeatureExtractor orb;
+  Samples s;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const Frame& f = (*fs)[i++ % fs->size()];
+    Stopwatch watch;
+    std::future<tessera::motion::OrbFeatures> pass =
+        std::async(std::launch::async, [&] { return orb.detect(f.bgr, f.depth); });
+    segmenter.segment(f.bgr, f.depth, f.K, r);
+    const tessera::motion::OrbFeatures o = pass.get();
+    const tessera::motion::FrameFeatures features = orb.attach(o, f.depth, f.K, r);
+    benchmark::DoNotOptimize(features.keypoints.data());
+    s.ms["total"].push_back(watch.lap());
+    s.ms["segment"].push_back(r.timings.total_ms);
+    s.planes += r.planes.size();
+    s.covered += r.planarShare();
+    s.extra += r.superpixels.size();
+    ++s.n;
+  }
+  s.report(state, "superpixels");
 }
 
 #ifdef TESSERA_HAVE_PCL
@@ -241,6 +274,10 @@ void registerAll() {
         ->Arg(1)
         ->Arg(2)
         ->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark((std::string("TesseraBesideOrb/") + folder).c_str(),
+                                 BM_TesseraSegmentBesideOrb, std::string(folder))
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime();
 #ifdef TESSERA_HAVE_PCL
     benchmark::RegisterBenchmark((std::string("PclOrganizedMultiPlane/") + folder).c_str(),
                                  BM_PclOrganizedMultiPlane, std::string(folder))
