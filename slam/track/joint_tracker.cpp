@@ -309,8 +309,9 @@ TrackResult JointTracker::track(const TrackInput& in) {
   constexpr int kHyp = 2;
   std::vector<std::optional<core::SE3>> hyp_T[kHyp];
   bool use_ratio = false;
-  const bool dense_fit = G && o.ratio_dense_fit && o.ratio_weight > 0.0;
-  if (G && o.ratio_weight > 0.0) {
+  const bool want_ratio = G && (o.ratio_weight > 0.0 || o.ratio_gates_rho);
+  const bool dense_fit = want_ratio && o.ratio_dense_fit;
+  if (want_ratio) {
     for (auto& h : hyp_T) h.assign(static_cast<size_t>(nseg), std::nullopt);
     use_ratio = dense_fit && P > 0;
     for (int i = 0; i < P; ++i) {
@@ -510,6 +511,7 @@ TrackResult JointTracker::track(const TrackInput& in) {
       if (G) {
         // Linear coefficient per segment, in units of E^ per pixel share.
         std::vector<double> rho_p(static_cast<size_t>(P), 0.0);
+        std::vector<double> rho_disagree(static_cast<size_t>(P), 0.0);  // log(1 + d^2 / chi2)
         std::vector<double> residual_w(static_cast<size_t>(P), 1.0);
         for (const BodyTerm& b : bodies) {
           const core::Vec6 e = twistDifference(T, b.T);
@@ -523,6 +525,7 @@ TrackResult JointTracker::track(const TrackInput& in) {
           }
           for (int i : b.planes) {
             rho_p[static_cast<size_t>(i)] = rp;
+            rho_disagree[static_cast<size_t>(i)] = std::log1p(d2 / o.prior_chi2);
             if (b.measured) residual_w[static_cast<size_t>(i)] = o.reliable_plane_residual_weight;
           }
         }
@@ -546,13 +549,21 @@ TrackResult JointTracker::track(const TrackInput& in) {
             gp.share[k] = share[k];
             double lin = seg_sum[k] / seg_cnt[k] / Ehat - o.lambda_np * (i < P ? o.kb : kb_sp);
             if (i < P && residual_w[k] != 1.0) lin *= residual_w[k];
-            double rho_w = 1.0;
+            double rho_w = 1.0, rho_drop = 0.0;
             const double ratio = use_ratio && i < P ? planeRatio(i) : std::nan("");
-            if (!std::isnan(ratio)) {
+            if (!std::isnan(ratio) && o.ratio_weight > 0.0) {
               lin = o.ratio_kb_weight * lin + o.ratio_weight * ratio - o.lambda_np * o.ratio_margin;
               rho_w = o.ratio_rho_weight;
             }
-            gp.linear[k] = lin + (i < P ? rho_w * o.lambda_p * rho_p[k] : 0.0);
+            // G_p claims the plane moves with its body, not with the camera; when the body's
+            // motion does not explain the plane's own pixels better than xi_c does, that claim
+            // is the keypoints' bias (real data: corners, unregistered depth) and is dropped.
+            // (Only the disagreement log(1 + d^2 / chi2): agreement rewards and the plane's
+            // history stay.)
+            if (!std::isnan(ratio) && o.ratio_gates_rho && !(ratio > 0.0)) {
+              rho_drop = rho_disagree[k];
+            }
+            gp.linear[k] = lin + (i < P ? rho_w * o.lambda_p * (rho_p[k] - rho_drop) : 0.0);
             if (o.temporal_decay > 0 && k < in.priors.carried_evidence.size() &&
                 std::isfinite(in.priors.carried_evidence[k])) {
               gp.linear[k] += o.temporal_decay * in.priors.carried_evidence[k];

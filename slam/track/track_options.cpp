@@ -55,6 +55,7 @@ namespace tessera::track {
   X(double, ratio_weight)                    \
   X(double, ratio_margin)                    \
   X(double, ratio_rho_weight)                \
+  X(bool, ratio_gates_rho)                   \
   X(double, ratio_kb_weight)                 \
   X(bool, ratio_body_motion)                 \
   X(bool, ratio_dense_fit)                   \

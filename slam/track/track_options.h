@@ -155,6 +155,15 @@ struct TrackOptions {
   /// Gauss-Newton steps of that fit per level, and the pixels a plane needs on the level.
   int ratio_fit_iterations = 3;
   int ratio_fit_min_pixels = 100;
+  /// G_p's rho acts on a plane of a measured body only when the ratio is positive: when the
+  /// body's motion prior explains the plane's own pixels better than xi_c does. Works with
+  /// ratio_weight = 0 (the kb evidence unchanged, only G_p gated). On 7-Scenes kitchen the
+  /// background's bodies are 4.6 mm / 0.18 deg (median), 25 mm / 0.57 deg (90 %) from the true
+  /// motion (keypoints at corners, unregistered depth) while xi_c is 2-3 mm off, so G_p called
+  /// a quarter of the background dynamic; the dense check removes that without touching a box
+  /// whose body prior does explain it. Measured with temporal_decay 0.5 in docs/track.md
+  /// ("Default since session 4").
+  bool ratio_gates_rho = true;
   /// Weight of G_p's rho(d^2) on planes judged by the ratio (1 = as every other plane). The
   /// ratio already measures the body's disagreement with xi_c on the plane's own pixels, so
   /// rho mostly adds the keypoints' bias on real data.
@@ -185,8 +194,10 @@ struct TrackOptions {
   /// track id; slam/system). One frame pair rarely separates a box moving 3-10 mm per frame from
   /// a static surface with biased residuals; a consistent signal accumulates to 1/(1 - decay)
   /// times its per-frame size while the per-frame noise grows only by 1/sqrt(1 - decay^2).
+  /// 0.5: a window of ~2 frames (0.8 accumulated the kitchen's false dynamic planes, 11.6 cm).
+  /// Together with ratio_gates_rho (alone it doubled the real static control, docs/track.md).
   /// 0 = off.
-  double temporal_decay = 0.0;
+  double temporal_decay = 0.5;
   /// |carried evidence| is clamped to this (E^ units): a surface that starts or stops moving
   /// flips within a frame or two instead of being held by a long history.
   double temporal_clamp = 2.0;

@@ -312,6 +312,7 @@ TEST(JointTracker, CarriedEvidenceIsReturnedAndShiftsGammaOnlyWhenOn) {
   in.priors = c.priors();
   in.odometry = c.pair.cameraMotion();
   TrackOptions o = tuned();
+  o.temporal_decay = 0.0;
   const TrackResult base = JointTracker(o).track(in);
   ASSERT_TRUE(base.valid) << base.message;
   ASSERT_EQ(base.evidence.size(), base.gamma.size());
@@ -465,6 +466,41 @@ TEST(JointTracker, InitialFromBodiesStartsAtTheBestBodyPrior) {
   const TrackResult off = JointTracker(o).track(in);
   EXPECT_EQ(off.initial_candidate, -1);
   EXPECT_TRUE(off.T_prev_cur.matrix() == g.T_prev_cur.matrix());
+}
+
+// ratio_gates_rho: a static body whose keypoint prior is 2 cm off (4 sigma of its covariance)
+// makes G_p call the room dynamic; its prior does not explain the room's pixels better than xi_c,
+// so the gate drops that claim. The big box, whose prior does explain it, is still found.
+TEST(JointTracker, RatioGateDropsAStaticBodysBiasedPriorButKeepsTheBox) {
+  const testing::TrackCase& c = staticCase();
+  TrackInput in = c.input();
+  in.priors = c.priors(0.02, 0.3, 0.005, 0.3);
+  in.odometry = c.pair.cameraMotion();
+  TrackOptions o = tuned();
+  o.ratio_gates_rho = false;
+  const TrackResult ungated = JointTracker(o).track(in);
+  o.ratio_gates_rho = true;
+  const TrackResult gated = JointTracker(o).track(in);
+  ASSERT_TRUE(gated.valid) << gated.message;
+  EXPECT_LT(ungated.static_share, 0.5) << report(c, ungated);
+  EXPECT_GT(gated.static_share, 0.97) << report(c, gated);
+  // The xi step still feels the biased prior through G_p's pull on the static planes (the gate
+  // acts in the gamma step only): 2.2 mm here, against 20 mm of prior error.
+  EXPECT_LT(translationError(gated.T_prev_cur, c.pair.cameraMotion()), 0.003) << report(c, gated);
+
+  const testing::TrackCase& b = bigBoxCase();
+  TrackInput bin = b.input();
+  bin.priors = b.priors();
+  bin.odometry = b.pair.cameraMotion();
+  const TrackResult box = JointTracker(o).track(bin);
+  ASSERT_TRUE(box.valid) << box.message;
+  for (size_t i = 0; i < b.seg.planes.size(); ++i) {
+    if (b.gt_body[i] == 1) {
+      EXPECT_LT(box.gamma[i], 0.5) << i << "\n" << report(b, box);
+    } else if (b.gt_body[i] == 0) {
+      EXPECT_GE(box.gamma[i], 0.5) << i << "\n" << report(b, box);
+    }
+  }
 }
 
 TEST(JointTracker, NullOrMismatchedInputThrows) {
