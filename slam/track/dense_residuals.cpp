@@ -202,50 +202,59 @@ LevelPixels collectPixels(const PyramidLevel& prev, const PyramidLevel& cur, con
   return px;
 }
 
-void computeResiduals(const LevelPixels& px, const PyramidLevel& prev, const core::SE3& T,
-                      const TrackOptions& o, Residuals& out) {
+namespace {
+
+// The weighted residuals of every pixel k for which warpOf(k) gives a warp (NaN elsewhere).
+template <typename WarpOf>
+void residualPass(const LevelPixels& px, const PyramidLevel& prev, const TrackOptions& o,
+                  Residuals& out, const WarpOf& warpOf) {
   const int n = px.size();
   out.photometric.assign(static_cast<size_t>(n), std::numeric_limits<float>::quiet_NaN());
   out.geometric.assign(static_cast<size_t>(n), std::numeric_limits<float>::quiet_NaN());
-  const Warp W(T, prev.K, prev.depth.cols, prev.depth.rows);
   const float alpha = static_cast<float>(o.photometric_weight);
   const float ma = static_cast<float>(o.depth_merge_abs),
               mr = static_cast<float>(o.depth_merge_rel);
   forStripes(n, [&](int, int begin, int end) {
     PixelEval e;
     for (int k = begin; k < end; ++k) {
-      evalPixel(px, k, W, prev, alpha, ma, mr, false, e);
+      const Warp* W = warpOf(k);
+      if (W == nullptr) continue;
+      evalPixel(px, k, *W, prev, alpha, ma, mr, false, e);
       if (e.has_I) out.photometric[static_cast<size_t>(k)] = e.rho_I;
       if (e.has_D) out.geometric[static_cast<size_t>(k)] = e.rho_D;
     }
   });
 }
 
+std::vector<std::optional<Warp>> segmentWarps(
+    const std::vector<std::optional<core::SE3>>& T_of_segment, const PyramidLevel& prev) {
+  std::vector<std::optional<Warp>> warps(T_of_segment.size());
+  for (size_t i = 0; i < T_of_segment.size(); ++i) {
+    if (T_of_segment[i]) {
+      warps[i].emplace(*T_of_segment[i], prev.K, prev.depth.cols, prev.depth.rows);
+    }
+  }
+  return warps;
+}
+
+}  // namespace
+
+void computeResiduals(const LevelPixels& px, const PyramidLevel& prev, const core::SE3& T,
+                      const TrackOptions& o, Residuals& out) {
+  const Warp W(T, prev.K, prev.depth.cols, prev.depth.rows);
+  residualPass(px, prev, o, out, [&](int) { return &W; });
+}
+
 void computeSegmentResiduals(const LevelPixels& px, const PyramidLevel& prev,
                              const std::vector<std::optional<core::SE3>>& T_of_segment,
                              const TrackOptions& o, Residuals& out) {
-  const int n = px.size();
-  out.photometric.assign(static_cast<size_t>(n), std::numeric_limits<float>::quiet_NaN());
-  out.geometric.assign(static_cast<size_t>(n), std::numeric_limits<float>::quiet_NaN());
-  std::vector<std::optional<Warp>> warps(T_of_segment.size());
-  for (size_t i = 0; i < T_of_segment.size(); ++i) {
-    if (T_of_segment[i])
-      warps[i].emplace(*T_of_segment[i], prev.K, prev.depth.cols, prev.depth.rows);
-  }
-  const float alpha = static_cast<float>(o.photometric_weight);
-  const float ma = static_cast<float>(o.depth_merge_abs),
-              mr = static_cast<float>(o.depth_merge_rel);
-  forStripes(n, [&](int, int begin, int end) {
-    PixelEval e;
-    for (int k = begin; k < end; ++k) {
-      const int seg = px.segment[static_cast<size_t>(k)];
-      if (seg < 0 || seg >= static_cast<int>(warps.size()) || !warps[static_cast<size_t>(seg)]) {
-        continue;
-      }
-      evalPixel(px, k, *warps[static_cast<size_t>(seg)], prev, alpha, ma, mr, false, e);
-      if (e.has_I) out.photometric[static_cast<size_t>(k)] = e.rho_I;
-      if (e.has_D) out.geometric[static_cast<size_t>(k)] = e.rho_D;
+  const std::vector<std::optional<Warp>> warps = segmentWarps(T_of_segment, prev);
+  residualPass(px, prev, o, out, [&](int k) -> const Warp* {
+    const int seg = px.segment[static_cast<size_t>(k)];
+    if (seg < 0 || seg >= static_cast<int>(warps.size()) || !warps[static_cast<size_t>(seg)]) {
+      return nullptr;
     }
+    return &*warps[static_cast<size_t>(seg)];
   });
 }
 
@@ -254,11 +263,7 @@ std::vector<SegmentNormalEquations> segmentNormalEquations(
     const std::vector<std::optional<core::SE3>>& T_of_segment, double c, const TrackOptions& o) {
   const int n = px.size();
   const size_t S = T_of_segment.size();
-  std::vector<std::optional<Warp>> warps(S);
-  for (size_t i = 0; i < S; ++i) {
-    if (T_of_segment[i])
-      warps[i].emplace(*T_of_segment[i], prev.K, prev.depth.cols, prev.depth.rows);
-  }
+  const std::vector<std::optional<Warp>> warps = segmentWarps(T_of_segment, prev);
   std::vector<std::vector<SegmentNormalEquations>> part(kStripes,
                                                         std::vector<SegmentNormalEquations>(S));
   const float alpha = static_cast<float>(o.photometric_weight);

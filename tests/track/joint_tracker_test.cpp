@@ -67,6 +67,19 @@ std::string report(const testing::TrackCase& c, const TrackResult& r) {
   return s;
 }
 
+// Every plane of at least `min_pixels` on box 1 dynamic, every one on the room static.
+void expectBoxDynamicRoomStatic(const testing::TrackCase& c, const TrackResult& r,
+                                int min_pixels = 0) {
+  for (size_t i = 0; i < c.seg.planes.size(); ++i) {
+    if (c.seg.planes[i].pixels < min_pixels) continue;
+    if (c.gt_body[i] == 1) {
+      EXPECT_LT(r.gamma[i], 0.5) << i << "\n" << report(c, r);
+    } else if (c.gt_body[i] == 0) {
+      EXPECT_GE(r.gamma[i], 0.5) << i << "\n" << report(c, r);
+    }
+  }
+}
+
 TEST(JointTracker, StaticSceneDenseStaticRecoversTheCameraMotion) {
   const testing::TrackCase& c = staticCase();
   TrackOptions o;
@@ -108,14 +121,7 @@ TEST(JointTracker, BigMovingBoxWithPriors) {
   ASSERT_TRUE(r.valid) << r.message;
   EXPECT_LT(translationError(r.T_prev_cur, truth), 0.003) << report(c, r);
   EXPECT_LT(rotationErrorDeg(r.T_prev_cur, truth), 0.1) << report(c, r);
-  for (size_t i = 0; i < c.seg.planes.size(); ++i) {
-    if (c.gt_body[i] == 1) {
-      EXPECT_LT(r.gamma[i], 0.5) << i << "\n" << report(c, r);
-    }
-    if (c.gt_body[i] == 0) {
-      EXPECT_GE(r.gamma[i], 0.5) << i << "\n" << report(c, r);
-    }
-  }
+  expectBoxDynamicRoomStatic(c, r);
 }
 
 // What the priors buy: without body priors and odometry the dense residuals follow the box,
@@ -258,14 +264,7 @@ TEST(JointTracker, ReliableAgreementRewardKeepsNoisyStaticStaticAndFindsTheBox) 
     in.odometry = c.pair.cameraMotion();
     const TrackResult r = JointTracker(o).track(in);
     ASSERT_TRUE(r.valid) << r.message;
-    for (size_t i = 0; i < c.seg.planes.size(); ++i) {
-      if (c.gt_body[i] == 1) {
-        EXPECT_LT(r.gamma[i], 0.5) << i << "\n" << report(c, r);
-      }
-      if (c.gt_body[i] == 0) {
-        EXPECT_GE(r.gamma[i], 0.5) << i << "\n" << report(c, r);
-      }
-    }
+    expectBoxDynamicRoomStatic(c, r);
   }
 }
 
@@ -362,14 +361,7 @@ TEST(JointTracker, DenseLikelihoodRatioFindsTheBoxAndKeepsTheRoom) {
   const TrackResult r = JointTracker(o).track(in);
   ASSERT_TRUE(r.valid) << r.message;
   EXPECT_LT(translationError(r.T_prev_cur, c.pair.cameraMotion()), 0.003) << report(c, r);
-  for (size_t i = 0; i < c.seg.planes.size(); ++i) {
-    if (c.seg.planes[i].pixels < 3000) continue;
-    if (c.gt_body[i] == 1) {
-      EXPECT_LT(r.gamma[i], 0.5) << i << "\n" << report(c, r);
-    } else if (c.gt_body[i] == 0) {
-      EXPECT_GE(r.gamma[i], 0.5) << i << "\n" << report(c, r);
-    }
-  }
+  expectBoxDynamicRoomStatic(c, r, 3000);
   // The same on the noisy static pair: no plane is explained better by its own motion by more
   // than the margin, so every large plane stays static.
   const testing::TrackCase sc = noisyStaticCase();
@@ -494,13 +486,7 @@ TEST(JointTracker, RatioGateDropsAStaticBodysBiasedPriorButKeepsTheBox) {
   bin.odometry = b.pair.cameraMotion();
   const TrackResult box = JointTracker(o).track(bin);
   ASSERT_TRUE(box.valid) << box.message;
-  for (size_t i = 0; i < b.seg.planes.size(); ++i) {
-    if (b.gt_body[i] == 1) {
-      EXPECT_LT(box.gamma[i], 0.5) << i << "\n" << report(b, box);
-    } else if (b.gt_body[i] == 0) {
-      EXPECT_GE(box.gamma[i], 0.5) << i << "\n" << report(b, box);
-    }
-  }
+  expectBoxDynamicRoomStatic(b, box);
 }
 
 TEST(JointTracker, NullOrMismatchedInputThrows) {
