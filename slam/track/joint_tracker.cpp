@@ -433,8 +433,9 @@ TrackResult JointTracker::track(const TrackInput& in) {
         const double gk = (G && sgi >= 0) ? gamma[static_cast<size_t>(sgi)] : 1.0;
         F_sum += gk * ((std::isnan(a) ? 0.0 : cauchy(a, c)) + (std::isnan(b) ? 0.0 : cauchy(b, c)));
         F_w += gk;
-        const double E = (std::isnan(a) ? 0.0 : cauchy(a * px.evidence_I[q], c_e)) +
-                         (std::isnan(b) ? 0.0 : cauchy(b * px.evidence_D[q], c_e));
+        const double EI = std::isnan(a) ? 0.0 : cauchy(a * px.evidence_I[q], c_e);
+        const double ED = std::isnan(b) ? 0.0 : cauchy(b * px.evidence_D[q], c_e);
+        const double E = EI + ED;
         E_sum += E;
         ++E_n;
         if (sgi >= 0 && sgi < nseg) {
@@ -452,8 +453,7 @@ TrackResult JointTracker::track(const TrackInput& in) {
             const bool useD = !std::isnan(b) && !std::isnan(bh);
             if (!useI && !useD) continue;
             const size_t si = static_cast<size_t>(sgi) * kHyp + static_cast<size_t>(h);
-            seg_sum_t[si] += (useI ? cauchy(a * px.evidence_I[q], c_e) : 0.0) +
-                             (useD ? cauchy(b * px.evidence_D[q], c_e) : 0.0);
+            seg_sum_t[si] += (useI ? EI : 0.0) + (useD ? ED : 0.0);
             seg_sum_b[si] += (useI ? cauchy(ah * px.evidence_I[q], c_e) : 0.0) +
                              (useD ? cauchy(bh * px.evidence_D[q], c_e) : 0.0);
             seg_cnt_b[si] += 1.0;
