@@ -194,10 +194,13 @@ struct TrackOptions {
   /// track id; slam/system). One frame pair rarely separates a box moving 3-10 mm per frame from
   /// a static surface with biased residuals; a consistent signal accumulates to 1/(1 - decay)
   /// times its per-frame size while the per-frame noise grows only by 1/sqrt(1 - decay^2).
-  /// 0.5: a window of ~2 frames (0.8 accumulated the kitchen's false dynamic planes, 11.6 cm).
-  /// Together with ratio_gates_rho (alone it doubled the real static control, docs/track.md).
-  /// 0 = off.
-  double temporal_decay = 0.5;
+  /// 0.65: a window of ~3 frames. With ratio_gates_rho (docs/track.md, "Defaults since session
+  /// 4"): 0.5 / 0.65 / 0.8 give geometric-mean ATE ratios 0.95 / 0.91 / 0.90 against the
+  /// previous defaults over 8 presets and 5 real-based sequences (0.3 is worse than 0.5 on
+  /// nearly all of them); 0.8 is
+  /// worse on the real static control (4.20 against 3.54 cm) and, without the gate, had
+  /// accumulated the kitchen's false dynamic planes (11.6 cm). 0 = off.
+  double temporal_decay = 0.65;
   /// |carried evidence| is clamped to this (E^ units): a surface that starts or stops moving
   /// flips within a frame or two instead of being held by a long history.
   double temporal_clamp = 2.0;
