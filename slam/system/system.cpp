@@ -28,22 +28,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// Per pixel the value of its segment (CV_32F, NaN for pixels without a segment or value).
-cv::Mat segmentValueImage(const cv::Mat& labels, const std::vector<double>& value) {
-  cv::Mat out(labels.size(), CV_32FC1);
-  const float nan = std::numeric_limits<float>::quiet_NaN();
-  for (int v = 0; v < labels.rows; ++v) {
-    const int* l = labels.ptr<int>(v);
-    float* o = out.ptr<float>(v);
-    for (int u = 0; u < labels.cols; ++u) {
-      o[u] = l[u] >= 0 && l[u] < static_cast<int>(value.size())
-                 ? static_cast<float>(value[static_cast<std::size_t>(l[u])])
-                 : nan;
-    }
-  }
-  return out;
-}
-
 // The previous frame's evidence for every current segment: a plane whose track id was seen
 // takes its own value; every other segment the mean of the previous frame's per-pixel values
 // over its pixels (at 30 Hz a surface moves a few pixels between frames). NaN = none.
@@ -426,8 +410,8 @@ FrameResult System::track(const FrameInput& in) {
   }
   if (can_estimate && options_.track.temporal_decay > 0 && !s.evidence_image.empty() &&
       s.evidence_image.size() == seg.segment_labels.size()) {
-    priors.carried_evidence = carriedEvidence(seg, s.evidence_image, s.evidence_by_id,
-                                              s.extractor ? plane_id_now : std::vector<int>{});
+    priors.carried_evidence =
+        carriedEvidence(seg, s.evidence_image, s.evidence_by_id, plane_id_now);
   }
   s.evidence_image.release();  // set again below only by a valid solve
   s.evidence_by_id.clear();
@@ -466,13 +450,13 @@ FrameResult System::track(const FrameInput& in) {
         r.static_share = tr.static_share;
       }
       if (options_.track.temporal_decay > 0) {
-        s.evidence_by_id.clear();
+        // (Plane track ids exist only with the plane extractor; without it the list is empty.)
         for (std::size_t i = 0; i < seg.planes.size() && i < plane_id_now.size(); ++i) {
-          if (s.extractor && i < tr.evidence.size() && std::isfinite(tr.evidence[i])) {
+          if (i < tr.evidence.size() && std::isfinite(tr.evidence[i])) {
             s.evidence_by_id[plane_id_now[i]] = tr.evidence[i];
           }
         }
-        s.evidence_image = segmentValueImage(seg.segment_labels, tr.evidence);
+        s.evidence_image = track::segmentValueImage(seg.segment_labels, tr.evidence);
       }
     } else {
       r.tracked = false;

@@ -258,50 +258,6 @@ void computeSegmentResiduals(const LevelPixels& px, const PyramidLevel& prev,
   });
 }
 
-std::vector<SegmentNormalEquations> segmentNormalEquations(
-    const LevelPixels& px, const PyramidLevel& prev,
-    const std::vector<std::optional<core::SE3>>& T_of_segment, double c, const TrackOptions& o) {
-  const int n = px.size();
-  const size_t S = T_of_segment.size();
-  const std::vector<std::optional<Warp>> warps = segmentWarps(T_of_segment, prev);
-  std::vector<std::vector<SegmentNormalEquations>> part(kStripes,
-                                                        std::vector<SegmentNormalEquations>(S));
-  const float alpha = static_cast<float>(o.photometric_weight);
-  const float ma = static_cast<float>(o.depth_merge_abs),
-              mr = static_cast<float>(o.depth_merge_rel);
-  const double ic2 = 1.0 / (c * c);
-  forStripes(n, [&](int stripe, int begin, int end) {
-    std::vector<SegmentNormalEquations>& acc = part[static_cast<size_t>(stripe)];
-    PixelEval e;
-    for (int k = begin; k < end; ++k) {
-      const int seg = px.segment[static_cast<size_t>(k)];
-      if (seg < 0 || seg >= static_cast<int>(S) || !warps[static_cast<size_t>(seg)]) continue;
-      evalPixel(px, k, *warps[static_cast<size_t>(seg)], prev, alpha, ma, mr, true, e);
-      SegmentNormalEquations& a = acc[static_cast<size_t>(seg)];
-      auto add = [&](const float* J, float r) {
-        const Eigen::Map<const Eigen::Matrix<float, 6, 1>> j(J);
-        const double w = 1.0 / (1.0 + r * r * ic2);
-        const core::Vec6 jd = j.cast<double>();
-        a.H.selfadjointView<Eigen::Lower>().rankUpdate(jd, w);
-        a.g += w * r * jd;
-      };
-      if (e.has_I) add(e.J_I, e.rho_I);
-      if (e.has_D) add(e.J_D, e.rho_D);
-      a.residuals += e.has_I || e.has_D;
-    }
-  });
-  std::vector<SegmentNormalEquations> out(S);
-  for (const auto& p : part) {
-    for (size_t i = 0; i < S; ++i) {
-      out[i].H += p[i].H;
-      out[i].g += p[i].g;
-      out[i].residuals += p[i].residuals;
-    }
-  }
-  for (auto& x : out) x.H = x.H.selfadjointView<Eigen::Lower>();
-  return out;
-}
-
 NormalEquations normalEquations(const LevelPixels& px, const PyramidLevel& prev, const core::SE3& T,
                                 double c, const std::vector<double>& gamma, const TrackOptions& o,
                                 Residuals* residuals) {

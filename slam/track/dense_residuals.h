@@ -51,19 +51,6 @@ void computeSegmentResiduals(const LevelPixels& px, const PyramidLevel& prev,
                              const std::vector<std::optional<core::SE3>>& T_of_segment,
                              const TrackOptions& o, Residuals& out);
 
-/// Per segment with a motion in `T_of_segment`: the IRLS normal equations of its own pixels
-/// alone at that motion (Cauchy scale c, no gamma), for fitting every plane's own dense motion
-/// (the alternative hypothesis of the likelihood-ratio evidence). Entries of segments without a
-/// motion stay zero. Deterministic like the rest (fixed stripes, reduced in order).
-struct SegmentNormalEquations {
-  core::Mat6 H = core::Mat6::Zero();
-  core::Vec6 g = core::Vec6::Zero();
-  int residuals = 0;
-};
-std::vector<SegmentNormalEquations> segmentNormalEquations(
-    const LevelPixels& px, const PyramidLevel& prev,
-    const std::vector<std::optional<core::SE3>>& T_of_segment, double c, const TrackOptions& o);
-
 /// Normal equations of the IRLS step at T with Cauchy scale c and per-pixel weights gamma
 /// (per segment; pixels with segment -1 weigh 1): energy E ~ E0 + g' delta + delta' H delta / 2,
 /// with E = (1/N) sum_p gamma [F(rho_I) + F(rho_D)], N = px.size().

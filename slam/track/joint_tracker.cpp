@@ -127,26 +127,27 @@ struct BodyTerm {
 // motion of the background is usually millimetres from the truth while the warm start (prior or
 // constant velocity) can be centimetres off, and the first levels' gamma decisions are made at
 // the start: judged from a wrong start, static planes look dynamic and never pull back.
-core::SE3 selectInitialMotion(const TrackInput& in, const std::vector<BodyTerm>& bodies,
-                              const std::vector<cv::Mat>& labels, bool G, const TrackOptions& o) {
+// nullopt = keep TrackInput::initial.
+std::optional<core::SE3> selectInitialMotion(const TrackInput& in,
+                                             const std::vector<BodyTerm>& bodies,
+                                             const std::vector<cv::Mat>& labels, bool G,
+                                             const TrackOptions& o) {
   const int levels = in.cur->levels();
   const int l = std::min(levels - 1, o.initial_select_level);
   const LevelPixels px =
       collectPixels(in.prev->level(l), in.cur->level(l), labels[static_cast<size_t>(l)], G, o);
-  if (px.size() < kMinLevelPixels) return in.initial;
+  if (px.size() < kMinLevelPixels) return std::nullopt;
   std::vector<core::SE3> cand{in.initial};
   for (const BodyTerm& b : bodies) {
     if (!b.measured) continue;
-    if (in.odometry && in.odometry_measured) {
-      const core::Vec6 e = twistDifference(b.T, *in.odometry);
-      const double st = o.prior_translation_scale, sr = o.prior_rotation_scale_deg * kDegToRad;
-      const double x =
-          std::sqrt(e.head<3>().squaredNorm() / (st * st) + e.tail<3>().squaredNorm() / (sr * sr));
-      if (!(x <= o.initial_prior_gate)) continue;
+    if (in.odometry && in.odometry_measured &&
+        !(scaledTwistNorm(twistDifference(b.T, *in.odometry), o.prior_translation_scale,
+                          o.prior_rotation_scale_deg * kDegToRad) <= o.initial_prior_gate)) {
+      continue;
     }
     cand.push_back(b.T);
   }
-  if (cand.size() == 1) return in.initial;
+  if (cand.size() == 1) return std::nullopt;
   Residuals r;
   computeResiduals(px, in.prev->level(l), in.initial, o, r);
   double abs_sum = 0, n = 0;
@@ -169,26 +170,30 @@ core::SE3 selectInitialMotion(const TrackInput& in, const std::vector<BodyTerm>&
     }
     if (cost < best_cost) best_cost = cost, best = i;
   }
+  if (best == 0) return std::nullopt;
   return cand[best];
 }
 
 }  // namespace
 
-cv::Mat TrackResult::pixelGamma(const segment::FrameSegmentation& seg) const {
-  const cv::Mat& L = seg.segment_labels;
-  cv::Mat out(L.size(), CV_32FC1);
+cv::Mat segmentValueImage(const cv::Mat& labels, const std::vector<double>& value) {
+  cv::Mat out(labels.size(), CV_32FC1);
   const float nan = std::numeric_limits<float>::quiet_NaN();
-  for (int v = 0; v < L.rows; ++v) {
-    const int* l = L.ptr<int>(v);
+  for (int v = 0; v < labels.rows; ++v) {
+    const int* l = labels.ptr<int>(v);
     float* o = out.ptr<float>(v);
-    for (int u = 0; u < L.cols; ++u) {
+    for (int u = 0; u < labels.cols; ++u) {
       const int i = l[u];
-      o[u] = (i >= 0 && i < static_cast<int>(gamma.size()))
-                 ? static_cast<float>(gamma[static_cast<size_t>(i)])
+      o[u] = (i >= 0 && i < static_cast<int>(value.size()))
+                 ? static_cast<float>(value[static_cast<size_t>(i)])
                  : nan;
     }
   }
   return out;
+}
+
+cv::Mat TrackResult::pixelGamma(const segment::FrameSegmentation& seg) const {
+  return segmentValueImage(seg.segment_labels, gamma);
 }
 
 JointTracker::JointTracker(const TrackOptions& options) : options_(options) { options_.validate(); }
@@ -296,35 +301,30 @@ TrackResult JointTracker::track(const TrackInput& in) {
   // --- coarse to fine --------------------------------------------------------------------------
   core::SE3 T = in.initial;
   if (o.initial_from_bodies && !bodies.empty() && levels > 0) {
-    T = selectInitialMotion(in, bodies, labels, G, o);
-    res.initial_candidate = T.matrix() == in.initial.matrix() ? -1 : 0;
+    if (const std::optional<core::SE3> start = selectInitialMotion(in, bodies, labels, G, o)) {
+      T = *start;
+      res.initial_candidate = 0;
+    }
   }
   std::vector<double>& gamma = res.gamma;
   double alpha_s = 1.0, Fhat = 0.0;
   int finest_pixels = 0;
   Residuals r;
   std::vector<double> seg_sum(static_cast<size_t>(nseg)), seg_cnt(static_cast<size_t>(nseg));
-  // Likelihood-ratio evidence (TrackOptions::ratio_weight): per plane up to two alternative
-  // motions, its measured body's prior (slot 0) and its own dense fit (slot 1).
-  constexpr int kHyp = 2;
-  std::vector<std::optional<core::SE3>> hyp_T[kHyp];
-  bool use_ratio = false;
-  const bool want_ratio = G && (o.ratio_weight > 0.0 || o.ratio_gates_rho);
-  const bool dense_fit = want_ratio && o.ratio_dense_fit;
-  if (want_ratio) {
-    for (auto& h : hyp_T) h.assign(static_cast<size_t>(nseg), std::nullopt);
-    use_ratio = dense_fit && P > 0;
+  // The likelihood ratio of TrackOptions::ratio_gates_rho: every plane of a measured body
+  // against its body's motion prior.
+  std::vector<std::optional<core::SE3>> body_T;
+  if (G && o.ratio_gates_rho) {
     for (int i = 0; i < P; ++i) {
-      const size_t k = static_cast<size_t>(i);
-      const int bi = body_of_plane[k];
-      if (o.ratio_body_motion && bi >= 0 && bodies[static_cast<size_t>(bi)].measured) {
-        hyp_T[0][k] = bodies[static_cast<size_t>(bi)].T;
-        use_ratio = true;
-      }
+      const int bi = body_of_plane[static_cast<size_t>(i)];
+      if (bi < 0 || !bodies[static_cast<size_t>(bi)].measured) continue;
+      if (body_T.empty()) body_T.assign(static_cast<size_t>(nseg), std::nullopt);
+      body_T[static_cast<size_t>(i)] = bodies[static_cast<size_t>(bi)].T;
     }
   }
-  const size_t PH = use_ratio ? static_cast<size_t>(P) * kHyp : 0;
-  std::vector<double> seg_sum_b(PH), seg_sum_t(PH), seg_cnt_b(PH);
+  const bool use_ratio = !body_T.empty();
+  const size_t PR = use_ratio ? static_cast<size_t>(P) : 0;
+  std::vector<double> seg_sum_b(PR), seg_sum_t(PR), seg_cnt_b(PR);
   auto staticShare = [&]() {
     if (!G) return 1.0;
     double s = 0;
@@ -334,7 +334,6 @@ TrackResult JointTracker::track(const TrackInput& in) {
     return s;
   };
   bool numeric_failure = false;
-  double c_last = 0;  // the Cauchy scale of the last alternation (of the coarser level)
   const std::vector<double> no_gamma;
   const std::vector<double>& gamma_px = G ? gamma : no_gamma;
   for (int l = levels - 1; l >= 0 && !numeric_failure; --l) {
@@ -347,40 +346,10 @@ TrackResult JointTracker::track(const TrackInput& in) {
       res.timings.level_ms[static_cast<size_t>(l)] = level_clock.lap();
       continue;
     }
-    // Ratio evidence: the residuals under each plane's alternative motions, once per level (they
-    // do not change during the level; only the Cauchy scale does).
-    Residuals hyp_res[kHyp];
-    if (dense_fit && c_last > 0) {
-      // Every plane's own dense motion on this level: a few damped IRLS Gauss-Newton steps on
-      // its pixels alone from the current xi_c (the generalised likelihood ratio's alternative).
-      std::vector<int> count(static_cast<size_t>(P), 0);
-      for (int k = 0; k < px.size(); ++k) {
-        const int sg = px.segment[static_cast<size_t>(k)];
-        if (sg >= 0 && sg < P) ++count[static_cast<size_t>(sg)];
-      }
-      std::vector<std::optional<core::SE3>>& fit = hyp_T[1];
-      fit.assign(static_cast<size_t>(nseg), std::nullopt);
-      for (int i = 0; i < P; ++i) {
-        if (count[static_cast<size_t>(i)] >= o.ratio_fit_min_pixels)
-          fit[static_cast<size_t>(i)] = T;
-      }
-      for (int it = 0; it < o.ratio_fit_iterations; ++it) {
-        const std::vector<SegmentNormalEquations> ne =
-            segmentNormalEquations(px, Lp, fit, c_last, o);
-        for (int i = 0; i < P; ++i) {
-          const size_t k = static_cast<size_t>(i);
-          if (!fit[k] || ne[k].residuals < 6) continue;
-          core::Mat6 H = ne[k].H;
-          const double damp = 1e-3 * H.trace() / 6.0 + 1e-12;
-          for (int d = 0; d < 6; ++d) H(d, d) += damp;
-          const core::Vec6 delta = -Eigen::LDLT<core::Mat6>(H).solve(ne[k].g);
-          if (delta.allFinite()) fit[k] = core::SE3::exp(delta) * *fit[k];
-        }
-      }
-    }
-    if (use_ratio) {
-      for (int h = 0; h < kHyp; ++h) computeSegmentResiduals(px, Lp, hyp_T[h], o, hyp_res[h]);
-    }
+    // Ratio evidence: the residuals under the body priors, once per level (they do not change
+    // during the level; only the Cauchy scale does).
+    Residuals body_res;
+    if (use_ratio) computeSegmentResiduals(px, Lp, body_T, o, body_res);
     // Residuals of the last Gauss-Newton pass are reused when its update was negligible (the
     // pass already warped every pixel at that estimate).
     bool residuals_current = false;
@@ -415,7 +384,6 @@ TrackResult JointTracker::track(const TrackInput& in) {
       }
       const double c =
           std::max(kMinCauchyScale, o.cauchy_c_factor * (abs_w > 0 ? abs_sum / abs_w : 0));
-      c_last = c;
       const double c_e =
           std::max(kMinCauchyScale, o.cauchy_c_factor * (ev_n > 0 ? ev_sum / ev_n : 0));
       std::fill(seg_sum.begin(), seg_sum.end(), 0.0);
@@ -443,19 +411,16 @@ TrackResult JointTracker::track(const TrackInput& in) {
           seg_cnt[static_cast<size_t>(sgi)] += 1.0;
         }
         if (use_ratio && sgi >= 0 && sgi < P) {
-          for (int h = 0; h < kHyp; ++h) {
-            // Both motions on the same residual types of the same pixel, so that a residual
-            // existing under one warp only (out of view, occlusion) does not decide.
-            const Residuals& rh = hyp_res[h];
-            if (rh.photometric.empty()) continue;
-            const float ah = rh.photometric[q], bh = rh.geometric[q];
-            const bool useI = !std::isnan(a) && !std::isnan(ah);
-            const bool useD = !std::isnan(b) && !std::isnan(bh);
-            if (!useI && !useD) continue;
-            const size_t si = static_cast<size_t>(sgi) * kHyp + static_cast<size_t>(h);
+          // Both motions on the same residual types of the same pixel, so that a residual
+          // existing under one warp only (out of view, occlusion) does not decide.
+          const float ab = body_res.photometric[q], bb = body_res.geometric[q];
+          const bool useI = !std::isnan(a) && !std::isnan(ab);
+          const bool useD = !std::isnan(b) && !std::isnan(bb);
+          if (useI || useD) {
+            const size_t si = static_cast<size_t>(sgi);
             seg_sum_t[si] += (useI ? EI : 0.0) + (useD ? ED : 0.0);
-            seg_sum_b[si] += (useI ? cauchy(ah * px.evidence_I[q], c_e) : 0.0) +
-                             (useD ? cauchy(bh * px.evidence_D[q], c_e) : 0.0);
+            seg_sum_b[si] += (useI ? cauchy(ab * px.evidence_I[q], c_e) : 0.0) +
+                             (useD ? cauchy(bb * px.evidence_D[q], c_e) : 0.0);
             seg_cnt_b[si] += 1.0;
           }
         }
@@ -495,18 +460,12 @@ TrackResult JointTracker::track(const TrackInput& in) {
       }
       const double Ehat = std::max({Eref, Enoise, floorF});
 
-      // The plane's log-likelihood ratio per pixel in E^ units: > 0 when one of its alternative
-      // motions explains it better than xi_c does (NaN: no alternative measured on this level).
+      // The plane's log-likelihood ratio per pixel in E^ units: > 0 when its body's motion
+      // explains it better than xi_c does (NaN: no body prior, or no residual on this level).
       auto planeRatio = [&](int i) {
-        double best = std::numeric_limits<double>::quiet_NaN();
-        for (int h = 0; h < kHyp; ++h) {
-          const size_t si = static_cast<size_t>(i) * kHyp + static_cast<size_t>(h);
-          if (seg_cnt_b[si] > 0) {
-            const double lr = (seg_sum_t[si] - seg_sum_b[si]) / seg_cnt_b[si] / Ehat;
-            if (!(lr <= best)) best = lr;
-          }
-        }
-        return best;
+        const size_t k = static_cast<size_t>(i);
+        return seg_cnt_b[k] > 0 ? (seg_sum_t[k] - seg_sum_b[k]) / seg_cnt_b[k] / Ehat
+                                : std::numeric_limits<double>::quiet_NaN();
       };
       if (G) {
         // Linear coefficient per segment, in units of E^ per pixel share.
@@ -549,21 +508,15 @@ TrackResult JointTracker::track(const TrackInput& in) {
             gp.share[k] = share[k];
             double lin = seg_sum[k] / seg_cnt[k] / Ehat - o.lambda_np * (i < P ? o.kb : kb_sp);
             if (i < P && residual_w[k] != 1.0) lin *= residual_w[k];
-            double rho_w = 1.0, rho_drop = 0.0;
+            double rho_drop = 0.0;
             const double ratio = use_ratio && i < P ? planeRatio(i) : std::nan("");
-            if (!std::isnan(ratio) && o.ratio_weight > 0.0) {
-              lin = o.ratio_kb_weight * lin + o.ratio_weight * ratio - o.lambda_np * o.ratio_margin;
-              rho_w = o.ratio_rho_weight;
-            }
             // G_p claims the plane moves with its body, not with the camera; when the body's
             // motion does not explain the plane's own pixels better than xi_c does, that claim
             // is the keypoints' bias (real data: corners, unregistered depth) and is dropped.
             // (Only the disagreement log(1 + d^2 / chi2): agreement rewards and the plane's
             // history stay.)
-            if (!std::isnan(ratio) && o.ratio_gates_rho && !(ratio > 0.0)) {
-              rho_drop = rho_disagree[k];
-            }
-            gp.linear[k] = lin + (i < P ? rho_w * o.lambda_p * (rho_p[k] - rho_drop) : 0.0);
+            if (!std::isnan(ratio) && !(ratio > 0.0)) rho_drop = rho_disagree[k];
+            gp.linear[k] = lin + (i < P ? o.lambda_p * (rho_p[k] - rho_drop) : 0.0);
             if (o.temporal_decay > 0 && k < in.priors.carried_evidence.size() &&
                 std::isfinite(in.priors.carried_evidence[k])) {
               gp.linear[k] += o.temporal_decay * in.priors.carried_evidence[k];

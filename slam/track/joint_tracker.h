@@ -108,6 +108,9 @@ struct TrackResult {
   cv::Mat pixelGamma(const segment::FrameSegmentation& seg) const;
 };
 
+/// Per pixel the value of its segment (CV_32F; NaN where the label is outside `value`).
+cv::Mat segmentValueImage(const cv::Mat& labels, const std::vector<double>& value);
+
 class JointTracker {
  public:
   /// Throws core::ParameterError for invalid options.

@@ -22,14 +22,24 @@ double addMahalanobisCauchy(const core::SE3& T, const core::SE3& Tp, const core:
   return k * std::log1p(s / chi2);
 }
 
+namespace {
+core::Vec6 scales(double st, double sr) {
+  core::Vec6 S;
+  S << 1 / st, 1 / st, 1 / st, 1 / sr, 1 / sr, 1 / sr;
+  return S;
+}
+}  // namespace
+
+double scaledTwistNorm(const core::Vec6& e, double st, double sr) {
+  return scales(st, sr).cwiseProduct(e).norm();
+}
+
 double addScaledHuber(const core::SE3& T, const core::SE3& Tp, double st, double sr, double delta,
                       double k, core::Mat6& H, core::Vec6& g) {
   if (!(k > 0.0)) return 0.0;
   const core::Vec6 e = twistDifference(T, Tp);
-  core::Vec6 S;
-  S << 1 / st, 1 / st, 1 / st, 1 / sr, 1 / sr, 1 / sr;
-  const core::Vec6 se = S.cwiseProduct(e);
-  const double x = se.norm();
+  const core::Vec6 S = scales(st, sr);
+  const double x = scaledTwistNorm(e, st, sr);
   // huber(x) as a function of s = x^2: s (s <= d^2), 2 d sqrt(s) - d^2; rho'(s) = 1 or d / x.
   const double rho_s = x <= delta ? 1.0 : delta / x;
   const core::Vec6 S2 = S.cwiseProduct(S);

@@ -13,6 +13,9 @@ namespace tessera::track {
 /// Twist difference log(T Tp^-1), [v; w].
 core::Vec6 twistDifference(const core::SE3& T, const core::SE3& Tp);
 
+/// |S e| with S = diag(1/st x3, 1/sr x3): a twist difference in units of the scales.
+double scaledTwistNorm(const core::Vec6& e, double st, double sr);
+
 /// k log(1 + e' A e / chi2): the Cauchy-type robust Mahalanobis term of G_p.
 double addMahalanobisCauchy(const core::SE3& T, const core::SE3& Tp, const core::Mat6& A,
                             double chi2, double k, core::Mat6& H, core::Vec6& g);

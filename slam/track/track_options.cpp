@@ -52,15 +52,7 @@ namespace tessera::track {
   X(double, prior_agreement_reward)          \
   X(double, reliable_agreement_reward)       \
   X(double, reliable_plane_residual_weight)  \
-  X(double, ratio_weight)                    \
-  X(double, ratio_margin)                    \
-  X(double, ratio_rho_weight)                \
   X(bool, ratio_gates_rho)                   \
-  X(double, ratio_kb_weight)                 \
-  X(bool, ratio_body_motion)                 \
-  X(bool, ratio_dense_fit)                   \
-  X(int, ratio_fit_iterations)               \
-  X(int, ratio_fit_min_pixels)               \
   X(bool, initial_from_bodies)               \
   X(int, initial_select_level)               \
   X(double, initial_prior_gate)              \
@@ -158,12 +150,6 @@ void TrackOptions::validate() const {
           "must be non-negative");
   require(nonNegative(reliable_plane_residual_weight), "reliable_plane_residual_weight",
           "must be non-negative");
-  require(nonNegative(ratio_weight), "ratio_weight", "must be non-negative (0: off)");
-  require(std::isfinite(ratio_margin), "ratio_margin", "must be finite");
-  require(ratio_fit_iterations >= 1, "ratio_fit_iterations", "must be >= 1");
-  require(ratio_fit_min_pixels >= 6, "ratio_fit_min_pixels", "must be >= 6");
-  require(nonNegative(ratio_kb_weight), "ratio_kb_weight", "must be non-negative");
-  require(nonNegative(ratio_rho_weight), "ratio_rho_weight", "must be non-negative");
   require(initial_select_level >= 0, "initial_select_level", "must be >= 0");
   require(positive(initial_prior_gate), "initial_prior_gate", "must be positive");
   require(nonNegative(temporal_decay) && temporal_decay < 1.0, "temporal_decay",

@@ -132,42 +132,18 @@ struct TrackOptions {
   /// Weight of the residual evidence (a_i / E^ - lambda_np kb) of planes in a reliable body:
   /// below 1, G_p dominates and the residual only breaks ties (1 = the residual counts fully).
   double reliable_plane_residual_weight = 1.0;
-  // --- dense likelihood-ratio evidence for planes with a measured body prior ------------------
-  /// A plane whose rigid body's motion stage 4 measured (reliable, with a covariance) is judged
-  /// by the DIFFERENCE of its mean robust residual under xi_c and under its body's motion prior
-  /// T_b (a per-plane log-likelihood ratio of "moves with the camera" against "moves with its
-  /// body"), instead of its residual against the frame mean (kb). The frame-mean test is
-  /// relative: whatever makes a surface's residual high at any motion (near range, texture,
-  /// unregistered depth at edges) also makes it "dynamic"; the difference cancels that. 0 = off
-  /// (the kb test for every segment); otherwise the weight of the difference (in E^ units).
-  double ratio_weight = 0.0;
-  /// Static margin of the ratio test, in E^ units per pixel: a plane is pushed to dynamic only
-  /// when xi_c explains it worse than its body's motion by more than this.
-  double ratio_margin = 0.2;
-  /// Weight of the kb test (the residual against the frame mean) kept beside the ratio on
-  /// those planes (0: the ratio alone decides them).
-  double ratio_kb_weight = 0.0;
-  /// The alternative motions: the plane's measured body prior (stage 4) ...
-  bool ratio_body_motion = true;
-  /// ... and the plane's own DENSE motion: a few Gauss-Newton steps on its pixels alone (a
-  /// generalised likelihood ratio that needs no keypoints and no stage 4).
-  bool ratio_dense_fit = false;
-  /// Gauss-Newton steps of that fit per level, and the pixels a plane needs on the level.
-  int ratio_fit_iterations = 3;
-  int ratio_fit_min_pixels = 100;
-  /// G_p's rho acts on a plane of a measured body only when the ratio is positive: when the
-  /// body's motion prior explains the plane's own pixels better than xi_c does. Works with
-  /// ratio_weight = 0 (the kb evidence unchanged, only G_p gated). On 7-Scenes kitchen the
-  /// background's bodies are 4.6 mm / 0.18 deg (median), 25 mm / 0.57 deg (90 %) from the true
-  /// motion (keypoints at corners, unregistered depth) while xi_c is 2-3 mm off, so G_p called
-  /// a quarter of the background dynamic; the dense check removes that without touching a box
-  /// whose body prior does explain it. Measured with temporal_decay 0.5 in docs/track.md
-  /// ("Default since session 4").
+  // --- G_p checked against the plane's own pixels ---------------------------------------------
+  /// G_p's disagreement log(1 + d^2 / chi2) acts on a plane of a measured body (reliable, with a
+  /// covariance) only when the body's motion prior T_b explains the plane's own pixels better
+  /// than xi_c does: the plane's mean robust residual under xi_c minus under T_b (a per-plane
+  /// log-likelihood ratio) must be positive. On 7-Scenes kitchen the background's bodies are
+  /// 4.6 mm / 0.18 deg (median), 25 mm / 0.57 deg (90 %) from the true motion (keypoints at
+  /// corners, unregistered depth) while xi_c is 2-3 mm off, so G_p called a quarter of the
+  /// background dynamic; the check removes that without touching a box whose body prior does
+  /// explain it. Agreement rewards and the plane history are not gated. Measured with
+  /// temporal_decay in docs/track.md ("Defaults since session 4"); using the ratio as the gamma
+  /// step's data term instead of the kb test was measured there too and lost the boxes.
   bool ratio_gates_rho = true;
-  /// Weight of G_p's rho(d^2) on planes judged by the ratio (1 = as every other plane). The
-  /// ratio already measures the body's disagreement with xi_c on the plane's own pixels, so
-  /// rho mostly adds the keypoints' bias on real data.
-  double ratio_rho_weight = 1.0;
   // --- start of the solve ---------------------------------------------------------------------
   /// Start the coarse-to-fine solve at the candidate with the lowest robust cost on level
   /// `initial_select_level`, among TrackInput::initial and the measured body priors (with an

@@ -345,38 +345,8 @@ TEST(JointTracker, CarriedEvidenceIsReturnedAndShiftsGammaOnlyWhenOn) {
   }
 }
 
-// The likelihood-ratio evidence with each plane's own dense fit: on the big-box pair with the
-// true camera motion as prior, the box planes are explained better by their own motion than by
-// xi_c (dynamic), the room's planes are not (static); the per-segment residuals of
-// computeSegmentResiduals equal computeResiduals' where a segment has the same motion.
-TEST(JointTracker, DenseLikelihoodRatioFindsTheBoxAndKeepsTheRoom) {
-  const testing::TrackCase& c = bigBoxCase();
-  TrackInput in = c.input();
-  in.priors = c.priors();
-  in.odometry = c.pair.cameraMotion();
-  TrackOptions o = tuned();
-  o.ratio_weight = 1.0;
-  o.ratio_body_motion = false;
-  o.ratio_dense_fit = true;
-  const TrackResult r = JointTracker(o).track(in);
-  ASSERT_TRUE(r.valid) << r.message;
-  EXPECT_LT(translationError(r.T_prev_cur, c.pair.cameraMotion()), 0.003) << report(c, r);
-  expectBoxDynamicRoomStatic(c, r, 3000);
-  // The same on the noisy static pair: no plane is explained better by its own motion by more
-  // than the margin, so every large plane stays static.
-  const testing::TrackCase sc = noisyStaticCase();
-  TrackInput sin = sc.input();
-  sin.priors = sc.priors();
-  sin.odometry = sc.pair.cameraMotion();
-  const TrackResult rs = JointTracker(o).track(sin);
-  ASSERT_TRUE(rs.valid) << rs.message;
-  for (size_t i = 0; i < sc.seg.planes.size(); ++i) {
-    if (sc.seg.planes[i].pixels >= 3000) {
-      EXPECT_GE(rs.gamma[i], 0.5) << i << "\n" << report(sc, rs);
-    }
-  }
-}
-
+// computeSegmentResiduals (the ratio's residuals under the body priors) equals computeResiduals'
+// output where a segment has the same motion, and is NaN where it has none.
 TEST(DenseResiduals, SegmentResidualsEqualTheFullPassWhereTheMotionIsTheSame) {
   const testing::TrackCase& c = bigBoxCase();
   const TrackOptions o;
@@ -414,18 +384,6 @@ TEST(DenseResiduals, SegmentResidualsEqualTheFullPassWhereTheMotionIsTheSame) {
     }
   }
   EXPECT_GT(compared, 1000);
-  // The per-segment normal equations at the true motion have a near-zero gradient for the room.
-  const std::vector<SegmentNormalEquations> ne = segmentNormalEquations(px, Lp, per, 0.5, o);
-  int checked = 0;
-  for (size_t i = 0; i < ne.size(); ++i) {
-    if (!per[i]) {
-      EXPECT_EQ(ne[i].residuals, 0);
-      continue;
-    }
-    EXPECT_TRUE(ne[i].H.isApprox(ne[i].H.transpose()));
-    checked += ne[i].residuals > 0;
-  }
-  EXPECT_GT(checked, 0);
 }
 
 // initial_from_bodies: from a warm start 3 cm and 1.3 deg off, the solve starts at the static
