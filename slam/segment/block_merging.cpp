@@ -159,7 +159,9 @@ class Clusterer {
   // torso (curvature radius 0.3-0.7 m) become a plane at 2-3 m, where the noise allowance of
   // T_mse exceeds the torso's sagitta.
   bool acceptable(int a, int b, double& mse) {
-    if (normal(a).dot(normal(b)) < merge_cos_) return false;
+    if (normal(a).dot(normal(b)) < merge_cos_ && normalDetermined(a) && normalDetermined(b)) {
+      return false;
+    }
     const PlaneMoments m = m_[a] + m_[b];
     mse = m.planeMse();
     const double z = m.sz / m.n;
@@ -180,6 +182,15 @@ class Clusterer {
     // of a cylinder is narrow across its axis).
     const double tau = floor + o_.merge_max_curvature * smallerInPlaneVariance(m, mse);
     return excess <= n_eff * tau * tau + noise;
+  }
+
+  // SegmentOptions::merge_angle_min_conditioning: the in-plane spread of region r dominates
+  // its plane-fit residual, so its normal means something.
+  bool normalDetermined(int r) const {
+    const double min_ratio = o_.merge_angle_min_conditioning;
+    if (min_ratio <= 0.0) return true;
+    const double mse = sse_[r] / m_[r].n;
+    return smallerInPlaneVariance(m_[r], mse) >= min_ratio * mse;
   }
 
   // The middle eigenvalue of the union's covariance, given the smallest (lambda): the other two

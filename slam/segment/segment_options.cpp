@@ -65,6 +65,10 @@ const std::map<std::string, Setter>& setters() {
       {"init_depth_near", field(&SegmentOptions::init_depth_near)},
       {"init_depth_far", field(&SegmentOptions::init_depth_far)},
       {"merge_max_angle_deg", field(&SegmentOptions::merge_max_angle_deg)},
+      {"merge_angle_min_conditioning", field(&SegmentOptions::merge_angle_min_conditioning)},
+      {"flat_max_curvature", field(&SegmentOptions::flat_max_curvature)},
+      {"flat_min_bulge", field(&SegmentOptions::flat_min_bulge)},
+      {"flat_sample_step", field(&SegmentOptions::flat_sample_step)},
       {"merge_excess_rms", field(&SegmentOptions::merge_excess_rms)},
       {"merge_excess_rms_rel", field(&SegmentOptions::merge_excess_rms_rel)},
       {"merge_max_curvature", field(&SegmentOptions::merge_max_curvature)},
@@ -95,6 +99,9 @@ const std::map<std::string, Setter>& setters() {
 
 void SegmentOptions::validate() const {
   if (block_size < 2) throw core::ParameterError("SegmentOptions.block_size must be >= 2");
+  if (flat_sample_step < 1) {
+    throw core::ParameterError("SegmentOptions.flat_sample_step must be >= 1");
+  }
   if (!(block_max_invalid_fraction >= 0.0 && block_max_invalid_fraction < 1.0)) {
     throw core::ParameterError("SegmentOptions.block_max_invalid_fraction must be in [0, 1)");
   }
@@ -111,6 +118,9 @@ void SegmentOptions::validate() const {
     throw core::ParameterError("SegmentOptions.init_depth_far must exceed init_depth_near");
   }
   requireAngle(merge_max_angle_deg, "merge_max_angle_deg");
+  requireNonNegative(merge_angle_min_conditioning, "merge_angle_min_conditioning");
+  requireNonNegative(flat_max_curvature, "flat_max_curvature");
+  requireNonNegative(flat_min_bulge, "flat_min_bulge");
   requireNonNegative(merge_excess_rms, "merge_excess_rms");
   requireNonNegative(merge_excess_rms_rel, "merge_excess_rms_rel");
   requireNonNegative(merge_max_curvature, "merge_max_curvature");
@@ -178,6 +188,10 @@ double SegmentOptions::refineTangentPxPerMetreFor(int width) const {
 
 int SegmentOptions::superpixelSizeFor(int width) const {
   return scaleLength(superpixel_size, width, 2);
+}
+
+int SegmentOptions::flatSampleStepFor(int width) const {
+  return scaleLength(flat_sample_step, width, 1);
 }
 
 int SegmentOptions::planeGraphGapFor(int width) const {

@@ -48,6 +48,18 @@ struct SegmentOptions {
   /// 60 deg). Loose on purpose: the merged-MSE test is the real criterion, this one only stops
   /// two parallel offset planes with a degenerate small region from merging.
   double merge_max_angle_deg = 60.0;
+  /// The normal test applies only when both regions' normals are determined: the region's
+  /// smaller in-plane variance is at least this many times its plane-fit MSE (ours, not PEAC's;
+  /// 0 = always, PEAC). A 10x10 block at 4 m spans 8 cm while Kinect noise and disparity
+  /// quantisation spread its depths by 2-3 cm: its normal is random (adjacent blocks on one box
+  /// face measured 5-170 deg apart), so PEAC's 60 deg test refused most merges beyond ~3.5 m
+  /// and whole box faces stayed unsegmented. 9 (in-plane spread 3x the residual spread) keeps
+  /// the test for regions whose normal means something; the MSE test still decides the rest,
+  /// as PEAC's 90 deg init angle at 4 m does for the block graph. (The same rule for the block
+  /// graph's init angle, at a ratio of 2, was measured and lost: planes across creases on
+  /// sitting/walking/toward-each-other, recall robot-turn 0.77 -> 0.72, stop-restart 0.53 ->
+  /// 0.47; PEAC's init angle does useful work up to ~3.5 m.)
+  double merge_angle_min_conditioning = 9.0;
   /// Excess-residual test of a merge (ours, not PEAC's). dSSE = n_u mse_u - n_a mse_a - n_b mse_b
   /// (>= 0) is what two regions lose by sharing one plane. Two pieces of one ideal plane lose only
   /// noise, about 3 sigma(z)^2 (3 plane parameters); pieces of a curved surface lose a geometric
@@ -82,6 +94,14 @@ struct SegmentOptions {
   /// Minimum pixels of a plane at VGA (PEAC: 3000), scaled by (width*height)/(640*480): smaller
   /// regions are too small for ORB features and reliable per-plane motion later.
   int min_plane_pixels = 3000;
+  /// Flatness check (plane_flatness.h, ours): a plane is dropped when the quadric fitted to its
+  /// residuals has a principal curvature above this (1/m) AND explains more than
+  /// `flat_min_bulge` RMS beyond the plane. 0 = off (PEAC).
+  double flat_max_curvature = 2.0;
+  /// RMS the quadric must explain beyond the plane, metres, for the plane to count as curved.
+  double flat_min_bulge = 0.003;
+  /// The quadric is fitted on every n-th row and column (VGA; scaled like block_size).
+  int flat_sample_step = 2;
 
   // ---- Planes: pixel-level refinement ----------------------------------------------------------
   /// Pixels of boundary and rejected blocks join an adjacent plane if their point-to-plane
@@ -161,6 +181,7 @@ struct SegmentOptions {
   double refineTangentPxPerMetreFor(int width) const;
   int superpixelSizeFor(int width) const;
   int planeGraphGapFor(int width) const;
+  int flatSampleStepFor(int width) const;
 };
 
 }  // namespace tessera::segment

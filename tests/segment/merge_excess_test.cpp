@@ -41,6 +41,7 @@ Scene twistedStack(double distance, double twist_deg, double step) {
 SegmentOptions withExcessTest() {
   SegmentOptions o;
   o.merge_excess_noise_k = 3.0;
+  o.flat_max_curvature = 0.0;  // what the merge test alone does
   return o;
 }
 
@@ -67,42 +68,17 @@ TEST(MergeExcess, FlatSurfaceInTwoRectanglesIsOnePlane) {
   }
 }
 
-// A vertical cylinder (a torso: radius 0.15-0.25 m, 0.8 m high) 2 m ahead, a wall behind it.
-Rendering cylinderScene(double radius, double distance) {
-  const core::Intrinsics K = vga();
-  Rendering r;
-  r.depth = cv::Mat(K.height, K.width, CV_32FC1, cv::Scalar(0));
-  r.face_ids = cv::Mat(K.height, K.width, CV_32SC1, cv::Scalar(-1));
-  const double wall = distance + 1.5;
-  for (int v = 0; v < K.height; ++v) {
-    for (int u = 0; u < K.width; ++u) {
-      const double x = (u - K.cx) / K.fx, y = (v - K.cy) / K.fy;  // ray (x, y, 1)
-      // (t x)^2 + (t - distance)^2 = radius^2: nearest root.
-      const double a = x * x + 1, b = -2 * distance, c = distance * distance - radius * radius;
-      const double disc = b * b - 4 * a * c;
-      double z = wall;
-      int face = 1;
-      if (disc >= 0) {
-        const double t = (-b - std::sqrt(disc)) / (2 * a);
-        if (std::abs(t * y) < 0.4) z = t, face = 0;
-      }
-      r.depth.at<float>(v, u) = static_cast<float>(z);
-      r.face_ids.at<int>(v, u) = face;
-    }
-  }
-  r.normals = {core::Vec3(0, 0, -1), core::Vec3(0, 0, -1)};  // unused for the cylinder
-  r.offsets = {distance, wall};
-  return r;
-}
-
 TEST(MergeExcess, CurvedSurfaceIsNotOnePlane) {
-  // Without the test (PEAC's merging) the wider cylinder is one plane: the test is what acts.
+  // Without the test (PEAC's merging, and the flatness check off: it would drop the plane
+  // afterwards, plane_flatness_test.cpp) the wider cylinder is one plane: the test is what acts.
   {
-    Rendering r = cylinderScene(0.25, 2.0);
+    Rendering r = testing::cylinderScene(0.25, 2.0);
     testing::KinectNoise noise;
     noise.holes = 0;
     testing::degrade(r, noise);
-    const PlaneExtraction pe = extractPlanes(r.depth, vga());
+    SegmentOptions peac;
+    peac.flat_max_curvature = 0.0;
+    const PlaneExtraction pe = extractPlanes(r.depth, vga(), peac);
     int cylinder = 0, largest = 0;
     std::vector<int> on(pe.planes.size(), 0);
     for (int v = 0; v < r.depth.rows; ++v) {
@@ -116,7 +92,7 @@ TEST(MergeExcess, CurvedSurfaceIsNotOnePlane) {
   }
   for (double radius : {0.25}) {
     for (std::uint32_t seed : {1u, 2u}) {
-      Rendering r = cylinderScene(radius, 2.0);
+      Rendering r = testing::cylinderScene(radius, 2.0);
       testing::KinectNoise noise;
       noise.seed = seed;
       noise.holes = 0;

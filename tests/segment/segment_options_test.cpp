@@ -52,6 +52,15 @@ TEST(SegmentOptions, InvalidValuesAreRejectedByName) {
   o.merge_max_angle_deg = 200;
   expectInvalid(o, "merge_max_angle_deg");
   o = {};
+  o.merge_angle_min_conditioning = -1;
+  expectInvalid(o, "merge_angle_min_conditioning");
+  o = {};
+  o.flat_sample_step = 0;
+  expectInvalid(o, "flat_sample_step");
+  o = {};
+  o.flat_min_bulge = -0.001;
+  expectInvalid(o, "flat_min_bulge");
+  o = {};
   o.init_depth_far = 0.1;
   expectInvalid(o, "init_depth_far");
   o = {};

@@ -154,4 +154,31 @@ Scene tiltedPlane() {
   return s;
 }
 
+Rendering cylinderScene(double radius, double distance) {
+  const core::Intrinsics K;
+  Rendering r;
+  r.depth = cv::Mat(K.height, K.width, CV_32FC1, cv::Scalar(0));
+  r.face_ids = cv::Mat(K.height, K.width, CV_32SC1, cv::Scalar(-1));
+  const double wall = distance + 1.5;
+  for (int v = 0; v < K.height; ++v) {
+    for (int u = 0; u < K.width; ++u) {
+      const double x = (u - K.cx) / K.fx, y = (v - K.cy) / K.fy;  // ray (x, y, 1)
+      // (t x)^2 + (t - distance)^2 = radius^2: nearest root.
+      const double a = x * x + 1, b = -2 * distance, c = distance * distance - radius * radius;
+      const double disc = b * b - 4 * a * c;
+      double z = wall;
+      int face = 1;
+      if (disc >= 0) {
+        const double t = (-b - std::sqrt(disc)) / (2 * a);
+        if (std::abs(t * y) < 0.4) z = t, face = 0;
+      }
+      r.depth.at<float>(v, u) = static_cast<float>(z);
+      r.face_ids.at<int>(v, u) = face;
+    }
+  }
+  r.normals = {core::Vec3(0, 0, -1), core::Vec3(0, 0, -1)};  // unused for the cylinder
+  r.offsets = {distance, wall};
+  return r;
+}
+
 }  // namespace tessera::segment::testing

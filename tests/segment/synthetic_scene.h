@@ -64,6 +64,10 @@ Scene boxOnFloor();
 Scene twoParallelPlanes();
 Scene tiltedPlane();
 
+/// A vertical cylinder (a torso: radius 0.15-0.25 m, 0.8 m high; face 0) `distance` metres
+/// ahead of a VGA camera, a fronto-parallel wall 1.5 m behind it (face 1). Not noisy yet.
+Rendering cylinderScene(double radius, double distance);
+
 /// Rotation of a camera that looks along the world +z axis after turning by `yaw_deg` to the
 /// right and `pitch_deg` down.
 core::Mat3 cameraRotation(double yaw_deg, double pitch_deg);
