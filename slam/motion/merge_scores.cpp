@@ -1,6 +1,7 @@
 #include "slam/motion/merge_scores.h"
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 
@@ -71,6 +72,24 @@ double mergeScore(double f, const MultimotionOptions& opt) {
 double edgeObjective(double b, double f, const MultimotionOptions& opt) {
   auto xlogx = [](double x) { return x > 0.0 ? x * std::log(x) : 0.0; };
   return b * (opt.lambda_1 * f - opt.lambda_2) + opt.tau * (xlogx(b) + xlogx(1.0 - b));
+}
+
+double translationDetectionPower(const PlaneMotion& mi, const PlaneMotion& mj) {
+  // P = H_i (H_i + H_j)^-1 H_j: the parallel sum, defined also for singular H (a plane without
+  // keypoints has rank 3); a tiny ridge keeps the solve finite when both are singular in the
+  // same direction, which then correctly yields ~0 power there.
+  const core::Mat6& hi = mi.own_information;
+  const core::Mat6& hj = mj.own_information;
+  if (!hi.allFinite() || !hj.allFinite()) return 0.0;
+  core::Mat6 sum = hi + hj;
+  const double ridge = 1e-9 * std::max(1.0, sum.diagonal().cwiseAbs().maxCoeff());
+  sum.diagonal().array() += ridge;
+  const Eigen::LDLT<core::Mat6> ldlt(sum);
+  if (ldlt.info() != Eigen::Success) return 0.0;
+  const core::Mat6 p = hi * ldlt.solve(hj);
+  const core::Mat3 ptt = 0.5 * (p.topLeftCorner<3, 3>() + p.topLeftCorner<3, 3>().transpose());
+  const Eigen::SelfAdjointEigenSolver<core::Mat3> es(ptt, Eigen::EigenvaluesOnly);
+  return std::max(0.0, es.eigenvalues()(0));
 }
 
 }  // namespace tessera::motion

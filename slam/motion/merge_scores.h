@@ -59,6 +59,13 @@ MotionDiscrepancy motionDiscrepancy(const PlaneObservation& oi, const PlaneMotio
                                     const PlaneObservation& oj, const PlaneMotion& mj,
                                     const PlaneMotionOptions& options);
 
+/// How strongly the pairwise test can see a translation between planes i and j: the smallest
+/// eigenvalue of the translation block of the parallel sum P = (H_i^-1 + H_j^-1)^-1 of their
+/// own-motion Hessians (PlaneMotion::own_information), chi-square units per m^2. A translation
+/// difference d raises f by at least about d^2 times this. 0 when either plane leaves some
+/// translation unobserved (a bare plane term).
+double translationDetectionPower(const PlaneMotion& mi, const PlaneMotion& mj);
+
 /// The shared motion of two planes: argmin of the quadratic models e_i(exp(x) own_T_i) ~
 /// e_i^* + x^T H_i x and e_j likewise, from their own optima and Hessians (PlaneMotion).
 core::SE3 sharedMotion(const PlaneMotion& mi, const PlaneMotion& mj);

@@ -12,6 +12,7 @@
 
 #include "slam/core/error.h"
 #include "slam/motion/feature_matching.h"
+#include "slam/motion/merge_scores.h"
 #include "slam/motion/multimotion.h"
 #include "slam/motion/plane_association.h"
 #include "slam/motion/plane_features.h"
@@ -384,7 +385,18 @@ FrameResult System::track(const FrameInput& in) {
         body.reliable = b.prior.reliable;
         priors.bodies.push_back(body);
       }
-      for (const motion::PlaneEdgeScore& e : mm.edges) priors.plane_edge_b.push_back(e.score);
+      // G_r's plane-edge weight: b_ij, discounted where the keypoints could not have seen a
+      // box-sized motion between the two planes (TrackOptions::smoothness_reference_translation).
+      const double d_ref = options_.track.smoothness_reference_translation;
+      for (const motion::PlaneEdgeScore& e : mm.edges) {
+        double w = e.score;
+        if (d_ref > 0.0) {
+          const double power = motion::translationDetectionPower(
+              mm.planes[static_cast<std::size_t>(e.a)], mm.planes[static_cast<std::size_t>(e.b)]);
+          w *= std::min(1.0, d_ref * d_ref * power / options_.multimotion.lambda_2);
+        }
+        priors.plane_edge_b.push_back(w);
+      }
       r.bodies = static_cast<int>(mm.bodies.size());
     } else {
       s.plane_ids.update(nullptr, seg.planes.size());

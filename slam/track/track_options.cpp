@@ -44,6 +44,7 @@ namespace tessera::track {
   X(double, noise_floor_sigmas)              \
   X(double, lambda_np)                       \
   X(double, lambda_reg)                      \
+  X(double, smoothness_reference_translation) \
   X(double, gamma_softness)                  \
   X(int, gamma_max_sweeps)                   \
   X(double, gamma_tolerance)                 \
@@ -139,6 +140,8 @@ void TrackOptions::validate() const {
   require(nonNegative(noise_floor_sigmas), "noise_floor_sigmas", "must be non-negative");
   require(nonNegative(lambda_np), "lambda_np", "must be non-negative");
   require(nonNegative(lambda_reg), "lambda_reg", "must be non-negative");
+  require(nonNegative(smoothness_reference_translation), "smoothness_reference_translation",
+          "must be non-negative");
   require(positive(gamma_softness), "gamma_softness",
           "must be positive (it makes the gamma step strictly convex)");
   require(gamma_max_sweeps >= 1, "gamma_max_sweeps", "must be >= 1");

@@ -100,6 +100,17 @@ struct TrackOptions {
   double lambda_np = 1.0;
   /// lambda_r: smoothness over E_p (times b_ij) and E_np (StaticFusion's lambda_reg 0.35).
   double lambda_reg = 0.35;
+  /// Plane edges of G_r are weighted by b_ij times the test's power to see a translation of
+  /// this size between the two planes (ours): min(1, d^2 power / lambda_2), power from
+  /// motion::translationDetectionPower, lambda_2 the multimotion's. b_ij = 1 means "the keypoints
+  /// show no different motion", which for planes with few or noisy keypoints (a box face at
+  /// 4 m: 10-20 matches, 3-6 cm noise) is no evidence of a shared motion; the smoothness then
+  /// pulled a moving far stack to the floor's static label (robot-turn pooled IoU 0.64; without
+  /// any E_p smoothness 0.94). 0.005 m: a box moving 0.15 m/s, the slow end of what the method
+  /// must see, moves 5 mm per 30 Hz frame; an edge gets full weight only when the keypoints
+  /// would have told such a motion apart (robot-turn IoU 0.94; 0.02 m: 0.68, docs/track.md).
+  /// 0 = the paper's b_ij alone.
+  double smoothness_reference_translation = 0.005;
   /// mu: the quadratic mu N_i (gamma_i - 1/2)^2 that makes the gamma step strictly convex
   /// (unique, soft gamma; 1: gamma = 1/2 exactly at the kb threshold, 0 at twice the excess).
   double gamma_softness = 1.0;

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "slam/motion/rigid_bodies.h"
 #include "tests/motion/synthetic_planes.h"
 
@@ -87,6 +89,40 @@ TEST(MotionDiscrepancy, IsSmallForOneMotionAndGrowsWithTheDifference) {
     EXPECT_GT(d.f, last);
     last = d.f;
   }
+}
+
+TEST(TranslationDetectionPower, IsTheParallelSumOfTheTranslationInformation) {
+  PlaneMotion a, b;
+  a.own_information = core::Mat6::Identity();
+  b.own_information = core::Mat6::Identity();
+  a.own_information.topLeftCorner<3, 3>() *= 4e4;  // 1 / (5 mm)^2
+  b.own_information.topLeftCorner<3, 3>() *= 1e4;  // 1 / (1 cm)^2
+  EXPECT_NEAR(translationDetectionPower(a, b), 4e4 * 1e4 / 5e4, 1e-3);
+  EXPECT_NEAR(translationDetectionPower(a, b), translationDetectionPower(b, a), 1e-6);
+  // A bare plane term observes no in-plane translation: the test cannot see a box slide.
+  b.own_information(0, 0) = 0.0;
+  EXPECT_LT(translationDetectionPower(a, b), 1e-3);
+  b.own_information(0, 0) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(translationDetectionPower(a, b), 0.0);
+}
+
+TEST(TranslationDetectionPower, BoundsTheDiscrepancyOfATranslatedNeighbour) {
+  // f of two planes whose motions differ by d is about d^T P d >= d^2 power (noise aside).
+  std::mt19937 rng(5);
+  const PlaneMotionOptions opt;
+  Patch a, b;
+  a.centre = Vec3(-0.35, 0, 2);
+  b.centre = Vec3(0.35, 0, 2);
+  b.axis_u = Vec3(0, 0, 1);
+  b.axis_v = Vec3(0, 1, 0);
+  const SE3 T = motionOf(0.02, 0.0, 0.01, 0.0, 1.0, 0.0);
+  const PlaneObservation oa = syntheticObservation(a, T, 0, {}, rng);
+  const double d = 0.02;
+  const PlaneObservation ob = syntheticObservation(b, motionOf(d, 0, 0, 0, 0, 0) * T, 1, {}, rng);
+  const std::vector<PlaneMotion> m = estimatePlaneMotions({oa, ob}, opt);
+  const double power = translationDetectionPower(m[0], m[1]);
+  ASSERT_GT(power, 0.0);
+  EXPECT_GT(motionDiscrepancy(oa, m[0], ob, m[1], opt).shared, 0.5 * d * d * power);
 }
 
 TEST(MotionDiscrepancy, LeavesOutTheSideEvaluatedAtAWeakMotion) {
