@@ -4,6 +4,7 @@
 #include <Eigen/Eigenvalues>
 #include <cmath>
 
+#include "slam/segment/plane_refinement.h"
 #include "slam/segment/row_chunks.h"
 
 namespace tessera::segment {
@@ -125,14 +126,7 @@ int dropCurvedPlanes(const OrganizedCloud& cloud, const SegmentOptions& o,
   const int dropped = static_cast<int>(planes.size() - kept.size());
   if (dropped == 0) return 0;
   planes.swap(kept);
-  forEachRowChunk(labels.rows, o.parallel, [&](int, int v0, int v1) {
-    for (int v = v0; v < v1; ++v) {
-      int* l = labels.ptr<int>(v);
-      for (int u = 0; u < labels.cols; ++u) {
-        if (l[u] >= 0) l[u] = remap[l[u]];
-      }
-    }
-  });
+  remapPlaneLabels(labels, remap, o.parallel);
   return dropped;
 }
 

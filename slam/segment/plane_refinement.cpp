@@ -241,17 +241,19 @@ std::vector<Plane> finalizePlanes(RefinedLabels& refined, int min_pixels, bool p
     pl.covariance = f.covariance;
     planes.push_back(pl);
   }
-  if (identity) return planes;
-  cv::Mat& labels = refined.labels;
+  if (!identity) remapPlaneLabels(refined.labels, remap, parallel);
+  return planes;
+}
+
+void remapPlaneLabels(cv::Mat& labels, const std::vector<int>& remap, bool parallel) {
   forEachRowChunk(labels.rows, parallel, [&](int, int v0, int v1) {
     for (int v = v0; v < v1; ++v) {
       int* l = labels.ptr<int>(v);
       for (int u = 0; u < labels.cols; ++u) {
-        if (l[u] >= 0) l[u] = remap[l[u]];
+        if (l[u] >= 0) l[u] = remap[static_cast<std::size_t>(l[u])];
       }
     }
   });
-  return planes;
 }
 
 }  // namespace tessera::segment

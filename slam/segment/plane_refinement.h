@@ -50,6 +50,9 @@ void refinePlaneLabels(const OrganizedCloud& cloud, const BlockGrid& grid,
 /// `refined.labels` in place accordingly.
 std::vector<Plane> finalizePlanes(RefinedLabels& refined, int min_pixels, bool parallel);
 
+/// labels (CV_32SC1) >= 0 become remap[label] (-1 drops the pixel from the planes); row-parallel.
+void remapPlaneLabels(cv::Mat& labels, const std::vector<int>& remap, bool parallel);
+
 /// The surface tangents at a pixel along its image row and column: central differences r px
 /// apart, r = px_per_metre * z clamped to [1, 16]. A pixel is consistent with a plane when each
 /// available tangent is within the refinement angle of the plane: no square root, no normalised

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <limits>
+#include <utility>
 
 #include "slam/motion/rigid_bodies.h"
 #include "tests/motion/synthetic_planes.h"
@@ -58,14 +59,20 @@ TEST(MergeScore, TendsToTheHardSolutionAsTauVanishes) {
   EXPECT_EQ(mergeScore(-1e9, soft), 1.0);
 }
 
-TEST(MotionDiscrepancy, IsSmallForOneMotionAndGrowsWithTheDifference) {
-  std::mt19937 rng(11);
-  const PlaneMotionOptions opt;
+// Two patches 2 m ahead, the second perpendicular to the first, like two faces of a box.
+std::pair<Patch, Patch> twoFacesOfABox() {
   Patch a, b;
   a.centre = Vec3(-0.35, 0, 2);
   b.centre = Vec3(0.35, 0, 2);
-  b.axis_u = Vec3(0, 0, 1);  // a perpendicular neighbour, like two faces of a box
+  b.axis_u = Vec3(0, 0, 1);
   b.axis_v = Vec3(0, 1, 0);
+  return {a, b};
+}
+
+TEST(MotionDiscrepancy, IsSmallForOneMotionAndGrowsWithTheDifference) {
+  std::mt19937 rng(11);
+  const PlaneMotionOptions opt;
+  const auto [a, b] = twoFacesOfABox();
   const SE3 T = motionOf(0.02, 0.0, 0.01, 0.0, 1.0, 0.0);
   const PlaneObservation oa = syntheticObservation(a, T, 0, {}, rng);
   double last = -1.0;
@@ -110,11 +117,7 @@ TEST(TranslationDetectionPower, BoundsTheDiscrepancyOfATranslatedNeighbour) {
   // f of two planes whose motions differ by d is about d^T P d >= d^2 power (noise aside).
   std::mt19937 rng(5);
   const PlaneMotionOptions opt;
-  Patch a, b;
-  a.centre = Vec3(-0.35, 0, 2);
-  b.centre = Vec3(0.35, 0, 2);
-  b.axis_u = Vec3(0, 0, 1);
-  b.axis_v = Vec3(0, 1, 0);
+  const auto [a, b] = twoFacesOfABox();
   const SE3 T = motionOf(0.02, 0.0, 0.01, 0.0, 1.0, 0.0);
   const PlaneObservation oa = syntheticObservation(a, T, 0, {}, rng);
   const double d = 0.02;
