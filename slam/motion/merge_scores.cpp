@@ -92,4 +92,11 @@ double translationDetectionPower(const PlaneMotion& mi, const PlaneMotion& mj) {
   return std::max(0.0, es.eigenvalues()(0));
 }
 
+double smoothnessWeight(double b_ij, const PlaneMotion& mi, const PlaneMotion& mj, double d,
+                        double lambda_2) {
+  if (d <= 0.0) return b_ij;
+  const double power = translationDetectionPower(mi, mj);
+  return b_ij * std::min(1.0, d * d * power / std::max(lambda_2, 1e-12));
+}
+
 }  // namespace tessera::motion

@@ -66,6 +66,13 @@ MotionDiscrepancy motionDiscrepancy(const PlaneObservation& oi, const PlaneMotio
 /// translation unobserved (a bare plane term).
 double translationDetectionPower(const PlaneMotion& mi, const PlaneMotion& mj);
 
+/// The weight of edge (i, j) in the solver's smoothness G_r (TrackOptions::
+/// smoothness_reference_translation): b_ij x min(1, d^2 translationDetectionPower / lambda_2),
+/// i.e. b_ij only as far as the pairwise test could have told a translation of d apart.
+/// d <= 0 returns b_ij (the paper's weight).
+double smoothnessWeight(double b_ij, const PlaneMotion& mi, const PlaneMotion& mj, double d,
+                        double lambda_2);
+
 /// The shared motion of two planes: argmin of the quadratic models e_i(exp(x) own_T_i) ~
 /// e_i^* + x^T H_i x and e_j likewise, from their own optima and Hessians (PlaneMotion).
 core::SE3 sharedMotion(const PlaneMotion& mi, const PlaneMotion& mj);

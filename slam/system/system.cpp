@@ -387,15 +387,11 @@ FrameResult System::track(const FrameInput& in) {
       }
       // G_r's plane-edge weight: b_ij, discounted where the keypoints could not have seen a
       // box-sized motion between the two planes (TrackOptions::smoothness_reference_translation).
-      const double d_ref = options_.track.smoothness_reference_translation;
       for (const motion::PlaneEdgeScore& e : mm.edges) {
-        double w = e.score;
-        if (d_ref > 0.0) {
-          const double power = motion::translationDetectionPower(
-              mm.planes[static_cast<std::size_t>(e.a)], mm.planes[static_cast<std::size_t>(e.b)]);
-          w *= std::min(1.0, d_ref * d_ref * power / options_.multimotion.lambda_2);
-        }
-        priors.plane_edge_b.push_back(w);
+        priors.plane_edge_b.push_back(motion::smoothnessWeight(
+            e.score, mm.planes[static_cast<std::size_t>(e.a)],
+            mm.planes[static_cast<std::size_t>(e.b)],
+            options_.track.smoothness_reference_translation, options_.multimotion.lambda_2));
       }
       r.bodies = static_cast<int>(mm.bodies.size());
     } else {

@@ -113,6 +113,27 @@ TEST(TranslationDetectionPower, IsTheParallelSumOfTheTranslationInformation) {
   EXPECT_EQ(translationDetectionPower(a, b), 0.0);
 }
 
+TEST(SmoothnessWeight, IsBOnlyAsFarAsTheTestCouldSeeTheReferenceMotion) {
+  PlaneMotion strong, weak, bare;
+  strong.own_information = 1e7 * core::Mat6::Identity();  // 0.3 mm per axis
+  weak.own_information = 4e2 * core::Mat6::Identity();    // 5 cm per axis
+  bare.own_information = strong.own_information;
+  bare.own_information.topLeftCorner<2, 2>().setZero();  // no in-plane translation observed
+  const double d = 0.005, lambda_2 = 30.0;
+  EXPECT_DOUBLE_EQ(smoothnessWeight(0.8, strong, strong, 0.0, lambda_2), 0.8);  // the paper's
+  // Two 0.3 mm planes: power 5e6, a 5 mm slide raises f by 125 > lambda_2: full weight.
+  EXPECT_DOUBLE_EQ(smoothnessWeight(0.8, strong, strong, d, lambda_2), 0.8);
+  // One 5 cm plane: the pair's power ~400, a 5 mm slide ~0.01 units: b = 1 says nothing.
+  const double w = smoothnessWeight(1.0, strong, weak, d, lambda_2);
+  EXPECT_NEAR(w, d * d * translationDetectionPower(strong, weak) / lambda_2, 1e-12);
+  EXPECT_LT(w, 0.001);
+  EXPECT_LT(smoothnessWeight(1.0, strong, bare, d, lambda_2), 1e-6);
+  // Monotone in d up to b.
+  EXPECT_LT(smoothnessWeight(1.0, strong, weak, 0.05, lambda_2),
+            smoothnessWeight(1.0, strong, weak, 0.2, lambda_2));
+  EXPECT_DOUBLE_EQ(smoothnessWeight(0.6, strong, weak, 10.0, lambda_2), 0.6);
+}
+
 TEST(TranslationDetectionPower, BoundsTheDiscrepancyOfATranslatedNeighbour) {
   // f of two planes whose motions differ by d is about d^T P d >= d^2 power (noise aside).
   std::mt19937 rng(5);
