@@ -4,9 +4,11 @@
 //   1. blocks of block_size^2 px are fitted; blocks with missing depth, a depth discontinuity or
 //      a high MSE are rejected (block_grid.h);
 //   2. accepted blocks form a 4-connected graph; the adjacent pair with the smallest merged MSE is
-//      merged while that MSE stays below T_mse(z) and the normals agree (block_merging.h);
+//      merged while that MSE stays below T_mse(z) and the normals agree where they are
+//      determined (block_merging.h);
 //   3. regions with at least min_plane_pixels become planes; their boundaries are refined at
-//      pixel level and the planes re-fitted on the refined pixels (plane_refinement.h).
+//      pixel level and the planes re-fitted on the refined pixels (plane_refinement.h);
+//   4. planes whose residual is a curved bulge (a person, a bin) are dropped (plane_flatness.h).
 //
 //   const segment::PlaneExtraction r = segment::extractPlanes(depth, K);
 //   r.planes[r.labels.at<int>(v, u)]  // when the label is >= 0
