@@ -1,7 +1,7 @@
 #include "slam/segment/plane_flatness.h"
 
 #include <Eigen/Cholesky>
-#include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 
 #include "slam/segment/plane_refinement.h"
@@ -36,18 +36,17 @@ struct QuadricSums {
   }
 };
 
-// The plane's frame: origin at the centroid, axes e1, e2 (in-plane principal directions) and n.
+// The plane's frame: origin at the centroid, normal n and any orthonormal in-plane axes e1, e2
+// (the quadric's curvatures and explained residual do not depend on their rotation).
 struct PlaneFrame {
   Eigen::Vector3d c, e1, e2, n;
 };
 
 PlaneFrame frameOf(const Plane& p) {
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(p.covariance);
   PlaneFrame f;
   f.c = p.centroid;
   f.n = p.normal;
-  // The two largest eigenvectors, made exactly orthogonal to the plane normal.
-  f.e1 = (es.eigenvectors().col(2) - es.eigenvectors().col(2).dot(f.n) * f.n).normalized();
+  f.e1 = f.n.unitOrthogonal();
   f.e2 = f.n.cross(f.e1);
   return f;
 }
@@ -96,9 +95,8 @@ std::vector<PlaneBulge> measurePlaneBulges(const OrganizedCloud& cloud, const cv
     if (ldlt.info() != Eigen::Success) continue;
     const Eigen::Matrix<double, 6, 1> beta = ldlt.solve(q.atr);
     if (!beta.allFinite()) continue;
-    // Residual sum of squares of the quadric: r'r - beta' A' r (least squares).
-    const double sse_quad = std::max(0.0, q.rr - beta.dot(q.atr));
-    out[k].bulge = std::sqrt(std::max(0.0, (q.rr - sse_quad) / q.n));
+    // What the least-squares quadric explains of r'r is beta' A' r.
+    out[k].bulge = std::sqrt(std::clamp(beta.dot(q.atr), 0.0, q.rr) / q.n);
     // Hessian of a s^2 + b s t + c t^2: [[2a, b], [b, 2c]]; eigenvalues m +- sqrt(h^2 + b^2).
     const double m = beta(0) + beta(2), h = beta(0) - beta(2);
     out[k].curvature = std::abs(m) + std::sqrt(h * h + beta(1) * beta(1));

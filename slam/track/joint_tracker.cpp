@@ -303,7 +303,7 @@ TrackResult JointTracker::track(const TrackInput& in) {
   if (o.initial_from_bodies && !bodies.empty() && levels > 0) {
     if (const std::optional<core::SE3> start = selectInitialMotion(in, bodies, labels, G, o)) {
       T = *start;
-      res.initial_candidate = 0;
+      res.started_at_body_prior = true;
     }
   }
   std::vector<double>& gamma = res.gamma;

@@ -41,8 +41,9 @@ struct SegmentPriors {
     bool reliable = false;                       ///< RANSAC found enough inliers
   };
   std::vector<Body> bodies;
-  /// b_ij per edge of the current frame's plane graph, in its edge order; empty = all 1
-  /// (variants without multimotion).
+  /// G_r's weight in [0, 1] per edge of the current frame's plane graph, in its edge order:
+  /// b_ij, as discounted by motion::smoothnessWeight in the pipeline; empty = all 1 (variants
+  /// without multimotion).
   std::vector<double> plane_edge_b;
   /// Per plane: multi-frame motion evidence of its track (frames accumulated, 0 = none, and the
   /// Mahalanobis d^2 of its accumulated displacement; slam/system/plane_motion_history.h).
@@ -95,9 +96,9 @@ struct TrackResult {
   /// Weight the H term ended with, lambda_c (1 - alpha_s) (0 without odometry).
   double prior_weight = 0;
   int gauss_newton_iterations = 0;  ///< over all levels
-  /// TrackOptions::initial_from_bodies: -1 = the solve started at TrackInput::initial, 0 = at
-  /// a body prior.
-  int initial_candidate = -1;
+  /// TrackOptions::initial_from_bodies: the solve started at a body prior, not at
+  /// TrackInput::initial.
+  bool started_at_body_prior = false;
   /// False when the solve could not be trusted (too few valid residuals at the finest level);
   /// T_prev_cur is then the odometry prior if given, else `initial`.
   bool valid = true;

@@ -76,6 +76,18 @@ struct Samples {
   std::map<std::string, std::vector<double>> ms;
   double planes = 0, covered = 0, extra = 0;
   int n = 0;
+  // One iteration's counts: planes found, share of valid pixels they cover, the extra count.
+  void count(double planes_found, double covered_share, double extra_count = 0) {
+    planes += planes_found;
+    covered += covered_share;
+    extra += extra_count;
+    ++n;
+  }
+  // One iteration of Tessera's stage on r.
+  void count(const tessera::segment::FrameSegmentation& r) {
+    count(static_cast<double>(r.planes.size()), r.planarShare(),
+          static_cast<double>(r.superpixels.size()));
+  }
   void report(benchmark::State& state, const char* extra_name = nullptr) const {
     for (const auto& [name, v] : ms) state.counters[name + "_ms"] = median(v);
     // The machine is shared: the fastest iteration shows the cost without contention.
@@ -97,44 +109,13 @@ const std::vector<Frame>* framesOrSkip(benchmark::State& state, const std::strin
   return &f;
 }
 
-// The whole stage; range(0) = OpenCV threads (the machine has 2 cores).
-void BM_TesseraSegment(benchmark::State& state, const std::string& folder) {
-  const auto* fs = framesOrSkip(state, folder);
-  if (!fs) return;
-  const int threads = cv::getNumThreads();
-  cv::setNumThreads(static_cast<int>(state.range(0)));
-  // Steady state of a per-frame pipeline: one segmenter and one output, buffers reused.
-  tessera::segment::FrameSegmenter segmenter;
-  tessera::segment::FrameSegmentation r;
-  // ORB per plane (stage 2a) belongs to the per-frame representation budget of issue 4.
-  const tessera::motion::FeatureExtractor orb;
-  Samples s;
-  std::size_t i = 0;
-  for (auto _ : state) {
-    const Frame& f = (*fs)[i++ % fs->size()];
-    segmenter.segment(f.bgr, f.depth, f.K, r);
-    benchmark::DoNotOptimize(r.segment_labels.data);
-    const tessera::motion::FrameFeatures features = orb.extract(f.bgr, f.depth, f.K, r);
-    benchmark::DoNotOptimize(features.keypoints.data());
-    s.ms["planes"].push_back(r.timings.planes.total_ms);
-    s.ms["superpixels"].push_back(r.timings.superpixels_ms);
-    s.ms["graphs"].push_back(r.timings.graphs_ms);
-    s.ms["orb"].push_back(features.ms);
-    s.ms["segment"].push_back(r.timings.total_ms);
-    s.ms["total"].push_back(r.timings.total_ms + features.ms);  // planes .. ORB
-    s.planes += r.planes.size();
-    s.covered += r.planarShare();
-    s.extra += r.superpixels.size();
-    ++s.n;
-  }
-  s.report(state, "superpixels");
-  cv::setNumThreads(threads);
-}
-
-// The same stage as `System::track` schedules it: the ORB pass (it needs only the image and the
-// valid depth) on a second thread beside the segmenter, then `attach` ties the keypoints to the
-// segments. `total` is the wall time of that whole schedule, the latency the pipeline sees.
-void BM_TesseraSegmentBesideOrb(benchmark::State& state, const std::string& folder) {
+// The whole stage: planes, super-pixels, graphs and ORB per plane (stage 2a belongs to the
+// per-frame representation budget of issue 4), in steady state (one segmenter and one output,
+// buffers reused). Serial: segment, then ORB; `total` is their sum. Beside: as `System::track`
+// schedules it, the ORB pass (it needs only the image and the valid depth) on a second thread
+// beside the segmenter, then `attach` ties the keypoints to the segments; `total` is the wall
+// time of that schedule, the latency the pipeline sees.
+void runTesseraStage(benchmark::State& state, const std::string& folder, bool beside) {
   const auto* fs = framesOrSkip(state, folder);
   if (!fs) return;
   tessera::segment::FrameSegmenter segmenter;
@@ -145,20 +126,44 @@ void BM_TesseraSegmentBesideOrb(benchmark::State& state, const std::string& fold
   for (auto _ : state) {
     const Frame& f = (*fs)[i++ % fs->size()];
     Stopwatch watch;
-    std::future<tessera::motion::OrbFeatures> pass =
-        std::async(std::launch::async, [&] { return orb.detect(f.bgr, f.depth); });
-    segmenter.segment(f.bgr, f.depth, f.K, r);
-    const tessera::motion::OrbFeatures o = pass.get();
-    const tessera::motion::FrameFeatures features = orb.attach(o, f.depth, f.K, r);
+    tessera::motion::FrameFeatures features;
+    if (beside) {
+      std::future<tessera::motion::OrbFeatures> pass =
+          std::async(std::launch::async, [&] { return orb.detect(f.bgr, f.depth); });
+      segmenter.segment(f.bgr, f.depth, f.K, r);
+      features = orb.attach(pass.get(), f.depth, f.K, r);
+    } else {
+      segmenter.segment(f.bgr, f.depth, f.K, r);
+      benchmark::DoNotOptimize(r.segment_labels.data);
+      features = orb.extract(f.bgr, f.depth, f.K, r);
+    }
     benchmark::DoNotOptimize(features.keypoints.data());
-    s.ms["total"].push_back(watch.lap());
+    const double wall = watch.lap();
+    s.ms["planes"].push_back(r.timings.planes.total_ms);
+    s.ms["superpixels"].push_back(r.timings.superpixels_ms);
+    s.ms["graphs"].push_back(r.timings.graphs_ms);
     s.ms["segment"].push_back(r.timings.total_ms);
-    s.planes += r.planes.size();
-    s.covered += r.planarShare();
-    s.extra += r.superpixels.size();
-    ++s.n;
+    if (beside) {
+      s.ms["total"].push_back(wall);
+    } else {
+      s.ms["orb"].push_back(features.ms);
+      s.ms["total"].push_back(r.timings.total_ms + features.ms);  // planes .. ORB
+    }
+    s.count(r);
   }
   s.report(state, "superpixels");
+}
+
+// range(0) = OpenCV threads (the machine has 2 cores).
+void BM_TesseraSegment(benchmark::State& state, const std::string& folder) {
+  const int threads = cv::getNumThreads();
+  cv::setNumThreads(static_cast<int>(state.range(0)));
+  runTesseraStage(state, folder, false);
+  cv::setNumThreads(threads);
+}
+
+void BM_TesseraSegmentBesideOrb(benchmark::State& state, const std::string& folder) {
+  runTesseraStage(state, folder, true);
 }
 
 #ifdef TESSERA_HAVE_PCL
@@ -219,9 +224,7 @@ void BM_PclOrganizedMultiPlane(benchmark::State& state, const std::string& folde
     s.ms["normals"].push_back(normals_ms);
     s.ms["segmentation"].push_back(planes_ms);
     s.ms["total"].push_back(normals_ms + planes_ms);
-    s.planes += regions.size();
-    s.covered += static_cast<double>(covered) / (*fs)[k].valid;
-    ++s.n;
+    s.count(static_cast<double>(regions.size()), static_cast<double>(covered) / (*fs)[k].valid);
   }
   s.report(state);
 }
@@ -255,9 +258,7 @@ void BM_OpenCvRgbdPlane(benchmark::State& state, const std::string& folder) {
     s.ms["normals"].push_back(normals_ms);
     s.ms["segmentation"].push_back(planes_ms);
     s.ms["total"].push_back(normals_ms + planes_ms);
-    s.planes += coefficients.rows;
-    s.covered += static_cast<double>(cv::countNonZero(mask < 255)) / f.valid;
-    ++s.n;
+    s.count(coefficients.rows, static_cast<double>(cv::countNonZero(mask < 255)) / f.valid);
   }
   s.report(state);
 }

@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 
 #include <limits>
-#include <utility>
 
 #include "slam/motion/rigid_bodies.h"
 #include "tests/motion/synthetic_planes.h"
@@ -59,20 +58,14 @@ TEST(MergeScore, TendsToTheHardSolutionAsTauVanishes) {
   EXPECT_EQ(mergeScore(-1e9, soft), 1.0);
 }
 
-// Two patches 2 m ahead, the second perpendicular to the first, like two faces of a box.
-std::pair<Patch, Patch> twoFacesOfABox() {
-  Patch a, b;
-  a.centre = Vec3(-0.35, 0, 2);
-  b.centre = Vec3(0.35, 0, 2);
-  b.axis_u = Vec3(0, 0, 1);
-  b.axis_v = Vec3(0, 1, 0);
-  return {a, b};
-}
-
 TEST(MotionDiscrepancy, IsSmallForOneMotionAndGrowsWithTheDifference) {
   std::mt19937 rng(11);
   const PlaneMotionOptions opt;
-  const auto [a, b] = twoFacesOfABox();
+  Patch a, b;
+  a.centre = Vec3(-0.35, 0, 2);
+  b.centre = Vec3(0.35, 0, 2);
+  b.axis_u = Vec3(0, 0, 1);  // a perpendicular neighbour, like two faces of a box
+  b.axis_v = Vec3(0, 1, 0);
   const SE3 T = motionOf(0.02, 0.0, 0.01, 0.0, 1.0, 0.0);
   const PlaneObservation oa = syntheticObservation(a, T, 0, {}, rng);
   double last = -1.0;
@@ -93,6 +86,13 @@ TEST(MotionDiscrepancy, IsSmallForOneMotionAndGrowsWithTheDifference) {
       EXPECT_GT(d.f, 36.6);
     }
     EXPECT_LE(d.f, d.cross);
+    // translationDetectionPower bounds f for a translated neighbour: f ~ dx^T P dx >= dx^2 power
+    // (noise aside).
+    if (dx > 0.0) {
+      const double power = translationDetectionPower(m[0], m[1]);
+      EXPECT_GT(power, 0.0);
+      EXPECT_GT(d.shared, 0.5 * dx * dx * power) << dx;
+    }
     EXPECT_GT(d.f, last);
     last = d.f;
   }
@@ -132,21 +132,6 @@ TEST(SmoothnessWeight, IsBOnlyAsFarAsTheTestCouldSeeTheReferenceMotion) {
   EXPECT_LT(smoothnessWeight(1.0, strong, weak, 0.05, lambda_2),
             smoothnessWeight(1.0, strong, weak, 0.2, lambda_2));
   EXPECT_DOUBLE_EQ(smoothnessWeight(0.6, strong, weak, 10.0, lambda_2), 0.6);
-}
-
-TEST(TranslationDetectionPower, BoundsTheDiscrepancyOfATranslatedNeighbour) {
-  // f of two planes whose motions differ by d is about d^T P d >= d^2 power (noise aside).
-  std::mt19937 rng(5);
-  const PlaneMotionOptions opt;
-  const auto [a, b] = twoFacesOfABox();
-  const SE3 T = motionOf(0.02, 0.0, 0.01, 0.0, 1.0, 0.0);
-  const PlaneObservation oa = syntheticObservation(a, T, 0, {}, rng);
-  const double d = 0.02;
-  const PlaneObservation ob = syntheticObservation(b, motionOf(d, 0, 0, 0, 0, 0) * T, 1, {}, rng);
-  const std::vector<PlaneMotion> m = estimatePlaneMotions({oa, ob}, opt);
-  const double power = translationDetectionPower(m[0], m[1]);
-  ASSERT_GT(power, 0.0);
-  EXPECT_GT(motionDiscrepancy(oa, m[0], ob, m[1], opt).shared, 0.5 * d * d * power);
 }
 
 TEST(MotionDiscrepancy, LeavesOutTheSideEvaluatedAtAWeakMotion) {

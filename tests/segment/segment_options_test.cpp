@@ -5,6 +5,9 @@
 
 #include <cmath>
 #include <fstream>
+#include <functional>
+#include <utility>
+#include <vector>
 
 #include "slam/core/error.h"
 #include "tests/testing/test_data.h"
@@ -34,41 +37,29 @@ TEST(SegmentOptions, PixelSizesScaleWithTheImage) {
 }
 
 TEST(SegmentOptions, InvalidValuesAreRejectedByName) {
-  auto expectInvalid = [](SegmentOptions o, const std::string& field) {
+  // Each case breaks one field of the defaults; the error must name it.
+  const std::vector<std::pair<std::string, std::function<void(SegmentOptions&)>>> cases = {
+      {"block_size", [](SegmentOptions& o) { o.block_size = 1; }},
+      {"mse_eps_merge", [](SegmentOptions& o) { o.mse_eps_merge = -1; }},
+      {"merge_max_angle_deg", [](SegmentOptions& o) { o.merge_max_angle_deg = 200; }},
+      {"merge_angle_min_conditioning",
+       [](SegmentOptions& o) { o.merge_angle_min_conditioning = -1; }},
+      {"flat_sample_step", [](SegmentOptions& o) { o.flat_sample_step = 0; }},
+      {"flat_min_bulge", [](SegmentOptions& o) { o.flat_min_bulge = -0.001; }},
+      {"init_depth_far", [](SegmentOptions& o) { o.init_depth_far = 0.1; }},
+      {"superpixel_downsample", [](SegmentOptions& o) { o.superpixel_downsample = 20; }},
+      {"refine_eps", [](SegmentOptions& o) { o.refine_eps = std::nan(""); }},
+  };
+  for (const auto& [field, breakIt] : cases) {
+    SegmentOptions o;
+    breakIt(o);
     try {
       o.validate();
       ADD_FAILURE() << field << " accepted";
     } catch (const core::ParameterError& e) {
       EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
     }
-  };
-  SegmentOptions o;
-  o.block_size = 1;
-  expectInvalid(o, "block_size");
-  o = {};
-  o.mse_eps_merge = -1;
-  expectInvalid(o, "mse_eps_merge");
-  o = {};
-  o.merge_max_angle_deg = 200;
-  expectInvalid(o, "merge_max_angle_deg");
-  o = {};
-  o.merge_angle_min_conditioning = -1;
-  expectInvalid(o, "merge_angle_min_conditioning");
-  o = {};
-  o.flat_sample_step = 0;
-  expectInvalid(o, "flat_sample_step");
-  o = {};
-  o.flat_min_bulge = -0.001;
-  expectInvalid(o, "flat_min_bulge");
-  o = {};
-  o.init_depth_far = 0.1;
-  expectInvalid(o, "init_depth_far");
-  o = {};
-  o.superpixel_downsample = 20;
-  expectInvalid(o, "superpixel_downsample");
-  o = {};
-  o.refine_eps = std::nan("");
-  expectInvalid(o, "refine_eps");
+  }
 }
 
 TEST(SegmentOptions, YamlOverridesAndUnknownKeys) {

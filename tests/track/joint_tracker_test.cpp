@@ -67,6 +67,14 @@ std::string report(const testing::TrackCase& c, const TrackResult& r) {
   return s;
 }
 
+// The case's input with its stage-4 priors and the true camera motion as the odometry prior.
+TrackInput inputWithTruePrior(const testing::TrackCase& c) {
+  TrackInput in = c.input();
+  in.priors = c.priors();
+  in.odometry = c.pair.cameraMotion();
+  return in;
+}
+
 // Every plane of at least `min_pixels` on box 1 dynamic, every one on the room static.
 void expectBoxDynamicRoomStatic(const testing::TrackCase& c, const TrackResult& r,
                                 int min_pixels = 0) {
@@ -203,9 +211,7 @@ TEST(JointTracker, PixelGammaMatchesGammaPerSegment) {
 
 TEST(JointTracker, StaticShareIsThePixelShareOfStaticSegments) {
   const testing::TrackCase& c = bigBoxCase();
-  TrackInput in = c.input();
-  in.priors = c.priors();
-  in.odometry = c.pair.cameraMotion();
+  TrackInput in = inputWithTruePrior(c);
   const TrackResult r = JointTracker().track(in);
   ASSERT_TRUE(r.valid);
   // Box pixels are dynamic: the static share is about the background's share.
@@ -244,9 +250,7 @@ TEST(JointTracker, ReliableAgreementRewardKeepsNoisyStaticStaticAndFindsTheBox) 
   o.reliable_agreement_reward = 1.0;
   {
     const testing::TrackCase c = noisyStaticCase();
-    TrackInput in = c.input();
-    in.priors = c.priors();
-    in.odometry = c.pair.cameraMotion();
+    TrackInput in = inputWithTruePrior(c);
     const TrackResult r = JointTracker(o).track(in);
     ASSERT_TRUE(r.valid) << r.message;
     EXPECT_GE(r.static_share, 0.95) << report(c, r);
@@ -259,9 +263,7 @@ TEST(JointTracker, ReliableAgreementRewardKeepsNoisyStaticStaticAndFindsTheBox) 
   }
   {
     const testing::TrackCase& c = bigBoxCase();
-    TrackInput in = c.input();
-    in.priors = c.priors();
-    in.odometry = c.pair.cameraMotion();
+    TrackInput in = inputWithTruePrior(c);
     const TrackResult r = JointTracker(o).track(in);
     ASSERT_TRUE(r.valid) << r.message;
     expectBoxDynamicRoomStatic(c, r);
@@ -275,9 +277,7 @@ TEST(JointTracker, PlaneHistoryTermKeepsStillPlanesStaticAndMarksMovedOnesDynami
   TrackOptions o = tuned();
   o.history_weight = 1.0;
   const testing::TrackCase c = noisyStaticCase();
-  TrackInput in = c.input();
-  in.priors = c.priors();
-  in.odometry = c.pair.cameraMotion();
+  TrackInput in = inputWithTruePrior(c);
   const size_t P = c.seg.planes.size();
   in.priors.history_frames.assign(P, o.history_window);
   in.priors.history_d2.assign(P, 1.8);
@@ -307,9 +307,7 @@ TEST(JointTracker, PlaneHistoryTermKeepsStillPlanesStaticAndMarksMovedOnesDynami
 // when the decay is 0, and moving every gamma in its direction when on.
 TEST(JointTracker, CarriedEvidenceIsReturnedAndShiftsGammaOnlyWhenOn) {
   const testing::TrackCase& c = bigBoxCase();
-  TrackInput in = c.input();
-  in.priors = c.priors();
-  in.odometry = c.pair.cameraMotion();
+  TrackInput in = inputWithTruePrior(c);
   TrackOptions o = tuned();
   o.temporal_decay = 0.0;
   const TrackResult base = JointTracker(o).track(in);
@@ -399,7 +397,7 @@ TEST(JointTracker, InitialFromBodiesStartsAtTheBestBodyPrior) {
   o.initial_from_bodies = true;
   const TrackResult r = JointTracker(o).track(in);
   ASSERT_TRUE(r.valid) << r.message;
-  EXPECT_EQ(r.initial_candidate, 0);
+  EXPECT_TRUE(r.started_at_body_prior);
   EXPECT_LT(translationError(r.T_prev_cur, truth), 0.001) << report(c, r);
   EXPECT_GT(r.static_share, 0.97) << report(c, r);
   // The odometry prior at the far start: the body is ~3 scaled units (1 cm, 1.5 deg) away, outside
@@ -407,14 +405,14 @@ TEST(JointTracker, InitialFromBodiesStartsAtTheBestBodyPrior) {
   in.odometry = in.initial;
   o.initial_prior_gate = 0.6;
   const TrackResult g = JointTracker(o).track(in);
-  EXPECT_EQ(g.initial_candidate, -1);
+  EXPECT_FALSE(g.started_at_body_prior);
   // A motion model standing in for odometry gates nothing.
   in.odometry_measured = false;
-  EXPECT_EQ(JointTracker(o).track(in).initial_candidate, 0);
+  EXPECT_TRUE(JointTracker(o).track(in).started_at_body_prior);
   in.odometry_measured = true;
   o.initial_from_bodies = false;
   const TrackResult off = JointTracker(o).track(in);
-  EXPECT_EQ(off.initial_candidate, -1);
+  EXPECT_FALSE(off.started_at_body_prior);
   EXPECT_TRUE(off.T_prev_cur.matrix() == g.T_prev_cur.matrix());
 }
 
@@ -439,9 +437,7 @@ TEST(JointTracker, RatioGateDropsAStaticBodysBiasedPriorButKeepsTheBox) {
   EXPECT_LT(translationError(gated.T_prev_cur, c.pair.cameraMotion()), 0.003) << report(c, gated);
 
   const testing::TrackCase& b = bigBoxCase();
-  TrackInput bin = b.input();
-  bin.priors = b.priors();
-  bin.odometry = b.pair.cameraMotion();
+  TrackInput bin = inputWithTruePrior(b);
   const TrackResult box = JointTracker(o).track(bin);
   ASSERT_TRUE(box.valid) << box.message;
   expectBoxDynamicRoomStatic(b, box);
