@@ -165,8 +165,9 @@ std::optional<core::SE3> selectInitialMotion(const TrackInput& in,
     if (i > 0) computeResiduals(px, in.prev->level(l), cand[i], o, r);
     double cost = 0;
     for (size_t k = 0; k < r.photometric.size(); ++k) {
-      cost += std::isnan(r.photometric[k]) ? missing : cauchy(r.photometric[k], c);
-      cost += std::isnan(r.geometric[k]) ? missing : cauchy(r.geometric[k], c);
+      const float a = r.photometric[k], g = r.geometric[k];
+      cost +=
+          cauchyPair(a, g, c) + (std::isnan(a) ? missing : 0.0) + (std::isnan(g) ? missing : 0.0);
     }
     if (cost < best_cost) best_cost = cost, best = i;
   }
@@ -399,11 +400,10 @@ TrackResult JointTracker::track(const TrackInput& in) {
         if (std::isnan(a) && std::isnan(b)) continue;
         const int sgi = px.segment[q];
         const double gk = (G && sgi >= 0) ? gamma[static_cast<size_t>(sgi)] : 1.0;
-        F_sum += gk * ((std::isnan(a) ? 0.0 : cauchy(a, c)) + (std::isnan(b) ? 0.0 : cauchy(b, c)));
+        F_sum += gk * cauchyPair(a, b, c);
         F_w += gk;
-        const double EI = std::isnan(a) ? 0.0 : cauchy(a * px.evidence_I[q], c_e);
-        const double ED = std::isnan(b) ? 0.0 : cauchy(b * px.evidence_D[q], c_e);
-        const double E = EI + ED;
+        const float aI = a * px.evidence_I[q], bD = b * px.evidence_D[q];  // NaN stays NaN
+        const double E = cauchyPair(aI, bD, c_e);
         E_sum += E;
         ++E_n;
         if (sgi >= 0 && sgi < nseg) {
@@ -418,9 +418,12 @@ TrackResult JointTracker::track(const TrackInput& in) {
           const bool useD = !std::isnan(b) && !std::isnan(bb);
           if (useI || useD) {
             const size_t si = static_cast<size_t>(sgi);
-            seg_sum_t[si] += (useI ? EI : 0.0) + (useD ? ED : 0.0);
-            seg_sum_b[si] += (useI ? cauchy(ab * px.evidence_I[q], c_e) : 0.0) +
-                             (useD ? cauchy(bb * px.evidence_D[q], c_e) : 0.0);
+            const float nan = std::numeric_limits<float>::quiet_NaN();
+            // (Most pixels use both types under both motions: E is then the xi_c side.)
+            const bool same = useI == !std::isnan(a) && useD == !std::isnan(b);
+            seg_sum_t[si] += same ? E : cauchyPair(useI ? aI : nan, useD ? bD : nan, c_e);
+            seg_sum_b[si] += cauchyPair(useI ? ab * px.evidence_I[q] : nan,
+                                        useD ? bb * px.evidence_D[q] : nan, c_e);
             seg_cnt_b[si] += 1.0;
           }
         }

@@ -88,6 +88,23 @@ void expectBoxDynamicRoomStatic(const testing::TrackCase& c, const TrackResult& 
   }
 }
 
+// The pixel loops use one logarithm for a pixel's two residuals; it must be the sum of the two
+// single costs (up to rounding), a missing (NaN) residual adding nothing, at any scale.
+TEST(CauchyPair, EqualsTheSumOfTheTwoCostsAndIgnoresMissingResiduals) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (double c : {1e-3, 0.05, 0.5, 3.0}) {
+    for (double r1 : {0.0, 1e-6, -0.02, 0.3, -2.5, 40.0}) {
+      for (double r2 : {0.0, 3e-7, 0.01, -1.0, 7.0}) {
+        const double want = cauchy(r1, c) + cauchy(r2, c);
+        EXPECT_NEAR(cauchyPair(r1, r2, c), want, 1e-14 * c * c + 1e-12 * want) << r1 << " " << r2;
+      }
+      EXPECT_NEAR(cauchyPair(r1, nan, c), cauchy(r1, c), 1e-14 * c * c + 1e-12 * cauchy(r1, c));
+      EXPECT_NEAR(cauchyPair(nan, r1, c), cauchy(r1, c), 1e-14 * c * c + 1e-12 * cauchy(r1, c));
+    }
+    EXPECT_EQ(cauchyPair(nan, nan, c), 0.0);
+  }
+}
+
 TEST(JointTracker, StaticSceneDenseStaticRecoversTheCameraMotion) {
   const testing::TrackCase& c = staticCase();
   TrackOptions o;
