@@ -10,9 +10,6 @@ namespace tessera::track {
 
 namespace {
 
-// Fixed stripe count: independent of the thread count, so the reduction order never changes.
-constexpr int kStripes = 16;
-
 struct Warp {
   float r[9];
   float t[3];
@@ -133,72 +130,76 @@ struct Accumulator {
   }
 };
 
-template <typename Body>
-void forStripes(int n, Body body) {
-  cv::parallel_for_(cv::Range(0, kStripes), [&](const cv::Range& r) {
-    for (int s = r.start; s < r.end; ++s) {
-      const int begin = static_cast<int>(static_cast<long long>(n) * s / kStripes);
-      const int end = static_cast<int>(static_cast<long long>(n) * (s + 1) / kStripes);
-      body(s, begin, end);
-    }
-  });
-}
-
 }  // namespace
 
 LevelPixels collectPixels(const PyramidLevel& prev, const PyramidLevel& cur, const cv::Mat& labels,
                           bool require_segment, const TrackOptions& o) {
-  LevelPixels px;
   const int w = cur.depth.cols, h = cur.depth.rows;
-  const size_t cap = static_cast<size_t>(cur.valid);
-  px.x.reserve(cap);
-  px.y.reserve(cap);
-  px.z.reserve(cap);
-  px.intensity.reserve(cap);
-  px.w_I.reserve(cap);
-  px.w_D.reserve(cap);
-  px.evidence_I.reserve(cap);
-  px.evidence_D.reserve(cap);
-  px.segment.reserve(cap);
+  auto label = [&](int v) { return labels.empty() ? nullptr : labels.ptr<int>(v); };
+  auto kept = [&](float z, const int* lab, int u) {
+    return z > 0.0f && !(require_segment && (lab ? lab[u] : -1) < 0);
+  };
+  // Two passes over fixed row stripes: count, then fill each stripe's slice, so the pixel order
+  // is the row-major order whatever the thread count.
+  std::vector<size_t> first(static_cast<size_t>(kStripes) + 1, 0);
+  forEachStripe(h, [&](int s, int v0, int v1) {
+    size_t n = 0;
+    for (int v = v0; v < v1; ++v) {
+      const float* z = cur.depth.ptr<float>(v);
+      const int* lab = label(v);
+      for (int u = 0; u < w; ++u) n += kept(z[u], lab, u) ? 1 : 0;
+    }
+    first[static_cast<size_t>(s) + 1] = n;
+  });
+  for (size_t s = 1; s < first.size(); ++s) first[s] += first[s - 1];
+  const size_t total = first.back();
+  LevelPixels px;
+  for (std::vector<float>* v :
+       {&px.x, &px.y, &px.z, &px.intensity, &px.w_I, &px.w_D, &px.evidence_I, &px.evidence_D}) {
+    v->resize(total);
+  }
+  px.segment.resize(total);
   const core::Intrinsics& K = cur.K;
   const double s2I = o.intensity_sigma * o.intensity_sigma;
-  for (int v = 0; v < h; ++v) {
-    const float* z = cur.depth.ptr<float>(v);
-    const float* I = cur.grey.ptr<float>(v);
-    const float* gx = cur.grey_dx.ptr<float>(v);
-    const float* gy = cur.grey_dy.ptr<float>(v);
-    const float* zx = cur.depth_dx.ptr<float>(v);
-    const float* zy = cur.depth_dy.ptr<float>(v);
-    const float* Ip = prev.grey.ptr<float>(v);
-    const float* zp = prev.depth.ptr<float>(v);
-    const int* lab = labels.empty() ? nullptr : labels.ptr<int>(v);
-    for (int u = 0; u < w; ++u) {
-      if (z[u] <= 0.0f) continue;
-      const int seg = lab ? lab[u] : -1;
-      if (require_segment && seg < 0) continue;
-      const double d = z[u];
-      const double sz =
-          o.depth_noise_a + o.depth_noise_b * (d - o.depth_noise_z0) * (d - o.depth_noise_z0);
-      const double dI = static_cast<double>(I[u]) - Ip[u];
-      const double noiseI = s2I + o.intensity_grad_weight * (gx[u] * gx[u] + gy[u] * gy[u]);
-      const double varI = noiseI + o.intensity_temporal_weight * dI * dI;
-      const double noiseD = sz * sz + o.depth_grad_weight * (zx[u] * zx[u] + zy[u] * zy[u]);
-      double varD = noiseD;
-      if (zp[u] > 0.0f) {
-        const double dD = d - zp[u];
-        varD += o.depth_temporal_weight * dD * dD;
+  forEachStripe(h, [&](int s, int v0, int v1) {
+    size_t k = first[static_cast<size_t>(s)];
+    for (int v = v0; v < v1; ++v) {
+      const float* z = cur.depth.ptr<float>(v);
+      const float* I = cur.grey.ptr<float>(v);
+      const float* gx = cur.grey_dx.ptr<float>(v);
+      const float* gy = cur.grey_dy.ptr<float>(v);
+      const float* zx = cur.depth_dx.ptr<float>(v);
+      const float* zy = cur.depth_dy.ptr<float>(v);
+      const float* Ip = prev.grey.ptr<float>(v);
+      const float* zp = prev.depth.ptr<float>(v);
+      const int* lab = label(v);
+      for (int u = 0; u < w; ++u) {
+        if (!kept(z[u], lab, u)) continue;
+        const double d = z[u];
+        const double sz =
+            o.depth_noise_a + o.depth_noise_b * (d - o.depth_noise_z0) * (d - o.depth_noise_z0);
+        const double dI = static_cast<double>(I[u]) - Ip[u];
+        const double noiseI = s2I + o.intensity_grad_weight * (gx[u] * gx[u] + gy[u] * gy[u]);
+        const double varI = noiseI + o.intensity_temporal_weight * dI * dI;
+        const double noiseD = sz * sz + o.depth_grad_weight * (zx[u] * zx[u] + zy[u] * zy[u]);
+        double varD = noiseD;
+        if (zp[u] > 0.0f) {
+          const double dD = d - zp[u];
+          varD += o.depth_temporal_weight * dD * dD;
+        }
+        px.evidence_I[k] = static_cast<float>(std::sqrt(varI / noiseI));
+        px.evidence_D[k] = static_cast<float>(std::sqrt(varD / noiseD));
+        px.x[k] = static_cast<float>((u - K.cx) * d / K.fx);
+        px.y[k] = static_cast<float>((v - K.cy) * d / K.fy);
+        px.z[k] = static_cast<float>(d);
+        px.intensity[k] = I[u];
+        px.w_I[k] = static_cast<float>(1.0 / std::sqrt(varI));
+        px.w_D[k] = static_cast<float>(1.0 / std::sqrt(varD));
+        px.segment[k] = lab ? lab[u] : -1;
+        ++k;
       }
-      px.evidence_I.push_back(static_cast<float>(std::sqrt(varI / noiseI)));
-      px.evidence_D.push_back(static_cast<float>(std::sqrt(varD / noiseD)));
-      px.x.push_back(static_cast<float>((u - K.cx) * d / K.fx));
-      px.y.push_back(static_cast<float>((v - K.cy) * d / K.fy));
-      px.z.push_back(static_cast<float>(d));
-      px.intensity.push_back(I[u]);
-      px.w_I.push_back(static_cast<float>(1.0 / std::sqrt(varI)));
-      px.w_D.push_back(static_cast<float>(1.0 / std::sqrt(varD)));
-      px.segment.push_back(seg);
     }
-  }
+  });
   return px;
 }
 
@@ -214,7 +215,7 @@ void residualPass(const LevelPixels& px, const PyramidLevel& prev, const TrackOp
   const float alpha = static_cast<float>(o.photometric_weight);
   const float ma = static_cast<float>(o.depth_merge_abs),
               mr = static_cast<float>(o.depth_merge_rel);
-  forStripes(n, [&](int, int begin, int end) {
+  forEachStripe(n, [&](int, int begin, int end) {
     PixelEval e;
     for (int k = begin; k < end; ++k) {
       const Warp* W = warpOf(k);
@@ -272,7 +273,7 @@ NormalEquations normalEquations(const LevelPixels& px, const PyramidLevel& prev,
   const float ma = static_cast<float>(o.depth_merge_abs),
               mr = static_cast<float>(o.depth_merge_rel);
   const double ic2 = 1.0 / (c * c);
-  forStripes(n, [&](int s, int begin, int end) {
+  forEachStripe(n, [&](int s, int begin, int end) {
     Accumulator& a = acc[static_cast<size_t>(s)];
     PixelEval e;
     for (int k = begin; k < end; ++k) {

@@ -8,6 +8,7 @@
 // stripe order afterwards: the sums are bitwise identical for any thread count.
 #include <cmath>
 #include <opencv2/core.hpp>
+#include <opencv2/core/utility.hpp>
 #include <optional>
 #include <vector>
 
@@ -63,6 +64,22 @@ struct NormalEquations {
 NormalEquations normalEquations(const LevelPixels& px, const PyramidLevel& prev, const core::SE3& T,
                                 double c, const std::vector<double>& gamma, const TrackOptions& o,
                                 Residuals* residuals = nullptr);
+
+/// Every pixel pass runs over this many fixed stripes (independent of the thread count), each
+/// with its own accumulators, reduced in stripe order: the same bits for any thread count.
+constexpr int kStripes = 16;
+
+/// body(stripe, begin, end) for the kStripes consecutive ranges of [0, n), in parallel.
+template <typename Body>
+void forEachStripe(int n, Body body) {
+  cv::parallel_for_(cv::Range(0, kStripes), [&](const cv::Range& r) {
+    for (int s = r.start; s < r.end; ++s) {
+      const int begin = static_cast<int>(static_cast<long long>(n) * s / kStripes);
+      const int end = static_cast<int>(static_cast<long long>(n) * (s + 1) / kStripes);
+      body(s, begin, end);
+    }
+  });
+}
 
 /// Cauchy F(r) = c^2/2 log(1 + (r/c)^2).
 inline double cauchy(double r, double c) {

@@ -24,6 +24,27 @@ constexpr int kMinLevelPixels = 60;
 // would otherwise give c = 0.
 constexpr double kMinCauchyScale = 1e-3;
 
+// One stripe's share of the per-pixel robust costs of an alternation (JointTracker::track).
+struct EvidenceSums {
+  EvidenceSums(size_t segments, size_t ratio_planes)
+      : seg_sum(segments),
+        seg_cnt(segments),
+        sum_t(ratio_planes),
+        sum_b(ratio_planes),
+        cnt_b(ratio_planes) {}
+  void reset() {
+    F_sum = F_w = E_sum = 0.0;
+    E_n = 0;
+    for (std::vector<double>* v : {&seg_sum, &seg_cnt, &sum_t, &sum_b, &cnt_b}) {
+      std::fill(v->begin(), v->end(), 0.0);
+    }
+  }
+  double F_sum = 0, F_w = 0, E_sum = 0;  // static-weighted R costs, evidence costs
+  int E_n = 0;
+  std::vector<double> seg_sum, seg_cnt;     // evidence per segment
+  std::vector<double> sum_t, sum_b, cnt_b;  // the ratio's two sides per plane
+};
+
 std::string sizeText(const cv::Size& s) {
   return std::to_string(s.width) + "x" + std::to_string(s.height);
 }
@@ -326,6 +347,8 @@ TrackResult JointTracker::track(const TrackInput& in) {
   const bool use_ratio = !body_T.empty();
   const size_t PR = use_ratio ? static_cast<size_t>(P) : 0;
   std::vector<double> seg_sum_b(PR), seg_sum_t(PR), seg_cnt_b(PR);
+  std::vector<EvidenceSums> stripe_sums(static_cast<size_t>(kStripes),
+                                        EvidenceSums(static_cast<size_t>(nseg), PR));
   auto staticShare = [&]() {
     if (!G) return 1.0;
     double s = 0;
@@ -387,45 +410,66 @@ TrackResult JointTracker::track(const TrackInput& in) {
           std::max(kMinCauchyScale, o.cauchy_c_factor * (abs_w > 0 ? abs_sum / abs_w : 0));
       const double c_e =
           std::max(kMinCauchyScale, o.cauchy_c_factor * (ev_n > 0 ? ev_sum / ev_n : 0));
+      // Robust costs per pixel, summed per stripe (fixed stripes: the same bits for any thread
+      // count) and reduced in stripe order.
+      forEachStripe(px.size(), [&](int s, int begin, int end) {
+        EvidenceSums& st = stripe_sums[static_cast<size_t>(s)];
+        st.reset();
+        for (int k = begin; k < end; ++k) {
+          const size_t q = static_cast<size_t>(k);
+          const float a = r.photometric[q], b = r.geometric[q];
+          if (std::isnan(a) && std::isnan(b)) continue;
+          const int sgi = px.segment[q];
+          const double gk = (G && sgi >= 0) ? gamma[static_cast<size_t>(sgi)] : 1.0;
+          st.F_sum += gk * cauchyPair(a, b, c);
+          st.F_w += gk;
+          const float aI = a * px.evidence_I[q], bD = b * px.evidence_D[q];  // NaN stays NaN
+          const double E = cauchyPair(aI, bD, c_e);
+          st.E_sum += E;
+          ++st.E_n;
+          if (sgi >= 0 && sgi < nseg) {
+            st.seg_sum[static_cast<size_t>(sgi)] += E;
+            st.seg_cnt[static_cast<size_t>(sgi)] += 1.0;
+          }
+          if (use_ratio && sgi >= 0 && sgi < P) {
+            // Both motions on the same residual types of the same pixel, so that a residual
+            // existing under one warp only (out of view, occlusion) does not decide.
+            const float ab = body_res.photometric[q], bb = body_res.geometric[q];
+            const bool useI = !std::isnan(a) && !std::isnan(ab);
+            const bool useD = !std::isnan(b) && !std::isnan(bb);
+            if (useI || useD) {
+              const size_t si = static_cast<size_t>(sgi);
+              const float nan = std::numeric_limits<float>::quiet_NaN();
+              // (Most pixels use both types under both motions: E is then the xi_c side.)
+              const bool same = useI == !std::isnan(a) && useD == !std::isnan(b);
+              st.sum_t[si] += same ? E : cauchyPair(useI ? aI : nan, useD ? bD : nan, c_e);
+              st.sum_b[si] += cauchyPair(useI ? ab * px.evidence_I[q] : nan,
+                                         useD ? bb * px.evidence_D[q] : nan, c_e);
+              st.cnt_b[si] += 1.0;
+            }
+          }
+        }
+      });
+      double F_sum = 0, F_w = 0, E_sum = 0;
+      int E_n = 0;
       std::fill(seg_sum.begin(), seg_sum.end(), 0.0);
       std::fill(seg_cnt.begin(), seg_cnt.end(), 0.0);
       std::fill(seg_sum_b.begin(), seg_sum_b.end(), 0.0);
       std::fill(seg_sum_t.begin(), seg_sum_t.end(), 0.0);
       std::fill(seg_cnt_b.begin(), seg_cnt_b.end(), 0.0);
-      double F_sum = 0, F_w = 0, E_sum = 0;
-      int E_n = 0;
-      for (int k = 0; k < px.size(); ++k) {
-        const size_t q = static_cast<size_t>(k);
-        const float a = r.photometric[q], b = r.geometric[q];
-        if (std::isnan(a) && std::isnan(b)) continue;
-        const int sgi = px.segment[q];
-        const double gk = (G && sgi >= 0) ? gamma[static_cast<size_t>(sgi)] : 1.0;
-        F_sum += gk * cauchyPair(a, b, c);
-        F_w += gk;
-        const float aI = a * px.evidence_I[q], bD = b * px.evidence_D[q];  // NaN stays NaN
-        const double E = cauchyPair(aI, bD, c_e);
-        E_sum += E;
-        ++E_n;
-        if (sgi >= 0 && sgi < nseg) {
-          seg_sum[static_cast<size_t>(sgi)] += E;
-          seg_cnt[static_cast<size_t>(sgi)] += 1.0;
+      for (const EvidenceSums& st : stripe_sums) {
+        F_sum += st.F_sum;
+        F_w += st.F_w;
+        E_sum += st.E_sum;
+        E_n += st.E_n;
+        for (size_t k = 0; k < seg_sum.size(); ++k) {
+          seg_sum[k] += st.seg_sum[k];
+          seg_cnt[k] += st.seg_cnt[k];
         }
-        if (use_ratio && sgi >= 0 && sgi < P) {
-          // Both motions on the same residual types of the same pixel, so that a residual
-          // existing under one warp only (out of view, occlusion) does not decide.
-          const float ab = body_res.photometric[q], bb = body_res.geometric[q];
-          const bool useI = !std::isnan(a) && !std::isnan(ab);
-          const bool useD = !std::isnan(b) && !std::isnan(bb);
-          if (useI || useD) {
-            const size_t si = static_cast<size_t>(sgi);
-            const float nan = std::numeric_limits<float>::quiet_NaN();
-            // (Most pixels use both types under both motions: E is then the xi_c side.)
-            const bool same = useI == !std::isnan(a) && useD == !std::isnan(b);
-            seg_sum_t[si] += same ? E : cauchyPair(useI ? aI : nan, useD ? bD : nan, c_e);
-            seg_sum_b[si] += cauchyPair(useI ? ab * px.evidence_I[q] : nan,
-                                        useD ? bb * px.evidence_D[q] : nan, c_e);
-            seg_cnt_b[si] += 1.0;
-          }
+        for (size_t k = 0; k < seg_sum_b.size(); ++k) {
+          seg_sum_t[k] += st.sum_t[k];
+          seg_sum_b[k] += st.sum_b[k];
+          seg_cnt_b[k] += st.cnt_b[k];
         }
       }
       // F^: the mean robust residual per static-weighted pixel, the unit of the G_p and H terms
