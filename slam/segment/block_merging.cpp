@@ -153,56 +153,10 @@ class Clusterer {
     return normal_[r];
   }
 
-  // The merge test on two roots: normals agree, the union's MSE is below T_mse at its depth, and
-  // the residual the union adds to its parts is explained by noise plus what a nearly flat real
-  // surface adds (SegmentOptions::merge_excess_*): PEAC's absolute test alone lets a person's
-  // torso (curvature radius 0.3-0.7 m) become a plane at 2-3 m, where the noise allowance of
-  // T_mse exceeds the torso's sagitta.
+  // The merge test on two roots (mergeAcceptable, with the roots' cached normals).
   bool acceptable(int a, int b, double& mse) {
-    if (normal(a).dot(normal(b)) < merge_cos_ && normalDetermined(a) && normalDetermined(b)) {
-      return false;
-    }
-    const PlaneMoments m = m_[a] + m_[b];
-    mse = m.planeMse();
-    const double z = m.sz / m.n;
-    if (mse > mseThreshold(z, o_.mse_sigma, o_.mse_eps_merge)) return false;
-    if (o_.merge_excess_noise_k < 0.0) return true;
-    // Small regions are left to T_mse: their excess is dominated by structured noise, and a
-    // refused candidate never comes back, so refusing early fragments flat surfaces.
-    if (std::min(m_[a].n, m_[b].n) < excess_min_pixels_) return true;
-    const double excess = m.n * mse - sse_[a] - sse_[b];
-    const double n_eff = m_[a].n * m_[b].n / m.n;
-    const double sigma = o_.mse_sigma * z * z + o_.mse_eps_init;
-    const double k = o_.merge_excess_noise_k;
-    const double noise = 3.0 * k * k * sigma * sigma;
-    const double floor = o_.merge_excess_rms + o_.merge_excess_rms_rel * z * z;
-    if (excess <= n_eff * floor * floor + noise) return true;
-    // The residual a curved surface adds grows with its curvature times the square of its extent
-    // across the curvature; the union's smaller in-plane variance measures that extent (a strip
-    // of a cylinder is narrow across its axis).
-    const double tau = floor + o_.merge_max_curvature * smallerInPlaneVariance(m, mse);
-    return excess <= n_eff * tau * tau + noise;
-  }
-
-  // SegmentOptions::merge_angle_min_conditioning: the in-plane spread of region r dominates
-  // its plane-fit residual, so its normal means something.
-  bool normalDetermined(int r) const {
-    const double min_ratio = o_.merge_angle_min_conditioning;
-    if (min_ratio <= 0.0) return true;
-    const double mse = sse_[r] / m_[r].n;
-    return smallerInPlaneVariance(m_[r], mse) >= min_ratio * mse;
-  }
-
-  // The middle eigenvalue of the union's covariance, given the smallest (lambda): the other two
-  // are the roots of x^2 - (trace - lambda) x + (M2 - lambda (trace - lambda)), M2 the sum of the
-  // principal 2x2 minors.
-  static double smallerInPlaneVariance(const PlaneMoments& m, double lambda) {
-    const core::Mat3 c = m.covariance();
-    const double t = c.trace() - lambda;
-    const double m2 = c(0, 0) * c(1, 1) - c(0, 1) * c(0, 1) + c(0, 0) * c(2, 2) -
-                      c(0, 2) * c(0, 2) + c(1, 1) * c(2, 2) - c(1, 2) * c(1, 2);
-    const double p = m2 - lambda * t;
-    return std::max(0.0, 0.5 * (t - std::sqrt(std::max(0.0, t * t - 4.0 * p))));
+    return mergeAcceptable(m_[a], sse_[a], normal(a), m_[b], sse_[b], normal(b), o_, merge_cos_,
+                           excess_min_pixels_, mse);
   }
 
   const BlockGrid& grid_;
@@ -218,6 +172,57 @@ class Clusterer {
 };
 
 }  // namespace
+
+// PEAC's merge test plus ours (block_merging.h).
+bool mergeAcceptable(const PlaneMoments& ma, double sse_a, const core::Vec3& na,
+                     const PlaneMoments& mb, double sse_b, const core::Vec3& nb,
+                     const SegmentOptions& o, double merge_cos, double excess_min_pixels,
+                     double& mse) {
+  if (na.dot(nb) < merge_cos && normalDetermined(ma, sse_a, o) && normalDetermined(mb, sse_b, o)) {
+    return false;
+  }
+  const PlaneMoments m = ma + mb;
+  mse = m.planeMse();
+  const double z = m.sz / m.n;
+  if (mse > mseThreshold(z, o.mse_sigma, o.mse_eps_merge)) return false;
+  if (o.merge_excess_noise_k < 0.0) return true;
+  // Small regions are left to T_mse: their excess is dominated by structured noise, and a
+  // refused candidate never comes back, so refusing early fragments flat surfaces.
+  if (std::min(ma.n, mb.n) < excess_min_pixels) return true;
+  const double excess = m.n * mse - sse_a - sse_b;
+  const double n_eff = ma.n * mb.n / m.n;
+  const double sigma = o.mse_sigma * z * z + o.mse_eps_init;
+  const double k = o.merge_excess_noise_k;
+  const double noise = 3.0 * k * k * sigma * sigma;
+  const double floor = o.merge_excess_rms + o.merge_excess_rms_rel * z * z;
+  if (excess <= n_eff * floor * floor + noise) return true;
+  // The residual a curved surface adds grows with its curvature times the square of its extent
+  // across the curvature; the union's smaller in-plane variance measures that extent (a strip
+  // of a cylinder is narrow across its axis).
+  const double tau = floor + o.merge_max_curvature * smallerInPlaneVariance(m, mse);
+  return excess <= n_eff * tau * tau + noise;
+}
+
+// SegmentOptions::merge_angle_min_conditioning: the in-plane spread of the region dominates its
+// plane-fit residual, so its normal means something.
+bool normalDetermined(const PlaneMoments& m, double sse, const SegmentOptions& o) {
+  const double min_ratio = o.merge_angle_min_conditioning;
+  if (min_ratio <= 0.0) return true;
+  const double mse = sse / m.n;
+  return smallerInPlaneVariance(m, mse) >= min_ratio * mse;
+}
+
+// The middle eigenvalue of the covariance, given the smallest (lambda): the other two are the
+// roots of x^2 - (trace - lambda) x + (M2 - lambda (trace - lambda)), M2 the sum of the
+// principal 2x2 minors.
+double smallerInPlaneVariance(const PlaneMoments& m, double lambda) {
+  const core::Mat3 c = m.covariance();
+  const double t = c.trace() - lambda;
+  const double m2 = c(0, 0) * c(1, 1) - c(0, 1) * c(0, 1) + c(0, 0) * c(2, 2) - c(0, 2) * c(0, 2) +
+                    c(1, 1) * c(2, 2) - c(1, 2) * c(1, 2);
+  const double p = m2 - lambda * t;
+  return std::max(0.0, 0.5 * (t - std::sqrt(std::max(0.0, t * t - 4.0 * p))));
+}
 
 BlockClustering clusterBlocks(const BlockGrid& grid, int min_pixels, const SegmentOptions& o,
                               MergeScratch* scratch) {

@@ -43,4 +43,23 @@ struct MergeScratch {
 BlockClustering clusterBlocks(const BlockGrid& grid, int min_pixels, const SegmentOptions& o,
                               MergeScratch* scratch = nullptr);
 
+/// The merge test of two regions (moments, sse = n x the region's own plane-fit MSE, plane
+/// normal): the normals agree within acos(merge_cos) unless one of them is not determined
+/// (SegmentOptions::merge_angle_min_conditioning), the union's MSE (returned in `mse`) is below
+/// T_mse at the union's depth, and the residual the union adds is explained by noise plus a
+/// nearly flat surface (SegmentOptions::merge_excess_*; regions below `excess_min_pixels` are
+/// left to T_mse). The agglomeration's test, also used to join occluded pieces of a plane.
+bool mergeAcceptable(const PlaneMoments& ma, double sse_a, const core::Vec3& na,
+                     const PlaneMoments& mb, double sse_b, const core::Vec3& nb,
+                     const SegmentOptions& o, double merge_cos, double excess_min_pixels,
+                     double& mse);
+
+/// Whether a region's normal is determined: its smaller in-plane variance is at least
+/// SegmentOptions::merge_angle_min_conditioning times its plane-fit MSE (sse / n).
+bool normalDetermined(const PlaneMoments& m, double sse, const SegmentOptions& o);
+
+/// The middle eigenvalue of the points' covariance (the smaller in-plane variance), given the
+/// smallest `lambda` (the plane-fit MSE), m^2.
+double smallerInPlaneVariance(const PlaneMoments& m, double lambda);
+
 }  // namespace tessera::segment

@@ -4,6 +4,7 @@
 
 #include "slam/segment/block_grid.h"
 #include "slam/segment/block_merging.h"
+#include "slam/segment/occluded_planes.h"
 #include "slam/segment/plane_flatness.h"
 #include "slam/segment/plane_fragments.h"
 #include "slam/segment/plane_growing.h"
@@ -74,6 +75,7 @@ void PlaneExtractor::extract(const OrganizedCloud& cloud, PlaneExtraction& r) {
   fragments_.piece_of.swap(growth_.failed);
   absorbPlaneFragments(cloud, grid_, refined_, o.planeFragmentMaxPixelsFor(w, h), &fragments_);
   fragments_.piece_of.swap(growth_.failed);
+  joinOccludedPlanes(cloud, o, refined_);
   r.planes = finalizePlanes(refined_, min_pixels, o.parallel);
   dropCurvedPlanes(cloud, o, r.planes, refined_.labels);
   r.labels = refined_.labels;

@@ -7,7 +7,8 @@
 //      merged while that MSE stays below T_mse(z) and the normals agree where they are
 //      determined (block_merging.h);
 //   3. regions with at least min_plane_pixels become planes; their boundaries are refined at
-//      pixel level and the planes re-fitted on the refined pixels (plane_refinement.h);
+//      pixel level; pieces of one plane split by an occluder are joined (occluded_planes.h);
+//      the planes are re-fitted on the refined pixels (plane_refinement.h);
 //   4. planes whose residual is a curved bulge (a person, a bin) are dropped (plane_flatness.h).
 //
 //   const segment::PlaneExtraction r = segment::extractPlanes(depth, K);

@@ -7,8 +7,8 @@
 #include <functional>
 #include <map>
 
-#include "slam/core/yaml_options.h"
 #include "slam/core/error.h"
+#include "slam/core/yaml_options.h"
 
 namespace tessera::segment {
 
@@ -69,6 +69,8 @@ const std::map<std::string, Setter>& setters() {
       {"flat_max_curvature", field(&SegmentOptions::flat_max_curvature)},
       {"flat_min_bulge", field(&SegmentOptions::flat_min_bulge)},
       {"flat_sample_step", field(&SegmentOptions::flat_sample_step)},
+      {"join_occluded_planes", field(&SegmentOptions::join_occluded_planes)},
+      {"join_max_behind_share", field(&SegmentOptions::join_max_behind_share)},
       {"merge_excess_rms", field(&SegmentOptions::merge_excess_rms)},
       {"merge_excess_rms_rel", field(&SegmentOptions::merge_excess_rms_rel)},
       {"merge_max_curvature", field(&SegmentOptions::merge_max_curvature)},
@@ -121,6 +123,9 @@ void SegmentOptions::validate() const {
   requireNonNegative(merge_angle_min_conditioning, "merge_angle_min_conditioning");
   requireNonNegative(flat_max_curvature, "flat_max_curvature");
   requireNonNegative(flat_min_bulge, "flat_min_bulge");
+  if (!(join_max_behind_share >= 0.0 && join_max_behind_share <= 1.0)) {
+    throw core::ParameterError("SegmentOptions.join_max_behind_share must be in [0, 1]");
+  }
   requireNonNegative(merge_excess_rms, "merge_excess_rms");
   requireNonNegative(merge_excess_rms_rel, "merge_excess_rms_rel");
   requireNonNegative(merge_max_curvature, "merge_max_curvature");
@@ -165,7 +170,8 @@ void SegmentOptions::validate() const {
 
 SegmentOptions SegmentOptions::fromYaml(const std::string& path) {
   SegmentOptions o;
-  core::applyYamlFields(path, core::loadYamlMap(path, "SegmentOptions"), setters(), "SegmentOptions", o);
+  core::applyYamlFields(path, core::loadYamlMap(path, "SegmentOptions"), setters(),
+                        "SegmentOptions", o);
   core::validateLoaded(path, o);
   return o;
 }

@@ -102,6 +102,16 @@ struct SegmentOptions {
   double flat_min_bulge = 0.003;
   /// The quadric is fitted on every n-th row and column (VGA; scaled like block_size).
   int flat_sample_step = 2;
+  /// Join occluded pieces of one plane (occluded_planes.h, ours): two refined regions that are
+  /// not adjacent become one plane when their union passes the merge test (with the excess part
+  /// at k = 3 even while merge_excess_noise_k is off) and the pixels on the line between their
+  /// centroids are in front of the joint plane or on it. A box face behind a person, a wall on
+  /// both sides of a box, a floor cut by an object: one surface, one plane, one motion.
+  bool join_occluded_planes = true;
+  /// ... refused when more than this share of the pixels between the pieces that have depth lie
+  /// behind the joint plane (3 sigma(z) of T_mse beyond it): background seen through a gap, so
+  /// two surfaces (two stacks with flush fronts), not one behind an occluder.
+  double join_max_behind_share = 0.05;
 
   // ---- Planes: pixel-level refinement ----------------------------------------------------------
   /// Pixels of boundary and rejected blocks join an adjacent plane if their point-to-plane
