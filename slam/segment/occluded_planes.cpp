@@ -169,7 +169,7 @@ std::vector<cv::Rect> regionBoxes(const cv::Mat& labels, int regions) {
 
 int joinOccludedPlanes(const OrganizedCloud& cloud, const SegmentOptions& o,
                        RefinedLabels& refined) {
-  if (!o.join_occluded_planes) return 0;
+  if (!o.join_occluded_planes || cloud.width() < 2 || cloud.height() < 2) return 0;
   std::vector<PlaneMoments>& m = refined.moments;
   const int R = static_cast<int>(m.size());
   if (R < 2) return 0;

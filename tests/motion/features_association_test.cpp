@@ -241,7 +241,9 @@ TEST_F(MotionFixture, PlaneAssociationFollowsSurfaces) {
         EXPECT_GT(a.jaccard[c], 0.5);
       }
     }
-    EXPECT_GE(possible, 5);
+    // Four surfaces in view, one plane each: the surface a box cuts in two is one plane since
+    // the occluded-pieces join (SegmentOptions::join_occluded_planes; five planes without).
+    EXPECT_GE(possible, 4);
     EXPECT_EQ(matched, possible) << "prior " << with_prior;
   }
 }
