@@ -190,9 +190,9 @@ int joinOccludedPlanes(const OrganizedCloud& cloud, const SegmentOptions& o,
     normal[k] = m[k].normal(mse);
   };
   for (int i = 0; i < R; ++i) refit(i);
-  // The refinement leaves 1-3 px seams between planes at VGA (SegmentOptions::seam_*): pieces
-  // closer than this touch.
-  const int seam_px = std::max(2, static_cast<int>(std::lround(4.0 * cloud.width() / 640.0)));
+  // The refinement leaves 1-3 px seams between planes at VGA: pieces as close as the plane
+  // graph's bridge across such seams (plane_graph_max_pixel_gap, 4 px at VGA) touch.
+  const int seam_px = o.planeGraphGapFor(cloud.width());
   std::vector<cv::Rect> boxes;  // per region, computed at the first candidate
   int joins = 0;
   for (int i = 0; i < R; ++i) {
