@@ -43,16 +43,22 @@ void requireAngle(double deg, const char* name) {
   }
 }
 
-// Field name -> setter, shared by fromYaml (one place lists every field).
-using Setter = std::function<void(SegmentOptions&, const YAML::Node&)>;
+// Field name -> (YAML setter, JSON getter), shared by fromYaml and toJson (one place lists
+// every field, so none is readable but unrecorded or the other way round).
+struct Field {
+  std::function<void(SegmentOptions&, const YAML::Node&)> set;
+  std::function<nlohmann::ordered_json(const SegmentOptions&)> get;
+  void operator()(SegmentOptions& o, const YAML::Node& n) const { set(o, n); }
+};
 
 template <typename T>
-Setter field(T SegmentOptions::*member) {
-  return [member](SegmentOptions& o, const YAML::Node& n) { o.*member = n.as<T>(); };
+Field field(T SegmentOptions::*member) {
+  return {[member](SegmentOptions& o, const YAML::Node& n) { o.*member = n.as<T>(); },
+          [member](const SegmentOptions& o) { return nlohmann::ordered_json(o.*member); }};
 }
 
-const std::map<std::string, Setter>& setters() {
-  static const std::map<std::string, Setter> m = {
+const std::map<std::string, Field>& setters() {
+  static const std::map<std::string, Field> m = {
       {"block_size", field(&SegmentOptions::block_size)},
       {"block_max_invalid_fraction", field(&SegmentOptions::block_max_invalid_fraction)},
       {"discontinuity_alpha", field(&SegmentOptions::discontinuity_alpha)},
@@ -166,6 +172,12 @@ void SegmentOptions::validate() const {
   if (plane_graph_min_border < 1) {
     throw core::ParameterError("SegmentOptions.plane_graph_min_border must be >= 1");
   }
+}
+
+nlohmann::ordered_json SegmentOptions::toJson() const {
+  nlohmann::ordered_json j;
+  for (const auto& [name, f] : setters()) j[name] = f.get(*this);
+  return j;
 }
 
 SegmentOptions SegmentOptions::fromYaml(const std::string& path) {

@@ -3,6 +3,7 @@
 // stage. Plane defaults are PEAC's (Feng, Taguchi, Kamat, ICRA 2014) converted from millimetres
 // to metres; sizes in pixels are given at VGA (640x480) and scaled with the image (see the
 // *For(width, height) helpers), so a QVGA frame gets 5x5 blocks and 750 px minimum support.
+#include <nlohmann/json.hpp>
 #include <string>
 
 namespace tessera::segment {
@@ -183,6 +184,9 @@ struct SegmentOptions {
   /// Reads overrides from a YAML file (a map of the field names above; unknown keys are an
   /// error so typos do not go unnoticed). Throws core::InputError naming the file and key.
   static SegmentOptions fromYaml(const std::string& path);
+  /// Every field by its YAML name (the table fromYaml reads, so each field is in both);
+  /// toJson().dump() reads back through fromYaml.
+  nlohmann::ordered_json toJson() const;
 
   // Scaled pixel sizes for an image of width x height (reference VGA 640x480).
   int blockSizeFor(int width) const;

@@ -10,9 +10,9 @@
 #include <functional>
 #include <vector>
 
-#include "slam/core/yaml_options.h"
 #include "slam/core/atomic_file.h"
 #include "slam/core/error.h"
+#include "slam/core/yaml_options.h"
 
 namespace tessera::system {
 
@@ -128,45 +128,6 @@ const std::vector<Field<OpenCvOdometryOptions>>& opencvFields() {
                                           field("max_points_part", &F::max_points_part),
                                           field("max_translation", &F::max_translation),
                                           field("max_rotation_deg", &F::max_rotation_deg)};
-  return f;
-}
-
-const std::vector<Field<segment::SegmentOptions>>& segmentFields() {
-  using F = segment::SegmentOptions;
-  static const std::vector<Field<F>> f = {
-      field("block_size", &F::block_size),
-      field("block_max_invalid_fraction", &F::block_max_invalid_fraction),
-      field("discontinuity_alpha", &F::discontinuity_alpha),
-      field("discontinuity_beta", &F::discontinuity_beta),
-      field("mse_sigma", &F::mse_sigma),
-      field("mse_eps_init", &F::mse_eps_init),
-      field("mse_eps_merge", &F::mse_eps_merge),
-      field("init_angle_near_deg", &F::init_angle_near_deg),
-      field("init_angle_far_deg", &F::init_angle_far_deg),
-      field("init_depth_near", &F::init_depth_near),
-      field("init_depth_far", &F::init_depth_far),
-      field("merge_max_angle_deg", &F::merge_max_angle_deg),
-      field("merge_angle_min_conditioning", &F::merge_angle_min_conditioning),
-      field("flat_max_curvature", &F::flat_max_curvature),
-      field("flat_min_bulge", &F::flat_min_bulge),
-      field("flat_sample_step", &F::flat_sample_step),
-      field("min_plane_pixels", &F::min_plane_pixels),
-      field("refine_sigma", &F::refine_sigma),
-      field("refine_eps", &F::refine_eps),
-      field("refine_max_angle_deg", &F::refine_max_angle_deg),
-      field("plane_fragment_max_pixels", &F::plane_fragment_max_pixels),
-      field("refine_tangent_px_per_m", &F::refine_tangent_px_per_m),
-      field("superpixel_size", &F::superpixel_size),
-      field("superpixel_downsample", &F::superpixel_downsample),
-      field("superpixel_iterations", &F::superpixel_iterations),
-      field("superpixel_color_scale", &F::superpixel_color_scale),
-      field("superpixel_depth_scale", &F::superpixel_depth_scale),
-      field("superpixel_min_fraction", &F::superpixel_min_fraction),
-      field("plane_graph_max_pixel_gap", &F::plane_graph_max_pixel_gap),
-      field("plane_graph_gap_abs", &F::plane_graph_gap_abs),
-      field("plane_graph_gap_rel", &F::plane_graph_gap_rel),
-      field("plane_graph_min_border", &F::plane_graph_min_border),
-      field("parallel", &F::parallel)};
   return f;
 }
 
@@ -323,7 +284,7 @@ nlohmann::ordered_json SystemOptions::toJson() const {
   j["variant"] = variantName(o.variant);
   j["min_valid_depth_fraction"] = o.min_valid_depth_fraction;
   j["association_uses_prior"] = o.association_uses_prior;
-  j["segment"] = toJsonBy(o.segment, segmentFields());
+  j["segment"] = o.segment.toJson();
   j["features"] = toJsonBy(o.features, featureFields());
   j["matching"] = toJsonBy(o.matching, matchFields());
   j["association"] = toJsonBy(o.association, associationFields());

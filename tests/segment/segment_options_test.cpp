@@ -90,5 +90,28 @@ TEST(SegmentOptions, YamlOverridesAndUnknownKeys) {
   EXPECT_THROW(SegmentOptions::fromYaml(dir + "/missing.yaml"), core::InputError);
 }
 
+// run.json records the options through toJson: it must hold every field fromYaml reads, and
+// read back to the same values (here with non-default ones, so a getter of the wrong field or a
+// missing key shows).
+TEST(SegmentOptions, JsonHasEveryFieldAndReadsBack) {
+  SegmentOptions o;
+  o.block_size = 12;
+  o.join_occluded_planes = false;
+  o.join_max_behind_share = 0.2;
+  o.merge_excess_noise_k = 2.5;
+  o.flat_max_curvature = 1.5;
+  o.parallel = false;
+  const nlohmann::ordered_json j = o.toJson();
+  for (const char* key : {"block_size", "join_occluded_planes", "join_max_behind_share",
+                          "merge_excess_noise_k", "merge_excess_rms", "flat_max_curvature",
+                          "superpixel_size", "plane_graph_min_border", "parallel"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+  const std::string path = tessera::testing::makeTempDir("segment-options-json") + "/o.json";
+  std::ofstream(path) << j.dump(2);
+  EXPECT_EQ(SegmentOptions::fromYaml(path).toJson(), j);
+  EXPECT_NE(SegmentOptions{}.toJson(), j);
+}
+
 }  // namespace
 }  // namespace tessera::segment
