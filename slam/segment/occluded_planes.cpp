@@ -74,52 +74,47 @@ Between lookBetween(const OrganizedCloud& cloud, const cv::Mat& labels, int a, i
   double u0, v0, u1, v1;
   toPixel(cloud, ca, u0, v0);
   toPixel(cloud, cb, u1, v1);
-  const int w = cloud.width(), h = cloud.height();
   const double du = u1 - u0, dv = v1 - v0, len = std::hypot(du, dv);
+  if (!(len > 0.0)) return r;                  // nothing between them to look at
+  const double pu = -dv / len, pv = du / len;  // unit normal of the line in the image
+  // Extent of a box across the line, relative to the centroid line.
+  auto extent = [&](const cv::Rect& box, double& lo, double& hi) {
+    lo = 1e9, hi = -1e9;
+    for (const double x : {box.x, box.x + box.width - 1}) {
+      for (const double y : {box.y, box.y + box.height - 1}) {
+        const double t = (x - u0) * pu + (y - v0) * pv;
+        lo = std::min(lo, t), hi = std::max(hi, t);
+      }
+    }
+  };
+  double lo_a, hi_a, lo_b, hi_b;
+  extent(box_a, lo_a, hi_a);
+  extent(box_b, lo_b, hi_b);
+  const double lo = std::max(lo_a, lo_b), hi = std::min(hi_a, hi_b);
   std::vector<double> offsets{0.0};
-  if (len > 0.0) {
-    const double pu = -dv / len, pv = du / len;  // unit normal of the line in the image
-    auto extent = [&](const cv::Rect& box, double& lo, double& hi) {
-      lo = 1e9, hi = -1e9;
-      for (const double x : {box.x, box.x + box.width - 1}) {
-        for (const double y : {box.y, box.y + box.height - 1}) {
-          const double t = (x - u0) * pu + (y - v0) * pv;
-          lo = std::min(lo, t), hi = std::max(hi, t);
-        }
-      }
-    };
-    double lo_a, hi_a, lo_b, hi_b;
-    extent(box_a, lo_a, hi_a);
-    extent(box_b, lo_b, hi_b);
-    const double lo = std::max(lo_a, lo_b), hi = std::min(hi_a, hi_b);
-    if (hi > lo) {
-      for (const double f : {0.1, 0.3, 0.5, 0.7, 0.9}) offsets.push_back(lo + f * (hi - lo));
-    }
-    std::vector<cv::Point> line;
-    for (const double off : offsets) {
-      line.clear();
-      const double su = u0 + off * pu, sv = v0 + off * pv;
-      const int steps = static_cast<int>(std::ceil(std::max(std::abs(du), std::abs(dv))));
-      int last_a = -1, first_b = -1;
-      for (int s = 0; s <= steps; ++s) {
-        const double t = static_cast<double>(s) / steps;
-        const int u = static_cast<int>(std::lround(su + t * du));
-        const int v = static_cast<int>(std::lround(sv + t * dv));
-        if (u < 0 || v < 0 || u >= w || v >= h) continue;
-        const int l = labels.ptr<int>(v)[u];
-        if (l == b && first_b < 0) first_b = static_cast<int>(line.size());
-        if (l == a && first_b < 0) last_a = static_cast<int>(line.size());
-        line.emplace_back(u, v);
-      }
-      const int end = first_b < 0 ? static_cast<int>(line.size()) : first_b;
-      for (int k = last_a + 1; k < end; ++k) {
-        const int l = labels.ptr<int>(
-            line[static_cast<std::size_t>(k)].y)[line[static_cast<std::size_t>(k)].x];
-        if (l == a || l == b) continue;
-        classify(cloud, line[static_cast<std::size_t>(k)].x, line[static_cast<std::size_t>(k)].y,
-                 plane, o, r);
+  if (hi > lo) {
+    for (const double f : {0.1, 0.3, 0.5, 0.7, 0.9}) offsets.push_back(lo + f * (hi - lo));
+  }
+  const int w = cloud.width(), h = cloud.height();
+  const int steps = static_cast<int>(std::ceil(std::max(std::abs(du), std::abs(dv))));
+  std::vector<cv::Point> gap;  // the line's pixels after the last one of a so far
+  for (const double off : offsets) {
+    gap.clear();
+    const double su = u0 + off * pu, sv = v0 + off * pv;
+    for (int s = 0; s <= steps; ++s) {
+      const double t = static_cast<double>(s) / steps;
+      const int u = static_cast<int>(std::lround(su + t * du));
+      const int v = static_cast<int>(std::lround(sv + t * dv));
+      if (u < 0 || v < 0 || u >= w || v >= h) continue;
+      const int l = labels.ptr<int>(v)[u];
+      if (l == b) break;  // the gap ends at the first pixel of b
+      if (l == a) {
+        gap.clear();  // ... and starts after the last pixel of a before it
+      } else {
+        gap.emplace_back(u, v);
       }
     }
+    for (const cv::Point& p : gap) classify(cloud, p.x, p.y, plane, o, r);
   }
   return r;
 }

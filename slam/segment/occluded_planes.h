@@ -6,8 +6,9 @@
 // step joins two refined regions when they pass the extractor's own merge test (the union's
 // plane-fit MSE below T_mse at its depth, the residual the union adds explained by noise, the
 // normals' angle test) AND the image between them shows something IN FRONT of the joint plane
-// (an occluder) or the plane itself, never something behind it: two coplanar stacks with
-// background visible between them stay two planes.
+// (an occluder) or the plane itself, never something behind it (two coplanar stacks with
+// background visible between them stay two planes) AND the pieces do not touch (touching pieces
+// are ones the agglomeration refused across a seam, such as two stacked boxes' faces).
 #include "slam/segment/organized_cloud.h"
 #include "slam/segment/plane_refinement.h"
 #include "slam/segment/segment_options.h"
