@@ -39,6 +39,15 @@ struct EvidenceSums {
       std::fill(v->begin(), v->end(), 0.0);
     }
   }
+  EvidenceSums& operator+=(const EvidenceSums& o) {
+    F_sum += o.F_sum, F_w += o.F_w, E_sum += o.E_sum, E_n += o.E_n;
+    for (size_t k = 0; k < seg_sum.size(); ++k)
+      seg_sum[k] += o.seg_sum[k], seg_cnt[k] += o.seg_cnt[k];
+    for (size_t k = 0; k < sum_t.size(); ++k) {
+      sum_t[k] += o.sum_t[k], sum_b[k] += o.sum_b[k], cnt_b[k] += o.cnt_b[k];
+    }
+    return *this;
+  }
   double F_sum = 0, F_w = 0, E_sum = 0;  // static-weighted R costs, evidence costs
   int E_n = 0;
   std::vector<double> seg_sum, seg_cnt;     // evidence per segment
@@ -332,7 +341,6 @@ TrackResult JointTracker::track(const TrackInput& in) {
   double alpha_s = 1.0, Fhat = 0.0;
   int finest_pixels = 0;
   Residuals r;
-  std::vector<double> seg_sum(static_cast<size_t>(nseg)), seg_cnt(static_cast<size_t>(nseg));
   // The likelihood ratio of TrackOptions::ratio_gates_rho: every plane of a measured body
   // against its body's motion prior.
   std::vector<std::optional<core::SE3>> body_T;
@@ -346,9 +354,15 @@ TrackResult JointTracker::track(const TrackInput& in) {
   }
   const bool use_ratio = !body_T.empty();
   const size_t PR = use_ratio ? static_cast<size_t>(P) : 0;
-  std::vector<double> seg_sum_b(PR), seg_sum_t(PR), seg_cnt_b(PR);
+  // Per stripe, and their sum in stripe order (the alternation's evidence).
   std::vector<EvidenceSums> stripe_sums(static_cast<size_t>(kStripes),
                                         EvidenceSums(static_cast<size_t>(nseg), PR));
+  EvidenceSums sums(static_cast<size_t>(nseg), PR);
+  const std::vector<double>& seg_sum = sums.seg_sum;
+  const std::vector<double>& seg_cnt = sums.seg_cnt;
+  const std::vector<double>& seg_sum_t = sums.sum_t;
+  const std::vector<double>& seg_sum_b = sums.sum_b;
+  const std::vector<double>& seg_cnt_b = sums.cnt_b;
   auto staticShare = [&]() {
     if (!G) return 1.0;
     double s = 0;
@@ -450,28 +464,10 @@ TrackResult JointTracker::track(const TrackInput& in) {
           }
         }
       });
-      double F_sum = 0, F_w = 0, E_sum = 0;
-      int E_n = 0;
-      std::fill(seg_sum.begin(), seg_sum.end(), 0.0);
-      std::fill(seg_cnt.begin(), seg_cnt.end(), 0.0);
-      std::fill(seg_sum_b.begin(), seg_sum_b.end(), 0.0);
-      std::fill(seg_sum_t.begin(), seg_sum_t.end(), 0.0);
-      std::fill(seg_cnt_b.begin(), seg_cnt_b.end(), 0.0);
-      for (const EvidenceSums& st : stripe_sums) {
-        F_sum += st.F_sum;
-        F_w += st.F_w;
-        E_sum += st.E_sum;
-        E_n += st.E_n;
-        for (size_t k = 0; k < seg_sum.size(); ++k) {
-          seg_sum[k] += st.seg_sum[k];
-          seg_cnt[k] += st.seg_cnt[k];
-        }
-        for (size_t k = 0; k < seg_sum_b.size(); ++k) {
-          seg_sum_t[k] += st.sum_t[k];
-          seg_sum_b[k] += st.sum_b[k];
-          seg_cnt_b[k] += st.cnt_b[k];
-        }
-      }
+      sums.reset();
+      for (const EvidenceSums& st : stripe_sums) sums += st;
+      const double F_sum = sums.F_sum, F_w = sums.F_w, E_sum = sums.E_sum;
+      const int E_n = sums.E_n;
       // F^: the mean robust residual per static-weighted pixel, the unit of the G_p and H terms
       // in the xi step (so they scale with R). E^: the frame's mean robust evidence per pixel
       // (all pixels, unweighted, as StaticFusion's threshold), the unit of the gamma step.
