@@ -189,6 +189,47 @@ int joinOccludedPlanes(const OrganizedCloud& cloud, const SegmentOptions& o,
   // graph's bridge across such seams (plane_graph_max_pixel_gap, 4 px at VGA) touch.
   const int seam_px = o.planeGraphGapFor(cloud.width());
   std::vector<cv::Rect> boxes;  // per region, computed at the first candidate
+  // All three rules for regions i and j as they are now.
+  auto joinable = [&](int i, int j, PlaneMoments& u) {
+    const std::size_t ki = static_cast<std::size_t>(i), kj = static_cast<std::size_t>(j);
+    double mse = 0;
+    if (!mergeAcceptable(m[ki], sse[ki], normal[ki], m[kj], sse[kj], normal[kj], join, merge_cos,
+                         0.0, mse)) {
+      return false;
+    }
+    u = m[ki] + m[kj];
+    const PlaneFit plane = fitPlane(u);
+    if (boxes.empty()) boxes = regionBoxes(refined.labels, R);
+    const Between btw = lookBetween(cloud, refined.labels, i, j, m[ki].centroid(),
+                                    m[kj].centroid(), boxes[ki], boxes[kj], plane, o);
+    const int seen = btw.front + btw.on + btw.behind;
+    // Background between the pieces: two surfaces, not one seen past an occluder.
+    if (btw.behind > o.join_max_behind_share * seen) return false;
+    // An occluder between them, or they are two surfaces that merely line up (the faces of
+    // two stacked boxes meet at a seam of unlabelled or missing pixels: the GT's two faces,
+    // and possibly two motions).
+    if (btw.front < kMinOccluderPixels || btw.front < kMinOccluderShare * seen) return false;
+    // Mostly without depth between them: nothing says the surface continues.
+    if (seen < btw.no_depth) return false;
+    // Pieces that touch across a seam were refused by the agglomeration (a crease, a depth
+    // step, the edge between two stacked boxes): whatever occludes part of the seam (a hand
+    // on the boxes) does not make them one surface. Pieces behind an occluder are apart.
+    return !touching(refined.labels, j, i, boxes[ki], seam_px);
+  };
+  // Whether piece `a` could as well join a region `k` that touches `b` (k and b were refused as
+  // one plane across their seam): then which of the two surfaces `a` continues is decided by
+  // noise, and the choice flips from frame to frame (two stacked boxes' faces beside a person,
+  // the stack's other side behind it). Such a join is not made.
+  auto ambiguous = [&](int a, int b) {
+    PlaneMoments unused;
+    for (int k = 0; k < R; ++k) {
+      const std::size_t kk = static_cast<std::size_t>(k);
+      if (k == a || k == b || joined[kk] || m[kk].n < 3) continue;
+      if (!touching(refined.labels, k, b, boxes[static_cast<std::size_t>(b)], seam_px)) continue;
+      if (joinable(std::min(a, k), std::max(a, k), unused)) return true;
+    }
+    return false;
+  };
   int joins = 0;
   for (int i = 0; i < R; ++i) {
     const std::size_t ki = static_cast<std::size_t>(i);
@@ -196,29 +237,9 @@ int joinOccludedPlanes(const OrganizedCloud& cloud, const SegmentOptions& o,
     for (int j = i + 1; j < R; ++j) {
       const std::size_t kj = static_cast<std::size_t>(j);
       if (joined[kj] || m[kj].n < 3) continue;
-      double mse = 0;
-      if (!mergeAcceptable(m[ki], sse[ki], normal[ki], m[kj], sse[kj], normal[kj], join, merge_cos,
-                           0.0, mse)) {
-        continue;
-      }
-      const PlaneMoments u = m[ki] + m[kj];
-      const PlaneFit plane = fitPlane(u);
-      if (boxes.empty()) boxes = regionBoxes(refined.labels, R);
-      const Between btw = lookBetween(cloud, refined.labels, i, j, m[ki].centroid(),
-                                      m[kj].centroid(), boxes[ki], boxes[kj], plane, o);
-      const int seen = btw.front + btw.on + btw.behind;
-      // Background between the pieces: two surfaces, not one seen past an occluder.
-      if (btw.behind > o.join_max_behind_share * seen) continue;
-      // An occluder between them, or they are two surfaces that merely line up (the faces of
-      // two stacked boxes meet at a seam of unlabelled or missing pixels: the GT's two faces,
-      // and possibly two motions).
-      if (btw.front < kMinOccluderPixels || btw.front < kMinOccluderShare * seen) continue;
-      // Mostly without depth between them: nothing says the surface continues.
-      if (seen < btw.no_depth) continue;
-      // Pieces that touch across a seam were refused by the agglomeration (a crease, a depth
-      // step, the edge between two stacked boxes): whatever occludes part of the seam (a hand
-      // on the boxes) does not make them one surface. Pieces behind an occluder are apart.
-      if (touching(refined.labels, j, i, boxes[ki], seam_px)) continue;
+      PlaneMoments u;
+      if (!joinable(i, j, u)) continue;
+      if (o.join_refuse_ambiguous && (ambiguous(i, j) || ambiguous(j, i))) continue;
       m[ki] = u;
       m[kj] = PlaneMoments{};
       // Relabel now, so that later tests (touching, the walk) see the union as one region.

@@ -77,6 +77,7 @@ const std::map<std::string, Field>& setters() {
       {"flat_sample_step", field(&SegmentOptions::flat_sample_step)},
       {"join_occluded_planes", field(&SegmentOptions::join_occluded_planes)},
       {"join_max_behind_share", field(&SegmentOptions::join_max_behind_share)},
+      {"join_refuse_ambiguous", field(&SegmentOptions::join_refuse_ambiguous)},
       {"merge_excess_rms", field(&SegmentOptions::merge_excess_rms)},
       {"merge_excess_rms_rel", field(&SegmentOptions::merge_excess_rms_rel)},
       {"merge_max_curvature", field(&SegmentOptions::merge_max_curvature)},

@@ -113,6 +113,11 @@ struct SegmentOptions {
   /// behind the joint plane (3 sigma(z) of T_mse beyond it): background seen through a gap, so
   /// two surfaces (two stacks with flush fronts), not one behind an occluder.
   double join_max_behind_share = 0.05;
+  /// ... and not made when it is ambiguous: one piece could as well join a region that touches
+  /// the other (two stacked boxes' faces on one side of a person, the stack's other side behind
+  /// it, the boxes twisted by less than the merge test resolves). Which of the two surfaces
+  /// the piece continues is then decided by noise and flips from frame to frame.
+  bool join_refuse_ambiguous = true;
 
   // ---- Planes: pixel-level refinement ----------------------------------------------------------
   /// Pixels of boundary and rejected blocks join an adjacent plane if their point-to-plane

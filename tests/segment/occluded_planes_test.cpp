@@ -1,7 +1,8 @@
 // Occluded pieces of one plane (SegmentOptions::join_occluded_planes, occluded_planes.h): a wall
 // cut in two by a post in front of it is one plane; two coplanar walls with the background
 // visible between them, and two pieces that touch across a seam (whatever stands in front of
-// part of it), stay two.
+// part of it), stay two; a piece that could continue either of two touching pieces joins
+// neither.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -136,6 +137,36 @@ TEST(OccludedPlanes, PiecesTouchingAcrossASeamStayTwoWhateverIsInFront) {
   // ... and the join leaves the two touching pieces apart.
   EXPECT_EQ(pe.planes.size(), apart.planes.size());
   EXPECT_LT(largestShare(r, pe, 0), 0.6);
+}
+
+TEST(OccludedPlanes, APieceThatCouldContinueEitherOfTwoTouchingPiecesStaysAlone) {
+  const core::Intrinsics K;
+  Scene s;
+  s.faces.push_back(frontal(-1.2, 1.2, -0.8, 0.8, 2.5));    // 0: a wall ...
+  s.faces.push_back(frontal(-0.35, -0.05, -1.0, 1.0, 1.5));  // 1: ... behind a post
+  Rendering r = noisy(s, K);
+  // Right of the post a 3 px seam without depth across the wall (two stacked boxes' faces): the
+  // left piece could continue the upper or the lower one, and noise would pick.
+  const int v0 = static_cast<int>(K.cy) - 1;
+  for (int v = v0; v < v0 + 3; ++v) {
+    for (int u = static_cast<int>(K.cx) - 25; u < r.depth.cols; ++u) {  // from inside the post
+      if (r.face_ids.at<int>(v, u) == 0) {
+        r.depth.at<float>(v, u) = 0.0f;
+        r.face_ids.at<int>(v, u) = -1;
+      }
+    }
+  }
+  const PlaneExtraction apart = extractPlanes(r.depth, K, withoutJoin());
+  const PlaneExtraction pe = extractPlanes(r.depth, K);
+  SegmentOptions guess;
+  guess.join_refuse_ambiguous = false;
+  const PlaneExtraction guessed = extractPlanes(r.depth, K, guess);
+  const std::size_t pieces = planesOfFace(r, apart, 0).size();
+  ASSERT_EQ(pieces, 3u) << "left, upper right, lower right";
+  EXPECT_EQ(planesOfFace(r, pe, 0).size(), pieces);
+  EXPECT_EQ(pe.planes.size(), apart.planes.size());
+  // Without the rule the left piece joins one of them (the larger, first in index order).
+  EXPECT_EQ(planesOfFace(r, guessed, 0).size(), pieces - 1);
 }
 
 TEST(OccludedPlanes, SameBitsForAnyThreadCountAndOptionValidation) {
