@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <tuple>
+#include <vector>
 
 #include "slam/core/error.h"
 #include "slam/core/stopwatch.h"
@@ -21,12 +22,13 @@ segment::Plane transformPlane(const segment::Plane& p, const core::SE3& T_ba) {
 
 namespace {
 
-// The previous frame's plane label of every (strided) pixel of the current image: the label
-// image itself without a prior, else the previous plane pixels forward-warped by the prior
-// (nearest pixel, nearer point wins).
+// The previous frame's plane label of every `stride`-th pixel (rows and columns) of the current
+// image, the only ones the masks are compared on: the label image itself without a prior, else
+// the previous plane pixels forward-warped by the prior (nearest pixel, nearer point wins;
+// other pixels are left at -1).
 cv::Mat previousLabelsInCurrentImage(const segment::FrameSegmentation& prev, const core::Intrinsics& K,
                                      const std::optional<core::SE3>& T_cur_prev,
-                                     const cv::Mat& prev_depth) {
+                                     const cv::Mat& prev_depth, int stride) {
   const int P = static_cast<int>(prev.planes.size());
   const cv::Mat& L = prev.segment_labels;
   cv::Mat out(L.size(), CV_32S, cv::Scalar(-1));
@@ -42,21 +44,33 @@ cv::Mat previousLabelsInCurrentImage(const segment::FrameSegmentation& prev, con
     throw core::ParameterError("associatePlanes: a motion prior needs the previous depth image");
   }
   cv::Mat zbuf(L.size(), CV_32F, cv::Scalar(std::numeric_limits<float>::infinity()));
-  const core::SE3& T = *T_cur_prev;
+  // x_cur = R (z ray(u, v)) + t = z (R_0 rx(u) + R_1 ry(v) + R_2) + t: per row one vector, per
+  // pixel a multiply-add (this warp of every plane pixel was 4 ms of a VGA frame at 12 ns per
+  // pixel through backProject / project / lround).
+  const Eigen::Matrix3d R = T_cur_prev->rotation();
+  const core::Vec3 t = T_cur_prev->translation();
+  std::vector<double> rx(static_cast<std::size_t>(L.cols));
+  for (int u = 0; u < L.cols; ++u) rx[static_cast<std::size_t>(u)] = (u - K.cx) / K.fx;
+  const core::Vec3 c0 = R.col(0);
+  const double max_u = L.cols - 0.5, max_v = L.rows - 0.5;
   for (int v = 0; v < L.rows; ++v) {
     const int* l = L.ptr<int>(v);
     const float* z = prev_depth.ptr<float>(v);
+    const core::Vec3 row = R.col(1) * ((v - K.cy) / K.fy) + R.col(2);
     for (int u = 0; u < L.cols; ++u) {
       if (l[u] < 0 || l[u] >= P || !(z[u] > 0.f)) continue;
-      const core::Vec3 x = T * K.backProject(u, v, z[u]);
+      const core::Vec3 x = static_cast<double>(z[u]) * (c0 * rx[static_cast<std::size_t>(u)] + row) + t;
       if (x.z() <= 0.0) continue;
-      const Eigen::Vector2d uv = K.project(x);
-      const int uu = static_cast<int>(std::lround(uv.x())), vv = static_cast<int>(std::lround(uv.y()));
-      if (uu < 0 || vv < 0 || uu >= L.cols || vv >= L.rows) continue;
-      float& zb = zbuf.at<float>(vv, uu);
+      const double inv = 1.0 / x.z();
+      const double pu = K.fx * x.x() * inv + K.cx, pv = K.fy * x.y() * inv + K.cy;
+      // Nearest pixel; outside [-0.5, size - 0.5) the point leaves the image.
+      if (!(pu >= -0.5 && pu < max_u && pv >= -0.5 && pv < max_v)) continue;
+      const int uu = static_cast<int>(pu + 0.5), vv = static_cast<int>(pv + 0.5);
+      if (uu % stride != 0 || vv % stride != 0) continue;  // a pixel no mask reads
+      float& zb = zbuf.ptr<float>(vv)[uu];
       if (x.z() < zb) {
         zb = static_cast<float>(x.z());
-        out.at<int>(vv, uu) = l[u];
+        out.ptr<int>(vv)[uu] = l[u];
       }
     }
   }
@@ -82,7 +96,7 @@ PlaneAssociation associatePlanes(const segment::FrameSegmentation& prev,
   a.jaccard.assign(C, 0.0);
   if (P == 0 || C == 0) return a;
 
-  const cv::Mat prev_labels = previousLabelsInCurrentImage(prev, K, T_cur_prev, prev_depth);
+  const cv::Mat prev_labels = previousLabelsInCurrentImage(prev, K, T_cur_prev, prev_depth, opt.stride);
   std::vector<long> overlap(static_cast<std::size_t>(C) * P, 0), area_cur(C, 0), area_prev(P, 0);
   for (int v = 0; v < prev_labels.rows; v += opt.stride) {
     const int* lp = prev_labels.ptr<int>(v);
