@@ -29,12 +29,12 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// The previous frame's evidence for every current segment: a plane whose track id was seen
-// takes its own value; every other segment the mean of the previous frame's per-pixel values
-// over its pixels (at 30 Hz a surface moves a few pixels between frames). NaN = none.
-std::vector<double> carriedEvidence(const segment::FrameSegmentation& seg, const cv::Mat& previous,
-                                    const std::map<int, double>& by_id,
-                                    const std::vector<int>& plane_ids) {
+// The previous frame's evidence for every current segment, in two parts: the mean of the
+// previous frame's per-pixel values over each segment's pixels (at 30 Hz a surface moves a few
+// pixels between frames; NaN = none), a full-image pass that needs only the segmentation and so
+// runs beside the association; then a plane whose track id was seen takes its own value.
+std::vector<double> previousEvidenceMeans(const segment::FrameSegmentation& seg,
+                                          const cv::Mat& previous) {
   const int n = seg.numSegments();
   std::vector<double> sum(static_cast<std::size_t>(n), 0.0), count(sum.size(), 0.0);
   const cv::Mat& L = seg.segment_labels;
@@ -52,11 +52,16 @@ std::vector<double> carriedEvidence(const segment::FrameSegmentation& seg, const
   for (std::size_t i = 0; i < out.size(); ++i) {
     if (count[i] > 0) out[i] = sum[i] / count[i];
   }
-  for (std::size_t i = 0; i < plane_ids.size() && i < seg.planes.size(); ++i) {
+  return out;
+}
+
+void applyTrackedEvidence(const segment::FrameSegmentation& seg,
+                          const std::map<int, double>& by_id, const std::vector<int>& plane_ids,
+                          std::vector<double>& out) {
+  for (std::size_t i = 0; i < plane_ids.size() && i < seg.planes.size() && i < out.size(); ++i) {
     const auto it = by_id.find(plane_ids[i]);
     if (it != by_id.end()) out[i] = it->second;
   }
-  return out;
 }
 
 double msSince(Clock::time_point t0) {
@@ -339,7 +344,13 @@ FrameResult System::track(const FrameInput& in) {
       r.timings.matching = msSince(t);
     }
   };
+  // The temporal evidence's per-pixel part (previousEvidenceMeans).
+  const bool carry_evidence = can_estimate && options_.track.temporal_decay > 0 &&
+                              !s.evidence_image.empty() &&
+                              s.evidence_image.size() == seg.segment_labels.size();
+  std::vector<double> evidence_means;
   auto otherChain = [&] {
+    if (carry_evidence) evidence_means = previousEvidenceMeans(seg, s.evidence_image);
     auto t = Clock::now();
     if (s.extractor && can_estimate) {
       std::optional<core::SE3> T_cur_prev;
@@ -416,10 +427,9 @@ FrameResult System::track(const FrameInput& in) {
       priors.history_d2[i] = e.d2;
     }
   }
-  if (can_estimate && options_.track.temporal_decay > 0 && !s.evidence_image.empty() &&
-      s.evidence_image.size() == seg.segment_labels.size()) {
-    priors.carried_evidence =
-        carriedEvidence(seg, s.evidence_image, s.evidence_by_id, plane_id_now);
+  if (carry_evidence) {
+    priors.carried_evidence = std::move(evidence_means);
+    applyTrackedEvidence(seg, s.evidence_by_id, plane_id_now, priors.carried_evidence);
   }
   s.evidence_image.release();  // set again below only by a valid solve
   s.evidence_by_id.clear();
