@@ -26,7 +26,8 @@ namespace {
 // image, the only ones the masks are compared on: the label image itself without a prior, else
 // the previous plane pixels forward-warped by the prior (nearest pixel, nearer point wins;
 // other pixels are left at -1).
-cv::Mat previousLabelsInCurrentImage(const segment::FrameSegmentation& prev, const core::Intrinsics& K,
+cv::Mat previousLabelsInCurrentImage(const segment::FrameSegmentation& prev,
+                                     const core::Intrinsics& K,
                                      const std::optional<core::SE3>& T_cur_prev,
                                      const cv::Mat& prev_depth, int stride) {
   const int P = static_cast<int>(prev.planes.size());
@@ -59,7 +60,8 @@ cv::Mat previousLabelsInCurrentImage(const segment::FrameSegmentation& prev, con
     const core::Vec3 row = R.col(1) * ((v - K.cy) / K.fy) + R.col(2);
     for (int u = 0; u < L.cols; ++u) {
       if (l[u] < 0 || l[u] >= P || !(z[u] > 0.f)) continue;
-      const core::Vec3 x = static_cast<double>(z[u]) * (c0 * rx[static_cast<std::size_t>(u)] + row) + t;
+      const core::Vec3 x =
+          static_cast<double>(z[u]) * (c0 * rx[static_cast<std::size_t>(u)] + row) + t;
       if (x.z() <= 0.0) continue;
       const double inv = 1.0 / x.z();
       const double pu = K.fx * x.x() * inv + K.cx, pv = K.fy * x.y() * inv + K.cy;
@@ -96,7 +98,8 @@ PlaneAssociation associatePlanes(const segment::FrameSegmentation& prev,
   a.jaccard.assign(C, 0.0);
   if (P == 0 || C == 0) return a;
 
-  const cv::Mat prev_labels = previousLabelsInCurrentImage(prev, K, T_cur_prev, prev_depth, opt.stride);
+  const cv::Mat prev_labels =
+      previousLabelsInCurrentImage(prev, K, T_cur_prev, prev_depth, opt.stride);
   std::vector<long> overlap(static_cast<std::size_t>(C) * P, 0), area_cur(C, 0), area_prev(P, 0);
   for (int v = 0; v < prev_labels.rows; v += opt.stride) {
     const int* lp = prev_labels.ptr<int>(v);
@@ -113,7 +116,8 @@ PlaneAssociation associatePlanes(const segment::FrameSegmentation& prev,
   const double cos_max = std::cos(opt.max_normal_angle_deg * M_PI / 180.0);
   std::vector<std::tuple<double, int, int>> candidates;  // (-jaccard, cur, prev)
   for (int p = 0; p < P; ++p) {
-    const segment::Plane pp = T_cur_prev ? transformPlane(prev.planes[p], *T_cur_prev) : prev.planes[p];
+    const segment::Plane pp =
+        T_cur_prev ? transformPlane(prev.planes[p], *T_cur_prev) : prev.planes[p];
     for (int c = 0; c < C; ++c) {
       const segment::Plane& pc = cur.planes[c];
       if (pc.normal.dot(pp.normal) < cos_max) continue;
@@ -142,7 +146,8 @@ const std::vector<int>& PlaneIdTracker::update(const PlaneAssociation* associati
                                                std::size_t num_planes) {
   std::vector<int> ids(num_planes, -1);
   for (std::size_t c = 0; c < num_planes; ++c) {
-    const int p = association && c < association->prev_of_cur.size() ? association->prev_of_cur[c] : -1;
+    const int p =
+        association && c < association->prev_of_cur.size() ? association->prev_of_cur[c] : -1;
     if (p >= 0 && p < static_cast<int>(ids_.size())) ids[c] = ids_[p];
   }
   for (int& id : ids) {

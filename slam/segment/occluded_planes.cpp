@@ -174,7 +174,6 @@ int joinOccludedPlanes(const OrganizedCloud& cloud, const SegmentOptions& o,
   SegmentOptions join = o;
   if (join.merge_excess_noise_k < 0.0) join.merge_excess_noise_k = 3.0;
   const double merge_cos = cosDeg(o.merge_max_angle_deg);
-  std::vector<char> joined(static_cast<std::size_t>(R), 0);  // moments moved to another region
   std::vector<double> sse(static_cast<std::size_t>(R), 0.0);
   std::vector<core::Vec3> normal(static_cast<std::size_t>(R), core::Vec3::UnitZ());
   auto refit = [&](int i) {
@@ -189,19 +188,19 @@ int joinOccludedPlanes(const OrganizedCloud& cloud, const SegmentOptions& o,
   // graph's bridge across such seams (plane_graph_max_pixel_gap, 4 px at VGA) touch.
   const int seam_px = o.planeGraphGapFor(cloud.width());
   std::vector<cv::Rect> boxes;  // per region, computed at the first candidate
-  // All three rules for regions i and j as they are now.
-  auto joinable = [&](int i, int j, PlaneMoments& u) {
+  // All three rules for regions i and j as they are now. (A region whose moments moved to
+  // another one is empty: n = 0, skipped with the ones too small to have a plane.)
+  auto joinable = [&](int i, int j) {
     const std::size_t ki = static_cast<std::size_t>(i), kj = static_cast<std::size_t>(j);
     double mse = 0;
     if (!mergeAcceptable(m[ki], sse[ki], normal[ki], m[kj], sse[kj], normal[kj], join, merge_cos,
                          0.0, mse)) {
       return false;
     }
-    u = m[ki] + m[kj];
-    const PlaneFit plane = fitPlane(u);
+    const PlaneFit plane = fitPlane(m[ki] + m[kj]);
     if (boxes.empty()) boxes = regionBoxes(refined.labels, R);
-    const Between btw = lookBetween(cloud, refined.labels, i, j, m[ki].centroid(),
-                                    m[kj].centroid(), boxes[ki], boxes[kj], plane, o);
+    const Between btw = lookBetween(cloud, refined.labels, i, j, m[ki].centroid(), m[kj].centroid(),
+                                    boxes[ki], boxes[kj], plane, o);
     const int seen = btw.front + btw.on + btw.behind;
     // Background between the pieces: two surfaces, not one seen past an occluder.
     if (btw.behind > o.join_max_behind_share * seen) return false;
@@ -221,26 +220,23 @@ int joinOccludedPlanes(const OrganizedCloud& cloud, const SegmentOptions& o,
   // noise, and the choice flips from frame to frame (two stacked boxes' faces beside a person,
   // the stack's other side behind it). Such a join is not made.
   auto ambiguous = [&](int a, int b) {
-    PlaneMoments unused;
     for (int k = 0; k < R; ++k) {
-      const std::size_t kk = static_cast<std::size_t>(k);
-      if (k == a || k == b || joined[kk] || m[kk].n < 3) continue;
+      if (k == a || k == b || m[static_cast<std::size_t>(k)].n < 3) continue;
       if (!touching(refined.labels, k, b, boxes[static_cast<std::size_t>(b)], seam_px)) continue;
-      if (joinable(std::min(a, k), std::max(a, k), unused)) return true;
+      // In the order the main loop would test the pair.
+      if (joinable(std::min(a, k), std::max(a, k))) return true;
     }
     return false;
   };
   int joins = 0;
   for (int i = 0; i < R; ++i) {
     const std::size_t ki = static_cast<std::size_t>(i);
-    if (joined[ki] || m[ki].n < 3) continue;
+    if (m[ki].n < 3) continue;
     for (int j = i + 1; j < R; ++j) {
       const std::size_t kj = static_cast<std::size_t>(j);
-      if (joined[kj] || m[kj].n < 3) continue;
-      PlaneMoments u;
-      if (!joinable(i, j, u)) continue;
+      if (m[kj].n < 3 || !joinable(i, j)) continue;
       if (o.join_refuse_ambiguous && (ambiguous(i, j) || ambiguous(j, i))) continue;
-      m[ki] = u;
+      m[ki] = m[ki] + m[kj];
       m[kj] = PlaneMoments{};
       // Relabel now, so that later tests (touching, the walk) see the union as one region.
       for (int v = boxes[kj].y; v < boxes[kj].y + boxes[kj].height; ++v) {
@@ -250,7 +246,6 @@ int joinOccludedPlanes(const OrganizedCloud& cloud, const SegmentOptions& o,
         }
       }
       boxes[ki] |= boxes[kj];
-      joined[kj] = 1;
       refit(i);
       ++joins;
     }

@@ -36,6 +36,12 @@ void requireNonNegative(double v, const char* name) {
   }
 }
 
+void requireFraction(double v, const char* name) {
+  if (!(v >= 0.0 && v <= 1.0)) {
+    throw core::ParameterError(std::string("SegmentOptions.") + name + " must be in [0, 1]");
+  }
+}
+
 void requireAngle(double deg, const char* name) {
   if (!std::isfinite(deg) || deg <= 0.0 || deg > 180.0) {
     throw core::ParameterError(std::string("SegmentOptions.") + name +
@@ -130,9 +136,7 @@ void SegmentOptions::validate() const {
   requireNonNegative(merge_angle_min_conditioning, "merge_angle_min_conditioning");
   requireNonNegative(flat_max_curvature, "flat_max_curvature");
   requireNonNegative(flat_min_bulge, "flat_min_bulge");
-  if (!(join_max_behind_share >= 0.0 && join_max_behind_share <= 1.0)) {
-    throw core::ParameterError("SegmentOptions.join_max_behind_share must be in [0, 1]");
-  }
+  requireFraction(join_max_behind_share, "join_max_behind_share");
   requireNonNegative(merge_excess_rms, "merge_excess_rms");
   requireNonNegative(merge_excess_rms_rel, "merge_excess_rms_rel");
   requireNonNegative(merge_max_curvature, "merge_max_curvature");
@@ -162,9 +166,7 @@ void SegmentOptions::validate() const {
   }
   requirePositive(superpixel_color_scale, "superpixel_color_scale");
   requirePositive(superpixel_depth_scale, "superpixel_depth_scale");
-  if (!(superpixel_min_fraction >= 0.0 && superpixel_min_fraction <= 1.0)) {
-    throw core::ParameterError("SegmentOptions.superpixel_min_fraction must be in [0, 1]");
-  }
+  requireFraction(superpixel_min_fraction, "superpixel_min_fraction");
   if (plane_graph_max_pixel_gap < 1) {
     throw core::ParameterError("SegmentOptions.plane_graph_max_pixel_gap must be >= 1");
   }

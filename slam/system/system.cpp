@@ -55,9 +55,8 @@ std::vector<double> previousEvidenceMeans(const segment::FrameSegmentation& seg,
   return out;
 }
 
-void applyTrackedEvidence(const segment::FrameSegmentation& seg,
-                          const std::map<int, double>& by_id, const std::vector<int>& plane_ids,
-                          std::vector<double>& out) {
+void applyTrackedEvidence(const segment::FrameSegmentation& seg, const std::map<int, double>& by_id,
+                          const std::vector<int>& plane_ids, std::vector<double>& out) {
   for (std::size_t i = 0; i < plane_ids.size() && i < seg.planes.size() && i < out.size(); ++i) {
     const auto it = by_id.find(plane_ids[i]);
     if (it != by_id.end()) out[i] = it->second;

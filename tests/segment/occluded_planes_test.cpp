@@ -142,7 +142,7 @@ TEST(OccludedPlanes, PiecesTouchingAcrossASeamStayTwoWhateverIsInFront) {
 TEST(OccludedPlanes, APieceThatCouldContinueEitherOfTwoTouchingPiecesStaysAlone) {
   const core::Intrinsics K;
   Scene s;
-  s.faces.push_back(frontal(-1.2, 1.2, -0.8, 0.8, 2.5));    // 0: a wall ...
+  s.faces.push_back(frontal(-1.2, 1.2, -0.8, 0.8, 2.5));     // 0: a wall ...
   s.faces.push_back(frontal(-0.35, -0.05, -1.0, 1.0, 1.5));  // 1: ... behind a post
   Rendering r = noisy(s, K);
   // Right of the post a 3 px seam without depth across the wall (two stacked boxes' faces): the
