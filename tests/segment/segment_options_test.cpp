@@ -98,13 +98,15 @@ TEST(SegmentOptions, JsonHasEveryFieldAndReadsBack) {
   o.block_size = 12;
   o.join_occluded_planes = false;
   o.join_max_behind_share = 0.2;
+  o.join_refuse_ambiguous = false;
   o.merge_excess_noise_k = 2.5;
   o.flat_max_curvature = 1.5;
   o.parallel = false;
   const nlohmann::ordered_json j = o.toJson();
-  for (const char* key : {"block_size", "join_occluded_planes", "join_max_behind_share",
-                          "merge_excess_noise_k", "merge_excess_rms", "flat_max_curvature",
-                          "superpixel_size", "plane_graph_min_border", "parallel"}) {
+  for (const char* key :
+       {"block_size", "join_occluded_planes", "join_max_behind_share", "join_refuse_ambiguous",
+        "merge_excess_noise_k", "merge_excess_rms", "flat_max_curvature", "superpixel_size",
+        "plane_graph_min_border", "parallel"}) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
   const std::string path = tessera::testing::makeTempDir("segment-options-json") + "/o.json";
