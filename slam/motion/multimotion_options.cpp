@@ -21,6 +21,11 @@ bool nonNegative(double v) { return std::isfinite(v) && v >= 0.0; }
 void MultimotionOptions::validate() const {
   require(positive(plane.huber_delta), "plane.huber_delta", "must be positive");
   require(nonNegative(plane.lambda_h), "plane.lambda_h", "must be non-negative");
+  require(nonNegative(plane.stable_extent_lambda_h), "plane.stable_extent_lambda_h",
+          "must be non-negative (0: off)");
+  require(std::isfinite(plane.stable_extent_ratio) && plane.stable_extent_ratio > 0.0 &&
+              plane.stable_extent_ratio <= 1.0,
+          "plane.stable_extent_ratio", "must be in (0, 1]");
   require(plane.min_matches >= 3, "plane.min_matches", "must be >= 3 (a rigid fit needs 3 points)");
   require(nonNegative(plane.min_spread), "plane.min_spread", "must be non-negative");
   require(std::isfinite(plane.min_plane_term_jaccard) && plane.min_plane_term_jaccard >= 0.0 &&

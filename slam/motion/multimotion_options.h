@@ -21,6 +21,18 @@ struct PlaneMotionOptions {
   /// variance, so the plane term helps planes with few keypoints without overruling many
   /// keypoints that see an in-plane motion the plane term is blind to.
   double lambda_h = 1e4;
+  /// lambda_h for plane terms whose segment kept its extent between the frames (pixel counts
+  /// within stable_extent_ratio of each other); 0 = off (lambda_h for every term). Measured
+  /// against ground truth (docs/motion.md, session 8): on 7-Scenes kitchen such pairs have
+  /// plane-offset errors of 1.7 mm median / 10 mm at 90 %, pairs whose extent changed by more
+  /// than 15 % 17-32 mm median; rendered planes 0.1-0.2 mm. 1e5 (3.2 mm) lets a keypoint-poor
+  /// box face moving 1 cm per frame along its normal cost f ~ 10 instead of 1 against the floor.
+  /// Off by default: with 1e5, the real-based sequences gain (geometric-mean ATE 0.936, kitchen
+  /// windows 0.84, overtake no longer worse than its prior) and the synthetic ones lose (1.031).
+  double stable_extent_lambda_h = 0.0;
+  /// Pixel-count ratio min / max at or above which a plane term counts as stable (0.95: the
+  /// bucket with 1.7 mm median error above).
+  double stable_extent_ratio = 0.95;
   /// A plane's motion counts as measured with at least this many keypoint matches (3: the
   /// minimum for a rigid fit). Fewer, or a degenerate spread, and the plane gets the fallback of
   /// PlaneMotionStatus (plane term plus a weak motion prior).

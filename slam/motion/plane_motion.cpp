@@ -36,8 +36,9 @@ MotionSolve solveMotion(const std::vector<WeightedObservation>& terms, const cor
                                nullptr, w, t);
     }
     if (o.plane_term && opt.lambda_h > 0.0) {
-      problem.AddResidualBlock(new PlaneTermCost(*o.plane_term, term.weight * opt.lambda_h, R0),
-                               nullptr, w, t);
+      problem.AddResidualBlock(
+          new PlaneTermCost(*o.plane_term, term.weight * opt.lambda_h * o.plane_term->weight, R0),
+          nullptr, w, t);
     }
   }
   if (prior) {

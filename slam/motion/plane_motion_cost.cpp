@@ -71,7 +71,9 @@ double planeCost(const PlaneObservation& o, const core::SE3& T, const PlaneMotio
     const core::Vec3 r = p.whitening * (p.prev - T * p.cur);
     e += huber(r.squaredNorm(), opt.huber_delta);
   }
-  if (o.plane_term) e += opt.lambda_h * planeResidual(*o.plane_term, T).squaredNorm();
+  if (o.plane_term) {
+    e += opt.lambda_h * o.plane_term->weight * planeResidual(*o.plane_term, T).squaredNorm();
+  }
   return e;
 }
 
@@ -107,8 +109,10 @@ core::Mat6 motionHessian(const std::vector<WeightedObservation>& terms, const co
       accumulate(KeypointsCost(o.pairs.data(), static_cast<int>(o.pairs.size()), t.weight,
                                opt.huber_delta, T.rotation()));
     }
-    if (o.plane_term)
-      accumulate(PlaneTermCost(*o.plane_term, t.weight * opt.lambda_h, T.rotation()));
+    if (o.plane_term) {
+      accumulate(PlaneTermCost(*o.plane_term, t.weight * opt.lambda_h * o.plane_term->weight,
+                               T.rotation()));
+    }
   }
   return H;
 }

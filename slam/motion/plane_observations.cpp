@@ -2,6 +2,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -106,6 +107,13 @@ std::vector<PlaneObservation> buildPlaneObservations(
     if (ip >= 0 && jaccard >= opt.min_plane_term_jaccard) {
       o.plane_term = makePlaneTerm(cur.planes[i].normal, cur.planes[i].d, prev.planes[ip].normal,
                                    prev.planes[ip].d);
+      // A segment that kept its extent (pixel counts within stable_extent_ratio) has plane
+      // parameters accurate to ~2 mm on Kinect data, one that grew or shrank to centimetres.
+      const double a = cur.planes[i].pixels, b = prev.planes[ip].pixels;
+      if (opt.stable_extent_lambda_h > 0.0 && opt.lambda_h > 0.0 &&
+          std::min(a, b) >= opt.stable_extent_ratio * std::max(a, b)) {
+        o.plane_term->weight = opt.stable_extent_lambda_h / opt.lambda_h;
+      }
     }
   }
   for (std::size_t m = 0; m < matches.size(); ++m) {

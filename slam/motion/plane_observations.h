@@ -40,6 +40,9 @@ struct PlaneTerm {
   core::Vec3 prev_normal = -core::Vec3::UnitZ();  ///< n of Pi_i'
   double prev_d = 0;                              ///< d of Pi_i', m
   core::Mat3 chart = core::Mat3::Identity();      ///< see above
+  /// Multiplier on PlaneMotionOptions::lambda_h for this term (set by buildPlaneObservations
+  /// from stable_extent_lambda_h; 1 elsewhere).
+  double weight = 1.0;
 };
 
 /// How well the data determine a plane's motion, and so which fallback the solve uses.

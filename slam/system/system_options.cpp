@@ -78,6 +78,8 @@ const std::vector<Field<motion::PlaneMotionOptions>>& planeMotionFields() {
   static const std::vector<Field<F>> f = {
       field("huber_delta", &F::huber_delta),
       field("lambda_h", &F::lambda_h),
+      field("stable_extent_lambda_h", &F::stable_extent_lambda_h),
+      field("stable_extent_ratio", &F::stable_extent_ratio),
       field("min_matches", &F::min_matches),
       field("min_spread", &F::min_spread),
       field("require_associated_plane", &F::require_associated_plane),
