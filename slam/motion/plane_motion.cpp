@@ -37,7 +37,7 @@ MotionSolve solveMotion(const std::vector<WeightedObservation>& terms, const cor
     }
     if (o.plane_term && opt.lambda_h > 0.0) {
       problem.AddResidualBlock(
-          new PlaneTermCost(*o.plane_term, term.weight * opt.lambda_h * o.plane_term->weight, R0),
+          new PlaneTermCost(*o.plane_term, term.weight * planeTermLambda(*o.plane_term, opt), R0),
           nullptr, w, t);
     }
   }

@@ -72,7 +72,7 @@ double planeCost(const PlaneObservation& o, const core::SE3& T, const PlaneMotio
     e += huber(r.squaredNorm(), opt.huber_delta);
   }
   if (o.plane_term) {
-    e += opt.lambda_h * o.plane_term->weight * planeResidual(*o.plane_term, T).squaredNorm();
+    e += planeTermLambda(*o.plane_term, opt) * planeResidual(*o.plane_term, T).squaredNorm();
   }
   return e;
 }
@@ -110,7 +110,7 @@ core::Mat6 motionHessian(const std::vector<WeightedObservation>& terms, const co
                                opt.huber_delta, T.rotation()));
     }
     if (o.plane_term) {
-      accumulate(PlaneTermCost(*o.plane_term, t.weight * opt.lambda_h * o.plane_term->weight,
+      accumulate(PlaneTermCost(*o.plane_term, t.weight * planeTermLambda(*o.plane_term, opt),
                                T.rotation()));
     }
   }

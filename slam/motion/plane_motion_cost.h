@@ -29,6 +29,12 @@ namespace tessera::motion {
 /// Huber on a squared residual s: s for s <= delta^2, 2 delta sqrt(s) - delta^2 beyond.
 double huber(double s, double delta);
 
+/// The weight of a plane term in e_i: lambda_h times the term's own multiplier (the
+/// stable-extent weight of buildPlaneObservations). Every evaluation and solve uses this.
+inline double planeTermLambda(const PlaneTerm& term, const PlaneMotionOptions& options) {
+  return options.lambda_h * term.weight;
+}
+
 /// q(Pi_i) - q(T^-T Pi_i') in the term's chart (rad, rad, m), unweighted.
 core::Vec3 planeResidual(const PlaneTerm& term, const core::SE3& T);
 

@@ -4,6 +4,7 @@
 
 #include "slam/core/error.h"
 #include "slam/motion/multimotion_options.h"
+#include "slam/motion/plane_motion.h"
 #include "slam/motion/plane_motion_cost.h"
 
 namespace tessera::motion {
@@ -74,6 +75,25 @@ TEST(PlaneObservations, TheStableWeightScalesThePlaneTermsCostAndInformation) {
   const core::Mat6 H_loose = motionHessian({{&loose, 1.0}}, SE3(), opt);
   const core::Mat6 H_tight = motionHessian({{&tight, 1.0}}, SE3(), opt);
   EXPECT_NEAR((H_tight - 10.0 * H_loose).norm(), 0.0, 1e-6 * H_tight.norm());
+}
+
+TEST(PlaneObservations, TheStableWeightReachesThePerPlaneSolve) {
+  // The first plane moved 1 cm away along its normal (d 2.00 -> 2.01), no keypoints: the solve
+  // balances the plane term against the weak identity prior (5 cm). The 1 cm offset left
+  // unexplained is 1 cm / (1 + (sigma_prior / sigma_plane)^2): 1 / 26 of it with lambda_h 1e4
+  // (sigma 1 cm), 1 / 251 with 1e5 (sigma 3.16 mm).
+  Pair p;
+  p.cur.planes[0].d = 2.01;
+  PlaneMotionOptions opt;
+  auto residualAfterSolve = [&](const PlaneMotionOptions& o) {
+    const PlaneObservation obs = p.observations(o)[0];
+    EXPECT_EQ(obs.status, PlaneMotionStatus::kPlanePrior);
+    const PlaneMotion m = estimatePlaneMotions({obs}, o, SE3(), false)[0];
+    return planeResidual(*obs.plane_term, m.own_T).norm();
+  };
+  EXPECT_NEAR(residualAfterSolve(opt), 0.01 / 26.0, 2e-5);
+  opt.stable_extent_lambda_h = 1e5;
+  EXPECT_NEAR(residualAfterSolve(opt), 0.01 / 251.0, 2e-6);
 }
 
 TEST(PlaneObservations, StableExtentOptionsAreValidated) {
