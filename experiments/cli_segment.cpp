@@ -25,6 +25,9 @@
 #include "slam/motion/plane_features.h"
 #include "slam/segment/frame_segmenter.h"
 #include "slam/segment/segmentation_overlay.h"
+#include "slam/system/dense_plane_terms.h"
+#include "slam/track/frame_pyramid.h"
+#include "slam/track/track_options.h"
 
 namespace tessera::experiments {
 
@@ -218,6 +221,13 @@ void runSegment(const SegmentArgs& a) {
         std::make_shared<SegmentEvaluator>(gt, seq.intrinsics().K.width, seq.intrinsics().K.height);
   }
   const bool with_motion = !a.no_motion || a.evaluate;
+  // Stage 3's dense evidence as in `tessera run` (system/dense_plane_terms.h): the frames'
+  // pyramids, every plane's dense motion started at the previous frame's largest body's motion
+  // (a constant-velocity guess; there is no odometry here).
+  const motion::MultimotionOptions mm_options;
+  const track::TrackOptions track_options;
+  std::unique_ptr<track::FramePyramid> pyramid_prev;
+  core::SE3 velocity;
   for (std::size_t i = first; i < last; ++i) {
     const datasets::TumFrame f = seq.loadFrame(i);
     try {
@@ -231,11 +241,24 @@ void runSegment(const SegmentArgs& a) {
     motion::FrameFeatures f_cur;
     if (with_motion) {
       f_cur = features.extract(f.rgb, f.depth, seq.intrinsics().K, s);
+      std::unique_ptr<track::FramePyramid> pyramid;
+      if (mm_options.plane.dense_weight > 0.0) {
+        pyramid = std::make_unique<track::FramePyramid>(
+            track::FramePyramid::build(f.rgb, f.depth, seq.intrinsics().K, track_options));
+      }
       if (i > first) {
         const auto matches = motion::matchFeatures(f_prev, f_cur);
         assoc = motion::associatePlanes(s_prev, s, seq.intrinsics().K);
-        mm = motion::segmentMultimotion(s_prev, s, f_prev, f_cur, matches, *assoc);
+        std::vector<motion::PlaneObservation> obs = motion::buildPlaneObservations(
+            s_prev, s, f_prev, f_cur, matches, *assoc, mm_options.plane);
+        if (pyramid && pyramid_prev) {
+          system::attachDensePlaneTerms(obs, *pyramid_prev, *pyramid, s, velocity, mm_options.plane,
+                                        track_options);
+        }
+        mm = motion::segmentMultimotion(obs, s.plane_graph, mm_options);
+        velocity = mm->bodies.empty() ? core::SE3() : mm->bodies[0].prior.T;
       }
+      pyramid_prev = std::move(pyramid);
       ids.update(assoc ? &*assoc : nullptr, s.planes.size());
     }
     const std::string stem = fmt::format("{}/{:06d}", a.out, i);

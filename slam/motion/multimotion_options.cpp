@@ -21,6 +21,10 @@ bool nonNegative(double v) { return std::isfinite(v) && v >= 0.0; }
 void MultimotionOptions::validate() const {
   require(positive(plane.huber_delta), "plane.huber_delta", "must be positive");
   require(nonNegative(plane.lambda_h), "plane.lambda_h", "must be non-negative");
+  require(nonNegative(plane.dense_weight), "plane.dense_weight", "must be >= 0");
+  require(plane.dense_sigma_floor_translation > 0.0 && plane.dense_sigma_floor_rotation_deg > 0.0,
+          "plane.dense_sigma_floor_*", "must be > 0");
+  require(plane.dense_measured_sigma > 0.0, "plane.dense_measured_sigma", "must be > 0");
   require(nonNegative(plane.stable_extent_lambda_h), "plane.stable_extent_lambda_h",
           "must be non-negative (0: off)");
   require(std::isfinite(plane.stable_extent_ratio) && plane.stable_extent_ratio > 0.0 &&

@@ -60,6 +60,19 @@ struct PlaneMotionOptions {
   double prior_sigma_translation = 0.05;
   /// Same for rotation, degrees per frame (3 deg/frame = 90 deg/s, a fast turn).
   double prior_sigma_rotation_deg = 3.0;
+  /// Dense evidence (ours, off at 0): each plane's own dense motion (track::
+  /// estimateSegmentMotions, its pixels alone) enters e_i as a quadratic term around that
+  /// motion with this multiple of its information. The pixels' residuals are correlated and
+  /// carry the sensor's systematic errors, so the raw information (thousands of pixels) is
+  /// over-confident; the scale and the floors below bound what the term may claim.
+  double dense_weight = 1.0;
+  /// Standard deviations added to the dense motion's covariance (after scaling): the
+  /// per-frame accuracy a plane's dense motion is trusted to, metres and degrees.
+  double dense_sigma_floor_translation = 0.002;
+  double dense_sigma_floor_rotation_deg = 0.1;
+  /// A plane with a dense term counts as measured (PlaneMotionStatus::kMeasured) when its
+  /// largest translation standard deviation under the term is at most this, metres.
+  double dense_measured_sigma = 0.01;
   /// Levenberg-Marquardt iterations per solve (Ceres). The problems have 6 unknowns and start
   /// within a few cm / deg of the optimum; 20 is never reached in the tests (typical: 3-6).
   int max_iterations = 20;

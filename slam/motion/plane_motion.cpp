@@ -40,6 +40,8 @@ MotionSolve solveMotion(const std::vector<WeightedObservation>& terms, const cor
           new PlaneTermCost(*o.plane_term, term.weight * planeTermLambda(*o.plane_term, opt), R0),
           nullptr, w, t);
     }
+    if (o.dense)
+      problem.AddResidualBlock(new DenseMotionCost(*o.dense, term.weight, R0), nullptr, w, t);
   }
   if (prior) {
     problem.AddResidualBlock(

@@ -74,6 +74,7 @@ double planeCost(const PlaneObservation& o, const core::SE3& T, const PlaneMotio
   if (o.plane_term) {
     e += planeTermLambda(*o.plane_term, opt) * planeResidual(*o.plane_term, T).squaredNorm();
   }
+  if (o.dense) e += (o.dense->sqrt_information * denseResidual(*o.dense, T)).squaredNorm();
   return e;
 }
 
@@ -113,6 +114,7 @@ core::Mat6 motionHessian(const std::vector<WeightedObservation>& terms, const co
       accumulate(PlaneTermCost(*o.plane_term, t.weight * planeTermLambda(*o.plane_term, opt),
                                T.rotation()));
     }
+    if (o.dense) accumulate(DenseMotionCost(*o.dense, t.weight, T.rotation()));
   }
   return H;
 }
@@ -209,6 +211,43 @@ bool MotionPriorCost::Evaluate(double const* const* parameters, double* residual
     Eigen::Map<RowJac63> J(jacobians[1]);
     J.setZero();
     J.bottomRows<3>() = inv_sigma_t_ * core::Mat3::Identity();
+  }
+  return true;
+}
+
+DenseMotionCost::DenseMotionCost(const DenseMotionTerm& term, double weight, const core::Mat3& R0)
+    : L_(std::sqrt(weight) * term.sqrt_information),
+      RdT_(term.T.rotation().transpose()),
+      td_(term.T.translation()),
+      R0_(R0) {}
+
+bool DenseMotionCost::Evaluate(double const* const* parameters, double* residuals,
+                               double** jacobians) const {
+  const Eigen::Map<const core::Vec3> w(parameters[0]);
+  const Eigen::Map<const core::Vec3> t(parameters[1]);
+  const core::Mat3 dR = core::expSO3(w) * R0_ * RdT_;
+  const core::Vec3 b = dR * td_;
+  core::Vec6 d;
+  d.head<3>() = t - b;
+  d.tail<3>() = core::logSO3(dR);
+  Eigen::Map<Eigen::Matrix<double, 6, 1>> res(residuals);
+  res = L_ * d;
+  // First order in the chart: d(exp(w) a)/dw = -hat(a); the rotation part's Jacobian is the
+  // identity up to the size of the residual (|w| is one update, the term's delta a few mrad).
+  using RowJac63 = Eigen::Matrix<double, 6, 3, Eigen::RowMajor>;
+  if (jacobians && jacobians[0]) {
+    Eigen::Matrix<double, 6, 3> Jd;
+    Jd.topRows<3>() = core::hat(b);
+    Jd.bottomRows<3>() = core::Mat3::Identity();
+    Eigen::Map<RowJac63> J(jacobians[0]);
+    J = L_ * Jd;
+  }
+  if (jacobians && jacobians[1]) {
+    Eigen::Matrix<double, 6, 3> Jd;
+    Jd.topRows<3>() = core::Mat3::Identity();
+    Jd.bottomRows<3>().setZero();
+    Eigen::Map<RowJac63> J(jacobians[1]);
+    J = L_ * Jd;
   }
   return true;
 }

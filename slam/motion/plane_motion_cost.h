@@ -89,6 +89,21 @@ class PlaneTermCost : public ceres::SizedCostFunction<3, 3, 3> {
   core::Mat3 R0_;
 };
 
+/// sqrt(weight) L delta of a DenseMotionTerm (L its upper square root of the information).
+/// Parameter blocks: w (3), t (3).
+class DenseMotionCost : public ceres::SizedCostFunction<6, 3, 3> {
+ public:
+  DenseMotionCost(const DenseMotionTerm& term, double weight, const core::Mat3& R0);
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override;
+
+ private:
+  core::Mat6 L_;
+  core::Mat3 RdT_;
+  core::Vec3 td_;
+  core::Mat3 R0_;
+};
+
 /// A Gaussian prior on the motion in the chart: [(w - w_p) / sigma_r; (t - t_p) / sigma_t] with
 /// exp(w_p) R0 = the prior's rotation. Linear in the chart, which around R0 is the prior's
 /// tangent space up to second order.

@@ -22,7 +22,53 @@ const char* toString(PlaneMotionStatus s) {
   return "?";
 }
 
+std::optional<DenseMotionTerm> makeDenseMotionTerm(const core::SE3& T,
+                                                   const core::Mat6& information,
+                                                   const PlaneMotionOptions& opt) {
+  if (!(opt.dense_weight > 0.0) || !information.allFinite()) return std::nullopt;
+  // A free direction gets 1 m / 1 rad of standard deviation, so the inverse exists.
+  const core::Mat6 A = opt.dense_weight * information + core::Mat6::Identity();
+  const Eigen::LDLT<core::Mat6> ldlt(A);
+  if (ldlt.info() != Eigen::Success) return std::nullopt;
+  core::Mat6 cov = ldlt.solve(core::Mat6::Identity());
+  const double st = opt.dense_sigma_floor_translation;
+  const double sr = opt.dense_sigma_floor_rotation_deg * M_PI / 180.0;
+  for (int k = 0; k < 3; ++k) {
+    cov(k, k) += st * st;
+    cov(k + 3, k + 3) += sr * sr;
+  }
+  cov = 0.5 * (cov + cov.transpose());
+  const Eigen::LLT<core::Mat6> llt_cov(cov);
+  if (llt_cov.info() != Eigen::Success) return std::nullopt;
+  DenseMotionTerm t;
+  t.T = T;
+  t.information = cov.inverse();
+  t.information = 0.5 * (t.information + t.information.transpose());
+  const Eigen::LLT<core::Mat6> llt(t.information);
+  if (llt.info() != Eigen::Success || !t.information.allFinite()) return std::nullopt;
+  t.sqrt_information = llt.matrixU();
+  return t;
+}
+
+core::Vec6 denseResidual(const DenseMotionTerm& term, const core::SE3& T) {
+  const core::Mat3 dR = T.rotation() * term.T.rotation().transpose();
+  core::Vec6 d;
+  d.head<3>() = T.translation() - dR * term.T.translation();
+  d.tail<3>() = core::logSO3(dR);
+  return d;
+}
+
 PlaneMotionStatus classifyObservation(const PlaneObservation& o, const PlaneMotionOptions& opt) {
+  if (o.dense) {
+    // The translation block of the term's covariance bounds what the dense pixels determine.
+    const core::Mat6 cov = o.dense->information.inverse();
+    const double worst =
+        Eigen::SelfAdjointEigenSolver<core::Mat3>(cov.topLeftCorner<3, 3>(), Eigen::EigenvaluesOnly)
+            .eigenvalues()(2);
+    if (worst <= opt.dense_measured_sigma * opt.dense_measured_sigma) {
+      return PlaneMotionStatus::kMeasured;
+    }
+  }
   const int n = static_cast<int>(o.pairs.size());
   bool spread = false;
   if (n >= opt.min_matches && n >= 3) {

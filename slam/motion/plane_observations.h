@@ -60,6 +60,25 @@ enum class PlaneMotionStatus {
 
 const char* toString(PlaneMotionStatus s);
 
+/// A plane's own dense motion as a Gaussian term of e_i (PlaneMotionOptions::dense_weight):
+/// e += delta' information delta, delta = [v; w] the left perturbation from T to the motion
+/// evaluated (first order: v = t - R R_T^T t_T, w = log(R R_T^T)).
+struct DenseMotionTerm {
+  core::SE3 T;
+  core::Mat6 information = core::Mat6::Zero();       ///< chi-square units, scaled and floored
+  core::Mat6 sqrt_information = core::Mat6::Zero();  ///< upper L with L^T L = information
+};
+
+/// The term from a raw dense estimate (track::SegmentMotion's T and information): information
+/// x dense_weight, then the floors added to its covariance. nullopt when the result is not
+/// positive definite.
+std::optional<DenseMotionTerm> makeDenseMotionTerm(const core::SE3& T,
+                                                   const core::Mat6& information,
+                                                   const PlaneMotionOptions& options);
+
+/// delta of a motion against the term (see DenseMotionTerm).
+core::Vec6 denseResidual(const DenseMotionTerm& term, const core::SE3& T);
+
 struct PlaneObservation {
   int plane = -1;       ///< current plane index i
   int prev_plane = -1;  ///< associated previous plane i', -1 if none
@@ -68,6 +87,8 @@ struct PlaneObservation {
   /// Present when prev_plane >= 0 and the association's Jaccard index reaches
   /// PlaneMotionOptions::min_plane_term_jaccard.
   std::optional<PlaneTerm> plane_term;
+  /// The plane's own dense motion (set by the caller; PlaneMotionOptions::dense_weight).
+  std::optional<DenseMotionTerm> dense;
   PlaneMotionStatus status = PlaneMotionStatus::kUnknown;
 
   bool measured() const { return status == PlaneMotionStatus::kMeasured; }

@@ -318,4 +318,72 @@ NormalEquations normalEquations(const LevelPixels& px, const PyramidLevel& prev,
   return ne;
 }
 
+std::vector<SegmentNormalEquations> segmentNormalEquations(
+    const LevelPixels& px, const PyramidLevel& prev, const std::vector<core::SE3>& T_of_segment,
+    const std::vector<double>& c, const TrackOptions& o) {
+  const int n = px.size();
+  const size_t S = T_of_segment.size();
+  std::vector<std::vector<SegmentNormalEquations>> acc(kStripes,
+                                                       std::vector<SegmentNormalEquations>(S));
+  std::vector<Warp> warps;
+  warps.reserve(S);
+  for (const core::SE3& T : T_of_segment) {
+    warps.emplace_back(T, prev.K, prev.depth.cols, prev.depth.rows);
+  }
+  std::vector<double> ic2(S);
+  for (size_t i = 0; i < S; ++i) ic2[i] = 1.0 / (c[i] * c[i]);
+  const float alpha = static_cast<float>(o.photometric_weight);
+  const float ma = static_cast<float>(o.depth_merge_abs),
+              mr = static_cast<float>(o.depth_merge_rel);
+  forEachStripe(n, [&](int s, int begin, int end) {
+    std::vector<SegmentNormalEquations>& a = acc[static_cast<size_t>(s)];
+    PixelEval e;
+    auto add = [](SegmentNormalEquations& q, const float* J, float r, double inv_c2) {
+      const double w = 1.0 / (1.0 + r * r * inv_c2);
+      const core::Vec6 j = Eigen::Map<const Eigen::Matrix<float, 6, 1>>(J).cast<double>();
+      q.H.selfadjointView<Eigen::Lower>().rankUpdate(j, w);
+      q.g += (w * r) * j;
+      q.wrr += w * r * r;
+      q.w += w;
+      ++q.residuals;
+    };
+    for (int k = begin; k < end; ++k) {
+      const int seg = px.segment[static_cast<size_t>(k)];
+      if (seg < 0 || static_cast<size_t>(seg) >= S) continue;
+      evalPixel(px, k, warps[static_cast<size_t>(seg)], prev, alpha, ma, mr, true, e);
+      SegmentNormalEquations& q = a[static_cast<size_t>(seg)];
+      if (e.has_I) add(q, e.J_I, e.rho_I, ic2[static_cast<size_t>(seg)]);
+      if (e.has_D) add(q, e.J_D, e.rho_D, ic2[static_cast<size_t>(seg)]);
+    }
+  });
+  std::vector<SegmentNormalEquations> out(S);
+  for (const auto& stripe : acc) {
+    for (size_t i = 0; i < S; ++i) {
+      out[i].H += stripe[i].H;
+      out[i].g += stripe[i].g;
+      out[i].wrr += stripe[i].wrr;
+      out[i].w += stripe[i].w;
+      out[i].residuals += stripe[i].residuals;
+    }
+  }
+  for (SegmentNormalEquations& q : out) q.H = q.H.selfadjointView<Eigen::Lower>();
+  return out;
+}
+
+cv::Mat resampleLabels(const cv::Mat& labels, int w, int h) {
+  if (labels.cols == w && labels.rows == h) return labels;
+  cv::Mat out(h, w, CV_32SC1);
+  const double sx = static_cast<double>(labels.cols) / w, sy = static_cast<double>(labels.rows) / h;
+  std::vector<int> cols(static_cast<size_t>(w));
+  for (int u = 0; u < w; ++u) {
+    cols[static_cast<size_t>(u)] = std::min(labels.cols - 1, static_cast<int>((u + 0.5) * sx));
+  }
+  for (int v = 0; v < h; ++v) {
+    const int* src = labels.ptr<int>(std::min(labels.rows - 1, static_cast<int>((v + 0.5) * sy)));
+    int* dst = out.ptr<int>(v);
+    for (int u = 0; u < w; ++u) dst[u] = src[cols[static_cast<size_t>(u)]];
+  }
+  return out;
+}
+
 }  // namespace tessera::track

@@ -65,6 +65,25 @@ NormalEquations normalEquations(const LevelPixels& px, const PyramidLevel& prev,
                                 double c, const std::vector<double>& gamma, const TrackOptions& o,
                                 Residuals* residuals = nullptr);
 
+/// One segment's own Gauss-Newton system (its pixels only, no gamma) at the motion its pixels
+/// are warped with: delta = -H^-1 g is the left perturbation exp(delta) T that best aligns the
+/// segment alone; s2 = wrr / w is its robust residual variance (weighted units), so H / s2 is
+/// the information of that motion in chi-square units.
+struct SegmentNormalEquations {
+  core::Mat6 H = core::Mat6::Zero();
+  core::Vec6 g = core::Vec6::Zero();
+  double wrr = 0, w = 0;  ///< sums of IRLS weight x residual^2 and of IRLS weights
+  int residuals = 0;      ///< photometric + geometric residuals
+};
+/// For segments 0 .. T_of_segment.size() - 1 (pixels of other segments are skipped), segment i
+/// warped with T_of_segment[i] under the Cauchy scale c[i]. Same bits for any thread count.
+std::vector<SegmentNormalEquations> segmentNormalEquations(
+    const LevelPixels& px, const PyramidLevel& prev, const std::vector<core::SE3>& T_of_segment,
+    const std::vector<double>& c, const TrackOptions& o);
+
+/// The segment label image sampled at the pixel centres of a w x h level (nearest input pixel).
+cv::Mat resampleLabels(const cv::Mat& labels, int w, int h);
+
 /// Every pixel pass runs over this many fixed stripes (independent of the thread count), each
 /// with its own accumulators, reduced in stripe order: the same bits for any thread count.
 constexpr int kStripes = 16;

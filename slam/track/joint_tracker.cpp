@@ -58,23 +58,6 @@ std::string sizeText(const cv::Size& s) {
   return std::to_string(s.width) + "x" + std::to_string(s.height);
 }
 
-// The segment label image sampled at the level's pixel centres (nearest input pixel).
-cv::Mat resampleLabels(const cv::Mat& labels, int w, int h) {
-  if (labels.cols == w && labels.rows == h) return labels;
-  cv::Mat out(h, w, CV_32SC1);
-  const double sx = static_cast<double>(labels.cols) / w, sy = static_cast<double>(labels.rows) / h;
-  std::vector<int> cols(static_cast<size_t>(w));
-  for (int u = 0; u < w; ++u) {
-    cols[static_cast<size_t>(u)] = std::min(labels.cols - 1, static_cast<int>((u + 0.5) * sx));
-  }
-  for (int v = 0; v < h; ++v) {
-    const int* src = labels.ptr<int>(std::min(labels.rows - 1, static_cast<int>((v + 0.5) * sy)));
-    int* dst = out.ptr<int>(v);
-    for (int u = 0; u < w; ++u) dst[u] = src[cols[static_cast<size_t>(u)]];
-  }
-  return out;
-}
-
 void validateInput(const TrackInput& in, const TrackOptions& o) {
   if (in.prev == nullptr || in.cur == nullptr) {
     throw core::ParameterError(

@@ -1,0 +1,44 @@
+#pragma once
+// Each plane's own dense motion (ours; an addition to eq. 2's evidence): the segment's pixels
+// alone, aligned with the photometric and geometric residuals of R (dense_residuals.h), coarse
+// to fine from a starting motion. Stage 3's keypoints see a box face through 10-40 matches at
+// 1-1.5 cm of depth noise each; the face's own pixels see it through thousands, so a box moving
+// 5-10 mm per frame against the floor, which the keypoints cannot tell from the floor
+// (docs/motion.md, "lambda_h"), becomes measurable. Used by the system (stage 3's e_i gets a
+// quadratic term around this motion) and by `tessera segment --evaluate`.
+#include <opencv2/core.hpp>
+#include <vector>
+
+#include "slam/core/se3.h"
+#include "slam/track/frame_pyramid.h"
+#include "slam/track/track_options.h"
+
+namespace tessera::track {
+
+struct SegmentMotion {
+  bool valid = false;  ///< enough residuals on the finest level used and a regular system
+  core::SE3 T;         ///< T_prev_cur of the segment's pixels alone
+  /// Information of the left-perturbation twist [v; w] about T (chi-square units: the IRLS
+  /// Hessian over the robust residual variance), before any scaling or floor.
+  core::Mat6 information = core::Mat6::Zero();
+  int residuals = 0;  ///< on the finest level used
+};
+
+struct SegmentMotionOptions {
+  int coarsest_level = 2;   ///< first level (0 = the solver's finest, QVGA at VGA input)
+  int finest_level = 1;     ///< last level
+  int iterations = 3;       ///< Gauss-Newton steps per level
+  int min_residuals = 200;  ///< on the finest level, below: not valid
+};
+
+/// Motions of segments 0 .. segments - 1 of `labels` (the current frame's segment index image
+/// at input resolution, -1 = none), each started at initial[i]. Deterministic for any thread
+/// count. Throws core::ParameterError when `initial` has the wrong size or the levels are out of
+/// the pyramids' range.
+std::vector<SegmentMotion> estimateSegmentMotions(const FramePyramid& prev, const FramePyramid& cur,
+                                                  const cv::Mat& labels, int segments,
+                                                  const std::vector<core::SE3>& initial,
+                                                  const TrackOptions& track_options,
+                                                  const SegmentMotionOptions& options = {});
+
+}  // namespace tessera::track
