@@ -25,8 +25,11 @@ struct SegmentMotion {
 };
 
 struct SegmentMotionOptions {
-  int coarsest_level = 2;   ///< first level (0 = the solver's finest, QVGA at VGA input)
-  int finest_level = 1;     ///< last level
+  int coarsest_level = 2;  ///< first level (0 = the solver's finest, QVGA at VGA input)
+  /// Last level. 1 (160x120 at VGA input): as accurate on the sweeps as level 0 (synthetic
+  /// geometric-mean ATE 0.847 against 0.842, real-based 0.983 against 1.012) at a third of
+  /// the time (stages 3-4 2.7 against 7.7 ms on push-clear).
+  int finest_level = 1;
   int iterations = 3;       ///< Gauss-Newton steps per level
   int min_residuals = 200;  ///< on the finest level, below: not valid
 };
