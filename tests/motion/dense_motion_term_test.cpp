@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
+#include <vector>
 
 #include "slam/core/error.h"
 #include "slam/motion/multimotion_options.h"
@@ -111,15 +113,17 @@ TEST(DenseMotionTerm, AloneItFixesTheSolveAndMeasuresAPlaneWithoutKeypoints) {
 }
 
 TEST(DenseMotionTerm, OptionsAreValidated) {
-  MultimotionOptions o;
-  o.plane.dense_weight = -1;
-  EXPECT_THROW(o.validate(), core::ParameterError);
-  o = MultimotionOptions{};
-  o.plane.dense_sigma_floor_translation = 0;
-  EXPECT_THROW(o.validate(), core::ParameterError);
-  o = MultimotionOptions{};
-  o.plane.dense_measured_sigma = 0;
-  EXPECT_THROW(o.validate(), core::ParameterError);
+  // Each edit makes the default options invalid.
+  const std::vector<std::function<void(PlaneMotionOptions&)>> edits = {
+      [](PlaneMotionOptions& p) { p.dense_weight = -1; },
+      [](PlaneMotionOptions& p) { p.dense_sigma_floor_translation = 0; },
+      [](PlaneMotionOptions& p) { p.dense_sigma_floor_rotation_deg = -0.1; },
+      [](PlaneMotionOptions& p) { p.dense_measured_sigma = 0; }};
+  for (const auto& edit : edits) {
+    MultimotionOptions o;
+    edit(o.plane);
+    EXPECT_THROW(o.validate(), core::ParameterError);
+  }
 }
 
 }  // namespace
