@@ -15,10 +15,11 @@
 #include <vector>
 
 #include "datasets/tum_sequence.h"
-#include "slam/segment/frame_segmenter.h"
 #include "slam/core/stopwatch.h"
+#include "slam/segment/frame_segmenter.h"
 #include "slam/track/dense_residuals.h"
 #include "slam/track/joint_tracker.h"
+#include "slam/track/segment_motion.h"
 #include "tests/track/track_scene.h"
 
 namespace {
@@ -230,6 +231,24 @@ void BM_ResidualPassQvga(benchmark::State& state) {
   cv::setNumThreads(threads);
 }
 BENCHMARK(BM_ResidualPassQvga)->Unit(benchmark::kMillisecond);
+
+// Stage 3's dense evidence: every plane's own dense motion (track::estimateSegmentMotions with
+// its defaults, levels 2-1), on the rendered big-box pair; argument: OpenCV threads.
+void BM_SegmentMotionsBigBox(benchmark::State& state) {
+  const auto& p = renderedPairs(true)[0];
+  const int P = static_cast<int>(p.seg.planes.size());
+  const std::vector<core::SE3> start(static_cast<size_t>(P), p.truth);
+  const int threads = cv::getNumThreads();
+  cv::setNumThreads(static_cast<int>(state.range(0)));
+  for (auto _ : state) {
+    const std::vector<track::SegmentMotion> m = track::estimateSegmentMotions(
+        p.prev, p.cur, p.seg.segment_labels, P, start, track::TrackOptions{});
+    benchmark::DoNotOptimize(m.data());
+  }
+  cv::setNumThreads(threads);
+  state.counters["planes"] = P;
+}
+BENCHMARK(BM_SegmentMotionsBigBox)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 }  // namespace
 
 BENCHMARK_MAIN();
