@@ -249,13 +249,10 @@ void runSegment(const SegmentArgs& a) {
       if (i > first) {
         const auto matches = motion::matchFeatures(f_prev, f_cur);
         assoc = motion::associatePlanes(s_prev, s, seq.intrinsics().K);
-        std::vector<motion::PlaneObservation> obs = motion::buildPlaneObservations(
-            s_prev, s, f_prev, f_cur, matches, *assoc, mm_options.plane);
-        if (pyramid && pyramid_prev) {
-          system::attachDensePlaneTerms(obs, *pyramid_prev, *pyramid, s, velocity, mm_options.plane,
-                                        track_options);
-        }
-        mm = motion::segmentMultimotion(obs, s.plane_graph, mm_options);
+        const system::DenseEvidence dense{pyramid_prev.get(), pyramid.get(), velocity,
+                                          &track_options};
+        mm = system::segmentMultimotionWithDense(s_prev, s, f_prev, f_cur, matches, *assoc,
+                                                 mm_options, std::nullopt, &dense);
         velocity = mm->bodies.empty() ? core::SE3() : mm->bodies[0].prior.T;
       }
       pyramid_prev = std::move(pyramid);

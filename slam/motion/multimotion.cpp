@@ -212,11 +212,13 @@ MultimotionResult segmentMultimotion(
     const segment::FrameSegmentation& prev, const segment::FrameSegmentation& cur,
     const FrameFeatures& prev_features, const FrameFeatures& cur_features,
     const std::vector<KeypointMatch>& matches, const PlaneAssociation& association,
-    const MultimotionOptions& opt, const std::optional<core::SE3>& motion_prior) {
+    const MultimotionOptions& opt, const std::optional<core::SE3>& motion_prior,
+    const ObservationHook& add_evidence) {
   Stopwatch watch;
   const core::Mat3 R = motion_prior ? motion_prior->rotation() : core::Mat3::Identity();
-  const std::vector<PlaneObservation> obs = buildPlaneObservations(
-      prev, cur, prev_features, cur_features, matches, association, opt.plane, R);
+  std::vector<PlaneObservation> obs = buildPlaneObservations(prev, cur, prev_features, cur_features,
+                                                             matches, association, opt.plane, R);
+  if (add_evidence) add_evidence(obs);
   const double build_ms = watch.lap();
   MultimotionResult r = segmentMultimotion(obs, cur.plane_graph, opt, motion_prior);
   r.timings.observations_ms = build_ms;

@@ -14,6 +14,7 @@
 //   const auto obs = motion::buildPlaneObservations(seg0, seg1, f0, f1, matches, assoc, opt.plane);
 //   const motion::MultimotionResult r = motion::segmentMultimotion(obs, seg1.plane_graph, opt);
 //   for (const auto& body : r.bodies) body.prior.T;  // egocentric motion of the body
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -73,12 +74,18 @@ MultimotionResult segmentMultimotion(const std::vector<PlaneObservation>& observ
                                      const MultimotionOptions& options = {},
                                      const std::optional<core::SE3>& motion_prior = {});
 
+/// Extra evidence a caller adds to the observations before the solve (e.g. each plane's own
+/// dense motion, system/dense_plane_terms.h, which the motion library cannot compute itself).
+using ObservationHook = std::function<void(std::vector<PlaneObservation>&)>;
+
 /// The same from the outputs of stages 1-2 (builds the observations first; the prior's
-/// rotation, if given, is also the whitening rotation of buildPlaneObservations).
+/// rotation, if given, is also the whitening rotation of buildPlaneObservations), then runs
+/// `add_evidence` on them if given; timings.observations_ms covers both.
 MultimotionResult segmentMultimotion(
     const segment::FrameSegmentation& prev, const segment::FrameSegmentation& cur,
     const FrameFeatures& prev_features, const FrameFeatures& cur_features,
     const std::vector<KeypointMatch>& matches, const PlaneAssociation& association,
-    const MultimotionOptions& options = {}, const std::optional<core::SE3>& motion_prior = {});
+    const MultimotionOptions& options = {}, const std::optional<core::SE3>& motion_prior = {},
+    const ObservationHook& add_evidence = {});
 
 }  // namespace tessera::motion

@@ -22,9 +22,11 @@ void MultimotionOptions::validate() const {
   require(positive(plane.huber_delta), "plane.huber_delta", "must be positive");
   require(nonNegative(plane.lambda_h), "plane.lambda_h", "must be non-negative");
   require(nonNegative(plane.dense_weight), "plane.dense_weight", "must be >= 0");
-  require(plane.dense_sigma_floor_translation > 0.0 && plane.dense_sigma_floor_rotation_deg > 0.0,
-          "plane.dense_sigma_floor_*", "must be > 0");
-  require(plane.dense_measured_sigma > 0.0, "plane.dense_measured_sigma", "must be > 0");
+  require(positive(plane.dense_sigma_floor_translation), "plane.dense_sigma_floor_translation",
+          "must be positive");
+  require(positive(plane.dense_sigma_floor_rotation_deg), "plane.dense_sigma_floor_rotation_deg",
+          "must be positive");
+  require(positive(plane.dense_measured_sigma), "plane.dense_measured_sigma", "must be positive");
   require(nonNegative(plane.stable_extent_lambda_h), "plane.stable_extent_lambda_h",
           "must be non-negative (0: off)");
   require(std::isfinite(plane.stable_extent_ratio) && plane.stable_extent_ratio > 0.0 &&

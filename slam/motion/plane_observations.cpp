@@ -37,15 +37,15 @@ std::optional<DenseMotionTerm> makeDenseMotionTerm(const core::SE3& T,
     cov(k, k) += st * st;
     cov(k + 3, k + 3) += sr * sr;
   }
-  cov = 0.5 * (cov + cov.transpose());
-  const Eigen::LLT<core::Mat6> llt_cov(cov);
-  if (llt_cov.info() != Eigen::Success) return std::nullopt;
   DenseMotionTerm t;
   t.T = T;
-  t.information = cov.inverse();
-  t.information = 0.5 * (t.information + t.information.transpose());
-  const Eigen::LLT<core::Mat6> llt(t.information);
-  if (llt.info() != Eigen::Success || !t.information.allFinite()) return std::nullopt;
+  // Symmetrised into fresh matrices: `m = 0.5 * (m + m.transpose())` in place aliases (Eigen
+  // reads entries it has already overwritten).
+  t.covariance = 0.5 * (cov + cov.transpose());
+  const core::Mat6 inv = t.covariance.inverse();
+  const core::Mat6 info = 0.5 * (inv + inv.transpose());
+  const Eigen::LLT<core::Mat6> llt(info);
+  if (llt.info() != Eigen::Success || !info.allFinite()) return std::nullopt;
   t.sqrt_information = llt.matrixU();
   return t;
 }
@@ -61,10 +61,9 @@ core::Vec6 denseResidual(const DenseMotionTerm& term, const core::SE3& T) {
 PlaneMotionStatus classifyObservation(const PlaneObservation& o, const PlaneMotionOptions& opt) {
   if (o.dense) {
     // The translation block of the term's covariance bounds what the dense pixels determine.
-    const core::Mat6 cov = o.dense->information.inverse();
-    const double worst =
-        Eigen::SelfAdjointEigenSolver<core::Mat3>(cov.topLeftCorner<3, 3>(), Eigen::EigenvaluesOnly)
-            .eigenvalues()(2);
+    const double worst = Eigen::SelfAdjointEigenSolver<core::Mat3>(
+                             o.dense->covariance.topLeftCorner<3, 3>(), Eigen::EigenvaluesOnly)
+                             .eigenvalues()(2);
     if (worst <= opt.dense_measured_sigma * opt.dense_measured_sigma) {
       return PlaneMotionStatus::kMeasured;
     }

@@ -61,12 +61,12 @@ enum class PlaneMotionStatus {
 const char* toString(PlaneMotionStatus s);
 
 /// A plane's own dense motion as a Gaussian term of e_i (PlaneMotionOptions::dense_weight):
-/// e += delta' information delta, delta = [v; w] the left perturbation from T to the motion
-/// evaluated (first order: v = t - R R_T^T t_T, w = log(R R_T^T)).
+/// e += |L delta|^2, delta = [v; w] the left perturbation from T to the motion evaluated (first
+/// order: v = t - R R_T^T t_T, w = log(R R_T^T)), L^T L = covariance^-1.
 struct DenseMotionTerm {
   core::SE3 T;
-  core::Mat6 information = core::Mat6::Zero();       ///< chi-square units, scaled and floored
-  core::Mat6 sqrt_information = core::Mat6::Zero();  ///< upper L with L^T L = information
+  core::Mat6 covariance = core::Mat6::Zero();        ///< of delta: scaled and floored, m, rad
+  core::Mat6 sqrt_information = core::Mat6::Zero();  ///< upper L with L^T L = covariance^-1
 };
 
 /// The term from a raw dense estimate (track::SegmentMotion's T and information): information

@@ -1,32 +1,50 @@
 #include "slam/system/dense_plane_terms.h"
 
+#include <algorithm>
+
 #include "slam/track/segment_motion.h"
 
 namespace tessera::system {
 
-int attachDensePlaneTerms(std::vector<motion::PlaneObservation>& obs,
-                          const track::FramePyramid& prev, const track::FramePyramid& cur,
-                          const segment::FrameSegmentation& seg, const core::SE3& initial,
-                          const motion::PlaneMotionOptions& options,
-                          const track::TrackOptions& track_options) {
-  if (!(options.dense_weight > 0.0)) return 0;
+void attachDensePlaneTerms(std::vector<motion::PlaneObservation>& obs,
+                           const track::FramePyramid& prev, const track::FramePyramid& cur,
+                           const segment::FrameSegmentation& seg, const core::SE3& initial,
+                           const motion::PlaneMotionOptions& options,
+                           const track::TrackOptions& track_options) {
+  if (!(options.dense_weight > 0.0)) return;
   const int P = static_cast<int>(seg.planes.size());
   // Plane pixels only: segment_labels holds planes 0..P-1, then super-pixels.
   const std::vector<core::SE3> start(static_cast<std::size_t>(P), initial);
+  // A pyramid shallower than the default levels (TrackOptions::pyramid_levels < 3) runs on
+  // the levels it has.
   track::SegmentMotionOptions so;
   so.coarsest_level = std::min(so.coarsest_level, std::min(prev.levels(), cur.levels()) - 1);
+  so.finest_level = std::min(so.finest_level, so.coarsest_level);
   const std::vector<track::SegmentMotion> motions =
       track::estimateSegmentMotions(prev, cur, seg.segment_labels, P, start, track_options, so);
-  int attached = 0;
   for (int i = 0; i < P && i < static_cast<int>(obs.size()); ++i) {
     motion::PlaneObservation& o = obs[static_cast<std::size_t>(i)];
-    o.dense.reset();
     const track::SegmentMotion& m = motions[static_cast<std::size_t>(i)];
     if (m.valid) o.dense = motion::makeDenseMotionTerm(m.T, m.information, options);
-    if (o.dense) ++attached;
     o.status = motion::classifyObservation(o, options);
   }
-  return attached;
+}
+
+motion::MultimotionResult segmentMultimotionWithDense(
+    const segment::FrameSegmentation& prev, const segment::FrameSegmentation& cur,
+    const motion::FrameFeatures& prev_features, const motion::FrameFeatures& cur_features,
+    const std::vector<motion::KeypointMatch>& matches, const motion::PlaneAssociation& association,
+    const motion::MultimotionOptions& options, const std::optional<core::SE3>& motion_prior,
+    const DenseEvidence* dense) {
+  motion::ObservationHook hook;
+  if (dense && dense->prev && dense->cur && dense->track_options) {
+    hook = [&](std::vector<motion::PlaneObservation>& obs) {
+      attachDensePlaneTerms(obs, *dense->prev, *dense->cur, cur, dense->initial, options.plane,
+                            *dense->track_options);
+    };
+  }
+  return motion::segmentMultimotion(prev, cur, prev_features, cur_features, matches, association,
+                                    options, motion_prior, hook);
 }
 
 }  // namespace tessera::system

@@ -384,16 +384,11 @@ FrameResult System::track(const FrameInput& in) {
       s.plane_ids.update(&*assoc, seg.planes.size());
       r.timings.association += msSince(t0);
       t0 = Clock::now();
-      const core::Mat3 whitening = prior_T ? prior_T->rotation() : core::Mat3::Identity();
-      std::vector<motion::PlaneObservation> obs =
-          motion::buildPlaneObservations(s.seg_ref, seg, s.feat_ref, feat_cur, matches, *assoc,
-                                         options_.multimotion.plane, whitening);
-      if (s.pyramid_ref && pyramid) {
-        attachDensePlaneTerms(obs, *s.pyramid_ref, *pyramid, seg, prior_T.value_or(velocity_T),
-                              options_.multimotion.plane, options_.track);
-      }
+      const DenseEvidence dense{s.pyramid_ref.get(), pyramid.get(), prior_T.value_or(velocity_T),
+                                &options_.track};
       const motion::MultimotionResult mm =
-          motion::segmentMultimotion(obs, seg.plane_graph, options_.multimotion, prior_T);
+          segmentMultimotionWithDense(s.seg_ref, seg, s.feat_ref, feat_cur, matches, *assoc,
+                                      options_.multimotion, prior_T, &dense);
       r.timings.multimotion = msSince(t0);
       body_of_plane = mm.body_of_plane;
       priors.body_of_plane = mm.body_of_plane;

@@ -40,15 +40,15 @@ TEST(DenseMotionTerm, TheFloorsBoundWhatThePixelsMayClaim) {
   const PlaneMotionOptions o;  // floors 2 mm, 0.1 deg
   const auto t = makeDenseMotionTerm(kDense, rawInformation(), o);
   ASSERT_TRUE(t.has_value());
-  const Mat6 cov = t->information.inverse();
+  const Mat6& cov = t->covariance;
   const double sr = 0.1 * M_PI / 180.0;
   for (int k = 0; k < 3; ++k) {
     // Floor squared plus the raw (weight 1) variance; the 1 m regulariser is negligible.
     EXPECT_NEAR(cov(k, k), 0.002 * 0.002 + 4e-8, 1e-10);
     EXPECT_NEAR(cov(k + 3, k + 3), sr * sr + 1.7e-4 * 1.7e-4, 1e-10);
   }
-  EXPECT_NEAR((t->sqrt_information.transpose() * t->sqrt_information - t->information).norm(), 0.0,
-              1e-6 * t->information.norm());
+  const Mat6 information = t->sqrt_information.transpose() * t->sqrt_information;
+  EXPECT_LT((information * cov - Mat6::Identity()).norm(), 1e-9);
 }
 
 TEST(DenseMotionTerm, ResidualIsZeroAtItsMotionAndTheCostIsItsQuadraticForm) {
@@ -60,7 +60,9 @@ TEST(DenseMotionTerm, ResidualIsZeroAtItsMotionAndTheCostIsItsQuadraticForm) {
   const Vec6 d = (Vec6() << 0.001, -0.002, 0.0005, 0.0003, 0.0, -0.0004).finished();
   const SE3 T = SE3::exp(d) * kDense;
   const Vec6 r = denseResidual(*t, T);
-  EXPECT_NEAR(planeCost(o, T, PlaneMotionOptions{}), r.dot(t->information * r), 1e-9);
+  // Against the covariance directly: the square root is the right one.
+  EXPECT_NEAR(planeCost(o, T, PlaneMotionOptions{}), r.dot(t->covariance.ldlt().solve(r)),
+              1e-9 * planeCost(o, T, PlaneMotionOptions{}));
   // First order: the residual is the left perturbation itself.
   EXPECT_LT((r - d).norm(), 1e-5);
 }
