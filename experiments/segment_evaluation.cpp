@@ -256,6 +256,15 @@ nlohmann::ordered_json SegmentEvaluator::addFrame(double stamp, const std::strin
     for (int i = 0; i < P && i < static_cast<int>(multimotion->planes.size()); ++i) {
       eligible[i] = multimotion->planes[i].status == motion::PlaneMotionStatus::kMeasured;
     }
+    for (int i = 0; i < P && i < static_cast<int>(multimotion->planes.size()); ++i) {
+      if (!eligible[i] || labels[i] < 0 || (labels[i] > 0 && gt_->isPerson(labels[i]))) continue;
+      const std::optional<core::SE3> T =
+          labels[i] == 0 ? std::optional<core::SE3>(cam_motion) : egoOf(labels[i]);
+      if (!T) continue;
+      const eval::MotionError d = eval::motionError(multimotion->planes[i].own_T, *T);
+      (labels[i] == 0 ? own_static_t_ : own_moving_t_).push_back(d.translation);
+      (labels[i] == 0 ? own_static_r_ : own_moving_r_).push_back(d.rotation_deg);
+    }
     const eval::RigidBodyCounts rb =
         eval::evaluateRigidBodies(multimotion->body_of_plane, labels, eligible);
     bodies_ += rb;
@@ -372,6 +381,13 @@ nlohmann::ordered_json SegmentEvaluator::summary() const {
                         {"precise", precise_t_.size()},
                         {"precise_median_error_m", num(median(precise_t_))},
                         {"precise_median_error_deg", num(median(precise_r_))}};
+  j["plane_motions"] = {{"static_planes", own_static_t_.size()},
+                        {"static_median_error_m", num(median(own_static_t_))},
+                        {"static_median_error_deg", num(median(own_static_r_))},
+                        {"moving_planes", own_moving_t_.size()},
+                        {"moving_median_error_m", num(median(own_moving_t_))},
+                        {"moving_median_error_deg", num(median(own_moving_r_))},
+                        {"moving_p90_error_m", num(quantile(own_moving_t_, 0.9))}};
   nlohmann::ordered_json missed = nlohmann::ordered_json::object();
   for (const auto& [name, n] : missed_by_face_) missed[name] = n;
   j["missed_faces"] = missed;
@@ -399,6 +415,11 @@ std::string SegmentEvaluator::report() const {
       "bodies: median {:.2f} mm {:.3f} deg ({} reliable of {})\n",
       1000 * median(static_t_), median(static_r_), static_t_.size(), static_bodies_missing_,
       1000 * median(moving_t_), median(moving_r_), moving_t_.size(), moving_bodies_);
+  s += fmt::format(
+      "plane motions (measured planes' own): static median {:.2f} mm {:.3f} deg ({}), moving "
+      "median {:.2f} mm {:.3f} deg ({})\n",
+      1000 * median(own_static_t_), median(own_static_r_), own_static_t_.size(),
+      1000 * median(own_moving_t_), median(own_moving_r_), own_moving_t_.size());
   return s;
 }
 

@@ -92,6 +92,9 @@ class SegmentEvaluator {
   std::vector<double> static_t_, static_r_, moving_t_, moving_r_;
   std::vector<double> static_chi2_, moving_chi2_;
   std::vector<double> precise_t_, precise_r_;  // moving bodies with translation sigma < 2 cm
+  // Stage 3 alone: every measured plane's own motion (PlaneMotion::own_T) against the GT
+  // motion of its instance (the camera's for static planes).
+  std::vector<double> own_static_t_, own_static_r_, own_moving_t_, own_moving_r_;
   int static_bodies_missing_ = 0, moving_bodies_ = 0, moving_bodies_unreliable_ = 0;
   std::map<std::string, int> missed_by_face_;  // for the report: which GT faces are missed
 };

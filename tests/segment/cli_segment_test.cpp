@@ -130,16 +130,19 @@ TEST(CliSegment, WritesOverlayAndJsonPerFrame) {
 TEST(CliSegment, FrameRangeAndBadArguments) {
   const std::string seq = writeSyntheticSequence();
   const std::string out = tessera::testing::makeTempDir("cli-segment-range");
-  const tessera::testing::CommandResult one = run("segment " + seq + " --out " + out + " --frames 1:2 --no-overlay");
+  const tessera::testing::CommandResult one =
+      run("segment " + seq + " --out " + out + " --frames 1:2 --no-overlay");
   ASSERT_EQ(one.code, 0) << one.out;
   EXPECT_TRUE(fs::exists(out + "/000001.json"));
   EXPECT_FALSE(fs::exists(out + "/000000.json"));
   EXPECT_FALSE(fs::exists(out + "/000001.png"));
 
-  const tessera::testing::CommandResult bad = run("segment " + seq + " --out " + out + " --frames 2:x");
+  const tessera::testing::CommandResult bad =
+      run("segment " + seq + " --out " + out + " --frames 2:x");
   EXPECT_EQ(bad.code, 1);
   EXPECT_NE(bad.out.find("--frames '2:x'"), std::string::npos) << bad.out;
-  const tessera::testing::CommandResult empty = run("segment " + seq + " --out " + out + " --frames 5:9");
+  const tessera::testing::CommandResult empty =
+      run("segment " + seq + " --out " + out + " --frames 5:9");
   EXPECT_EQ(empty.code, 1);
   EXPECT_NE(empty.out.find("selects no frame"), std::string::npos) << empty.out;
   const tessera::testing::CommandResult missing = run("segment " + seq + "/nope --out " + out);
@@ -147,11 +150,13 @@ TEST(CliSegment, FrameRangeAndBadArguments) {
   EXPECT_NE(missing.out.find("nope"), std::string::npos) << missing.out;
   const std::string yaml = out + "/opts.yaml";
   std::ofstream(yaml) << "block_sise: 8\n";
-  const tessera::testing::CommandResult typo = run("segment " + seq + " --out " + out + " --options " + yaml);
+  const tessera::testing::CommandResult typo =
+      run("segment " + seq + " --out " + out + " --options " + yaml);
   EXPECT_EQ(typo.code, 1);
   EXPECT_NE(typo.out.find("block_sise"), std::string::npos) << typo.out;
   EXPECT_NE(run("segment " + seq).code, 0) << "--out is required";
-  const tessera::testing::CommandResult no_gt = run("segment " + seq + " --out " + out + " --evaluate");
+  const tessera::testing::CommandResult no_gt =
+      run("segment " + seq + " --out " + out + " --evaluate");
   EXPECT_EQ(no_gt.code, 1);
   EXPECT_NE(no_gt.out.find("scene.json"), std::string::npos) << no_gt.out;
 }
@@ -164,7 +169,8 @@ TEST(CliSegment, EvaluateScoresASyntheticSequence) {
       run("synth --preset transfer --out " + seq + " --frames 3 --width 160 --height 120");
   ASSERT_EQ(synth.code, 0) << synth.out;
   const std::string out = tessera::testing::makeTempDir("cli-segment-eval-out");
-  const tessera::testing::CommandResult r = run("segment " + seq + " --out " + out + " --evaluate --no-overlay");
+  const tessera::testing::CommandResult r =
+      run("segment " + seq + " --out " + out + " --evaluate --no-overlay");
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("association: precision"), std::string::npos) << r.out;
   std::ifstream in(out + "/metrics.json");
@@ -172,7 +178,8 @@ TEST(CliSegment, EvaluateScoresASyntheticSequence) {
   EXPECT_EQ(m.at("frames").get<int>(), 3);
   EXPECT_EQ(m.at("min_face_pixels").get<int>(), 188);  // 3000 px at VGA, scaled by area
   EXPECT_EQ(m.at("per_frame").size(), 3u);
-  for (const char* k : {"planes", "association", "rigid_bodies", "static_body", "moving_bodies"}) {
+  for (const char* k :
+       {"planes", "association", "rigid_bodies", "static_body", "moving_bodies", "plane_motions"}) {
     EXPECT_TRUE(m.contains(k)) << k;
   }
   const double recall = m.at("planes").at("recall").get<double>();
@@ -180,12 +187,17 @@ TEST(CliSegment, EvaluateScoresASyntheticSequence) {
   EXPECT_LE(recall, 1.0);
   EXPECT_EQ(m.at("static_body").at("frames").get<int>(), 2);  // pairs, not frames
   EXPECT_LT(m.at("static_body").at("median_error_m").get<double>(), 0.05);
+  // Stage 3 alone: the measured static planes' own motions follow the camera too.
+  const nlohmann::json& pm = m.at("plane_motions");
+  ASSERT_GT(pm.at("static_planes").get<int>(), 0);
+  EXPECT_LT(pm.at("static_median_error_m").get<double>(), 0.05);
 }
 
 TEST(CliSegment, CabinetKeyframes) {
   TESSERA_REQUIRE_DATA(seq, "tum-fr3-cabinet-keyframes");
   const std::string out = tessera::testing::makeTempDir("cli-segment-cabinet");
-  const tessera::testing::CommandResult r = run("segment " + seq + " --out " + out + " --frames 10:12");
+  const tessera::testing::CommandResult r =
+      run("segment " + seq + " --out " + out + " --frames 10:12");
   ASSERT_EQ(r.code, 0) << r.out;
   checkFrameJson(out + "/000010.json");
   checkFrameJson(out + "/000011.json");

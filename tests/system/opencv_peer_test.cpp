@@ -32,7 +32,11 @@ TEST_P(OpenCvPeer, ReturnsTheEgocentricMotionPrevFromCur) {
   ASSERT_TRUE(T.has_value());
   const core::SE3 expected = p.T_cur_prev().inverse();  // = motion
   const core::SE3 err = expected.inverse() * *T;
-  EXPECT_LT(err.translation().norm(), 0.005) << "translation " << T->translation().transpose();
+  // The peer's own accuracy on this pair, not ours to tune: RgbdIcp 1.9 mm, Rgbd 4.8 mm in the
+  // Release build, 5.0 mm in the ASan + UBSan build (compiled differently, it lands on the other
+  // side of a 5 mm bound). 8 mm keeps the check about the convention, which would be off by
+  // more than 50 mm (below).
+  EXPECT_LT(err.translation().norm(), 0.008) << "translation " << T->translation().transpose();
   EXPECT_LT(rotationDeg(err), 0.2);
   // The inverse convention would be off by twice the motion.
   EXPECT_GT((T->inverse().translation() - expected.translation()).norm(), 0.05);
