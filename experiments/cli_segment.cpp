@@ -26,6 +26,7 @@
 #include "slam/segment/frame_segmenter.h"
 #include "slam/segment/segmentation_overlay.h"
 #include "slam/system/dense_plane_terms.h"
+#include "slam/system/system_options.h"
 #include "slam/track/frame_pyramid.h"
 #include "slam/track/track_options.h"
 
@@ -34,7 +35,7 @@ namespace tessera::experiments {
 namespace {
 
 struct SegmentArgs {
-  std::string dir, out, frames, options, intrinsics;
+  std::string dir, out, frames, options, config, intrinsics;
   double depth_scale = 0.0;
   bool no_overlay = false;
   bool no_motion = false;
@@ -186,8 +187,16 @@ void runSegment(const SegmentArgs& a) {
     (is_file ? so.intrinsics_file : so.intrinsics_preset) = a.intrinsics;
   }
   const datasets::TumSequence seq(a.dir, so);
+  if (!a.options.empty() && !a.config.empty()) {
+    throw core::ParameterError(
+        "--options and --config: give one (--config's segment: section "
+        "takes the SegmentOptions)");
+  }
+  // With --config, stages 1-4 run with the settings `tessera run --config` gives them.
+  const system::SystemOptions sys =
+      a.config.empty() ? system::SystemOptions{} : system::SystemOptions::fromYaml(a.config);
   const segment::SegmentOptions opt =
-      a.options.empty() ? segment::SegmentOptions{} : segment::SegmentOptions::fromYaml(a.options);
+      !a.options.empty() ? segment::SegmentOptions::fromYaml(a.options) : sys.segment;
   const auto [first, last] = parseFrameRange(a.frames, seq.size());
   if (first >= last) {
     throw core::ParameterError("--frames '" + a.frames + "' selects no frame of " + a.dir + " (" +
@@ -198,7 +207,7 @@ void runSegment(const SegmentArgs& a) {
   double planes = 0, share = 0, sps = 0, ms = 0;
   segment::FrameSegmenter segmenter(opt);  // buffers reused from frame to frame
   segment::FrameSegmentation s, s_prev;
-  const motion::FeatureExtractor features;
+  const motion::FeatureExtractor features(sys.features);
   motion::FrameFeatures f_prev;
   motion::PlaneIdTracker ids;
   std::shared_ptr<SegmentEvaluator> evaluator;
@@ -224,8 +233,8 @@ void runSegment(const SegmentArgs& a) {
   // Stage 3's dense evidence as in `tessera run` (system/dense_plane_terms.h): the frames'
   // pyramids, every plane's dense motion started at the previous frame's largest body's motion
   // (a constant-velocity guess; there is no odometry here).
-  const motion::MultimotionOptions mm_options;
-  const track::TrackOptions track_options;
+  const motion::MultimotionOptions& mm_options = sys.multimotion;
+  const track::TrackOptions& track_options = sys.track;
   std::unique_ptr<track::FramePyramid> pyramid_prev;
   core::SE3 velocity;
   for (std::size_t i = first; i < last; ++i) {
@@ -247,8 +256,8 @@ void runSegment(const SegmentArgs& a) {
             track::FramePyramid::build(f.rgb, f.depth, seq.intrinsics().K, track_options));
       }
       if (i > first) {
-        const auto matches = motion::matchFeatures(f_prev, f_cur);
-        assoc = motion::associatePlanes(s_prev, s, seq.intrinsics().K);
+        const auto matches = motion::matchFeatures(f_prev, f_cur, sys.matching);
+        assoc = motion::associatePlanes(s_prev, s, seq.intrinsics().K, sys.association);
         const system::DenseEvidence dense{pyramid_prev.get(), pyramid.get(), velocity,
                                           &track_options};
         mm = system::segmentMultimotionWithDense(s_prev, s, f_prev, f_cur, matches, *assoc,
@@ -335,6 +344,9 @@ void registerSegmentCommand(CLI::App& app) {
       ->required();
   c->add_option("--frames", args->frames, "frames A:B (A inclusive, B exclusive; default all)");
   c->add_option("--options", args->options, "YAML file with SegmentOptions overrides");
+  c->add_option("--config", args->config,
+                "YAML file of SystemOptions as for tessera run (its segment, features, matching, "
+                "association, multimotion and track settings)");
   c->add_option("--intrinsics", args->intrinsics, "intrinsics file or preset name");
   c->add_option("--depth-scale", args->depth_scale,
                 "raw depth units per metre (default: 1000 if camera-intrinsics.txt, else 5000)");

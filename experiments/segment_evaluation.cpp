@@ -256,6 +256,7 @@ nlohmann::ordered_json SegmentEvaluator::addFrame(double stamp, const std::strin
     for (int i = 0; i < P && i < static_cast<int>(multimotion->planes.size()); ++i) {
       eligible[i] = multimotion->planes[i].status == motion::PlaneMotionStatus::kMeasured;
     }
+    nlohmann::ordered_json own = nlohmann::ordered_json::array();
     for (int i = 0; i < P && i < static_cast<int>(multimotion->planes.size()); ++i) {
       if (!eligible[i] || labels[i] < 0 || (labels[i] > 0 && gt_->isPerson(labels[i]))) continue;
       const std::optional<core::SE3> T =
@@ -264,7 +265,20 @@ nlohmann::ordered_json SegmentEvaluator::addFrame(double stamp, const std::strin
       const eval::MotionError d = eval::motionError(multimotion->planes[i].own_T, *T);
       (labels[i] == 0 ? own_static_t_ : own_moving_t_).push_back(d.translation);
       (labels[i] == 0 ? own_static_r_ : own_moving_r_).push_back(d.rotation_deg);
+      own.push_back({{"plane", i},
+                     {"label", labels[i]},
+                     {"matches", multimotion->planes[i].matches},
+                     {"error_m", d.translation},
+                     {"error_deg", d.rotation_deg}});
+      if (const auto& D = multimotion->planes[i].dense; D) {
+        const eval::MotionError dd = eval::motionError(D->T, *T);
+        own.back()["dense_error_m"] = dd.translation;
+        own.back()["dense_error_deg"] = dd.rotation_deg;
+        own.back()["dense_chi2"] = num(eval::motionChi2(D->T, D->covariance, *T));
+        (labels[i] == 0 ? dense_static_t_ : dense_moving_t_).push_back(dd.translation);
+      }
     }
+    j["plane_motions"] = own;
     const eval::RigidBodyCounts rb =
         eval::evaluateRigidBodies(multimotion->body_of_plane, labels, eligible);
     bodies_ += rb;
@@ -387,7 +401,9 @@ nlohmann::ordered_json SegmentEvaluator::summary() const {
                         {"moving_planes", own_moving_t_.size()},
                         {"moving_median_error_m", num(median(own_moving_t_))},
                         {"moving_median_error_deg", num(median(own_moving_r_))},
-                        {"moving_p90_error_m", num(quantile(own_moving_t_, 0.9))}};
+                        {"moving_p90_error_m", num(quantile(own_moving_t_, 0.9))},
+                        {"dense_static_median_error_m", num(median(dense_static_t_))},
+                        {"dense_moving_median_error_m", num(median(dense_moving_t_))}};
   nlohmann::ordered_json missed = nlohmann::ordered_json::object();
   for (const auto& [name, n] : missed_by_face_) missed[name] = n;
   j["missed_faces"] = missed;

@@ -95,6 +95,7 @@ class SegmentEvaluator {
   // Stage 3 alone: every measured plane's own motion (PlaneMotion::own_T) against the GT
   // motion of its instance (the camera's for static planes).
   std::vector<double> own_static_t_, own_static_r_, own_moving_t_, own_moving_r_;
+  std::vector<double> dense_static_t_, dense_moving_t_;  // the same planes' dense motions alone
   int static_bodies_missing_ = 0, moving_bodies_ = 0, moving_bodies_unreliable_ = 0;
   std::map<std::string, int> missed_by_face_;  // for the report: which GT faces are missed
 };

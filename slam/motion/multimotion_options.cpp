@@ -27,6 +27,8 @@ void MultimotionOptions::validate() const {
   require(positive(plane.dense_sigma_floor_rotation_deg), "plane.dense_sigma_floor_rotation_deg",
           "must be positive");
   require(positive(plane.dense_measured_sigma), "plane.dense_measured_sigma", "must be positive");
+  require(plane.dense_coarsest_iterations >= 1, "plane.dense_coarsest_iterations", "must be >= 1");
+  require(plane.dense_iterations >= 1, "plane.dense_iterations", "must be >= 1");
   require(nonNegative(plane.stable_extent_lambda_h), "plane.stable_extent_lambda_h",
           "must be non-negative (0: off)");
   require(std::isfinite(plane.stable_extent_ratio) && plane.stable_extent_ratio > 0.0 &&

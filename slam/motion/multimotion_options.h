@@ -73,6 +73,11 @@ struct PlaneMotionOptions {
   /// A plane with a dense term counts as measured (PlaneMotionStatus::kMeasured) when its
   /// largest translation standard deviation under the term is at most this, metres.
   double dense_measured_sigma = 0.01;
+  /// Gauss-Newton steps of the dense motions: at most this many on the coarsest level used
+  /// (track::SegmentMotionOptions::coarsest_iterations) and on each finer one (iterations);
+  /// a level stops early once no plane moves.
+  int dense_coarsest_iterations = 3;
+  int dense_iterations = 3;
   /// Levenberg-Marquardt iterations per solve (Ceres). The problems have 6 unknowns and start
   /// within a few cm / deg of the optimum; 20 is never reached in the tests (typical: 3-6).
   int max_iterations = 20;

@@ -83,6 +83,7 @@ std::vector<PlaneMotion> estimatePlaneMotions(const std::vector<PlaneObservation
     PlaneMotion& m = out[i];
     m.status = o.status;
     m.matches = static_cast<int>(o.pairs.size());
+    m.dense = o.dense;
     const MotionSolve s =
         solveMotion({{&o, 1.0}}, core::SE3(), o.measured() ? nullptr : &prior, opt);
     m.T = s.T;

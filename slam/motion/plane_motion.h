@@ -53,6 +53,9 @@ struct PlaneMotion {
   /// (motionHessian): how well the plane's own data fix each dof (rank 3 for a bare plane term).
   core::Mat6 own_information = core::Mat6::Zero();
   int solver_iterations = 0;  ///< Ceres iterations summed over all solves of this plane
+  /// The plane's own dense motion term where e_i had one (PlaneObservation::dense): what its
+  /// pixels alone say, for diagnostics (`tessera segment --evaluate`).
+  std::optional<DenseMotionTerm> dense;
 };
 
 /// Step 1 (b = 0): every plane alone, from T = identity (the paper's start). Planes without a

@@ -20,6 +20,8 @@ void attachDensePlaneTerms(std::vector<motion::PlaneObservation>& obs,
   track::SegmentMotionOptions so;
   so.coarsest_level = std::min(so.coarsest_level, std::min(prev.levels(), cur.levels()) - 1);
   so.finest_level = std::min(so.finest_level, so.coarsest_level);
+  so.coarsest_iterations = options.dense_coarsest_iterations;
+  so.iterations = options.dense_iterations;
   const std::vector<track::SegmentMotion> motions =
       track::estimateSegmentMotions(prev, cur, seg.segment_labels, P, start, track_options, so);
   for (int i = 0; i < P && i < static_cast<int>(obs.size()); ++i) {

@@ -83,6 +83,8 @@ const std::vector<Field<motion::PlaneMotionOptions>>& planeMotionFields() {
       field("dense_sigma_floor_translation", &F::dense_sigma_floor_translation),
       field("dense_sigma_floor_rotation_deg", &F::dense_sigma_floor_rotation_deg),
       field("dense_measured_sigma", &F::dense_measured_sigma),
+      field("dense_coarsest_iterations", &F::dense_coarsest_iterations),
+      field("dense_iterations", &F::dense_iterations),
       field("stable_extent_ratio", &F::stable_extent_ratio),
       field("min_matches", &F::min_matches),
       field("min_spread", &F::min_spread),

@@ -9,6 +9,41 @@
 
 namespace tessera::track {
 
+namespace {
+
+// Per segment: the sum of |v| and the count of the residuals that exist.
+struct SegmentResidualSums {
+  std::vector<double> sum, count;
+};
+
+SegmentResidualSums absoluteSums(const LevelPixels& px, const Residuals& r, int segments) {
+  const size_t S = static_cast<size_t>(segments);
+  SegmentResidualSums s{std::vector<double>(S, 0.0), std::vector<double>(S, 0.0)};
+  for (int k = 0; k < px.size(); ++k) {
+    const int sg = px.segment[static_cast<size_t>(k)];
+    if (sg < 0 || sg >= segments) continue;
+    for (float v : {r.photometric[static_cast<size_t>(k)], r.geometric[static_cast<size_t>(k)]}) {
+      if (!std::isnan(v)) {
+        s.sum[static_cast<size_t>(sg)] += std::abs(v);
+        s.count[static_cast<size_t>(sg)] += 1;
+      }
+    }
+  }
+  return s;
+}
+
+// Each segment's Cauchy scale from its own residuals, as the solver's c from the frame's
+// (cauchy_c_factor x the mean |rho|).
+std::vector<double> cauchyScales(const SegmentResidualSums& s, const TrackOptions& o) {
+  std::vector<double> c(s.sum.size());
+  for (size_t i = 0; i < c.size(); ++i) {
+    c[i] = std::max(1e-3, o.cauchy_c_factor * (s.count[i] > 0 ? s.sum[i] / s.count[i] : 1.0));
+  }
+  return c;
+}
+
+}  // namespace
+
 std::vector<SegmentMotion> estimateSegmentMotions(const FramePyramid& prev, const FramePyramid& cur,
                                                   const cv::Mat& labels, int segments,
                                                   const std::vector<core::SE3>& initial,
@@ -20,7 +55,7 @@ std::vector<SegmentMotion> estimateSegmentMotions(const FramePyramid& prev, cons
   }
   const int levels = std::min(prev.levels(), cur.levels());
   if (so.finest_level < 0 || so.coarsest_level < so.finest_level || so.coarsest_level >= levels ||
-      so.iterations < 1) {
+      so.iterations < 1 || so.coarsest_iterations < 1) {
     throw core::ParameterError("estimateSegmentMotions: levels " +
                                std::to_string(so.coarsest_level) + ".." +
                                std::to_string(so.finest_level) + " outside the pyramids' " +
@@ -30,35 +65,21 @@ std::vector<SegmentMotion> estimateSegmentMotions(const FramePyramid& prev, cons
   if (segments == 0) return out;
   std::vector<core::SE3> T = initial;
   const size_t S = static_cast<size_t>(segments);
+  int steps = 0;
   for (int l = so.coarsest_level; l >= so.finest_level; --l) {
     const PyramidLevel& Lp = prev.level(l);
     const PyramidLevel& Lc = cur.level(l);
     const cv::Mat lab = resampleLabels(labels, Lc.depth.cols, Lc.depth.rows);
     const LevelPixels px = collectPixels(Lp, Lc, lab, true, o);
+    const int iterations = l == so.coarsest_level ? so.coarsest_iterations : so.iterations;
     Residuals r;
-    for (int it = 0; it < so.iterations; ++it) {
-      // Each segment's Cauchy scale from its own residuals at its current motion, as the
-      // solver's c from the frame's (cauchy_c_factor x the mean |rho|).
+    for (int it = 0; it < iterations; ++it) {
+      ++steps;
       std::vector<std::optional<core::SE3>> Topt(T.begin(), T.end());
       computeSegmentResiduals(px, Lp, Topt, o, r);
-      std::vector<double> sum(S, 0.0), cnt(S, 0.0);
-      for (int k = 0; k < px.size(); ++k) {
-        const int sg = px.segment[static_cast<size_t>(k)];
-        if (sg < 0 || sg >= segments) continue;
-        for (float v :
-             {r.photometric[static_cast<size_t>(k)], r.geometric[static_cast<size_t>(k)]}) {
-          if (!std::isnan(v)) {
-            sum[static_cast<size_t>(sg)] += std::abs(v);
-            cnt[static_cast<size_t>(sg)] += 1;
-          }
-        }
-      }
-      std::vector<double> c(S);
-      for (size_t i = 0; i < S; ++i) {
-        c[i] = std::max(1e-3, o.cauchy_c_factor * (cnt[i] > 0 ? sum[i] / cnt[i] : 1.0));
-      }
+      const std::vector<double> c = cauchyScales(absoluteSums(px, r, segments), o);
       const std::vector<SegmentNormalEquations> ne = segmentNormalEquations(px, Lp, T, c, o);
-      const bool last = l == so.finest_level && it + 1 == so.iterations;
+      bool moved = false;
       for (size_t i = 0; i < S; ++i) {
         const SegmentNormalEquations& q = ne[i];
         if (q.residuals < 6 || !(q.w > 0)) continue;
@@ -67,19 +88,26 @@ std::vector<SegmentMotion> estimateSegmentMotions(const FramePyramid& prev, cons
         if (ldlt.info() != Eigen::Success) continue;
         const core::Vec6 delta = -ldlt.solve(q.g);
         if (!delta.allFinite()) continue;
-        if (last) {
-          // The information at the motion the last normal equations were built at.
+        if (l == so.finest_level) {
+          // The information at the motion the latest normal equations were built at (the
+          // level may end early, so every step of the finest level records it).
           SegmentMotion& m = out[i];
           const double s2 = std::max(q.wrr / q.w, 1e-12);
           m.information = q.H / s2;
           m.residuals = q.residuals;
           m.valid = q.residuals >= so.min_residuals && m.information.allFinite();
         }
+        moved = moved || delta.head<3>().norm() > so.converged_translation ||
+                delta.tail<3>().norm() > so.converged_rotation;
         T[i] = core::SE3::exp(delta) * T[i];
       }
+      if (!moved) break;
     }
   }
-  for (size_t i = 0; i < S; ++i) out[i].T = T[i];
+  for (size_t i = 0; i < S; ++i) {
+    out[i].T = T[i];
+    out[i].steps = steps;
+  }
   return out;
 }
 

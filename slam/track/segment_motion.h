@@ -22,6 +22,7 @@ struct SegmentMotion {
   /// Hessian over the robust residual variance), before any scaling or floor.
   core::Mat6 information = core::Mat6::Zero();
   int residuals = 0;  ///< on the finest level used
+  int steps = 0;      ///< Gauss-Newton steps taken, all levels (levels end early when converged)
 };
 
 struct SegmentMotionOptions {
@@ -30,8 +31,16 @@ struct SegmentMotionOptions {
   /// geometric-mean ATE 0.847 against 0.842, real-based 0.983 against 1.012) at a third of
   /// the time (stages 3-4 2.7 against 7.7 ms on push-clear).
   int finest_level = 1;
-  int iterations = 3;       ///< Gauss-Newton steps per level
-  int min_residuals = 200;  ///< on the finest level, below: not valid
+  int iterations = 3;  ///< at most this many Gauss-Newton steps per level below the coarsest
+  /// At most this many on the coarsest level (80x60 at VGA input: a step there costs a quarter
+  /// of one on level 1). More steps converge further on the rendered pairs but not on the
+  /// presets or the kitchen (8 coarse + 6 finer: docs/motion.md "Session 10").
+  int coarsest_iterations = 3;
+  /// A level ends early when no segment's step exceeds these (the remaining steps would move
+  /// no plane by more than the noise of its best-measured direction).
+  double converged_translation = 1e-4;  ///< m
+  double converged_rotation = 1e-4;     ///< rad
+  int min_residuals = 200;              ///< on the finest level, below: not valid
 };
 
 /// Motions of segments 0 .. segments - 1 of `labels` (the current frame's segment index image

@@ -120,7 +120,9 @@ TEST(DenseMotionTerm, OptionsAreValidated) {
       [](PlaneMotionOptions& p) { p.dense_weight = -1; },
       [](PlaneMotionOptions& p) { p.dense_sigma_floor_translation = 0; },
       [](PlaneMotionOptions& p) { p.dense_sigma_floor_rotation_deg = -0.1; },
-      [](PlaneMotionOptions& p) { p.dense_measured_sigma = 0; }};
+      [](PlaneMotionOptions& p) { p.dense_measured_sigma = 0; },
+      [](PlaneMotionOptions& p) { p.dense_coarsest_iterations = 0; },
+      [](PlaneMotionOptions& p) { p.dense_iterations = 0; }};
   for (const auto& edit : edits) {
     MultimotionOptions o;
     edit(o.plane);

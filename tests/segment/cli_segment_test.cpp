@@ -193,6 +193,38 @@ TEST(CliSegment, EvaluateScoresASyntheticSequence) {
   EXPECT_LT(pm.at("static_median_error_m").get<double>(), 0.05);
 }
 
+TEST(CliSegment, ConfigGivesStagesOneToFourTheRunsSettings) {
+  // --config takes a `tessera run` configuration: with the dense evidence off, no plane has a
+  // dense motion to score; with both --options and --config, one clear error.
+  const std::string seq = tessera::testing::makeTempDir("cli-segment-config-seq");
+  ASSERT_EQ(
+      run("synth --preset transfer --out " + seq + " --frames 3 --width 160 --height 120").code, 0);
+  const std::string out = tessera::testing::makeTempDir("cli-segment-config-out");
+  auto planeMotions = [&](const std::string& args) {
+    const tessera::testing::CommandResult r =
+        run("segment " + seq + " --out " + out + " --evaluate --no-overlay " + args);
+    EXPECT_EQ(r.code, 0) << r.out;
+    std::ifstream in(out + "/metrics.json");
+    return nlohmann::json::parse(in).at("plane_motions");
+  };
+  EXPECT_FALSE(planeMotions("").at("dense_static_median_error_m").is_null());
+  const std::string yaml = out + "/run.yaml";
+  std::ofstream(yaml) << "multimotion:\n  plane:\n    dense_weight: 0\n";
+  const nlohmann::json off = planeMotions("--config " + yaml);
+  EXPECT_GT(off.at("static_planes").get<int>(), 0);
+  EXPECT_TRUE(off.at("dense_static_median_error_m").is_null());
+
+  const tessera::testing::CommandResult both =
+      run("segment " + seq + " --out " + out + " --config " + yaml + " --options " + yaml);
+  EXPECT_EQ(both.code, 1);
+  EXPECT_NE(both.out.find("--options and --config"), std::string::npos) << both.out;
+  std::ofstream(yaml) << "multimotion:\n  plane:\n    dense_iterations: 0\n";
+  const tessera::testing::CommandResult bad =
+      run("segment " + seq + " --out " + out + " --config " + yaml);
+  EXPECT_EQ(bad.code, 1);
+  EXPECT_NE(bad.out.find("dense_iterations"), std::string::npos) << bad.out;
+}
+
 TEST(CliSegment, CabinetKeyframes) {
   TESSERA_REQUIRE_DATA(seq, "tum-fr3-cabinet-keyframes");
   const std::string out = tessera::testing::makeTempDir("cli-segment-cabinet");

@@ -73,6 +73,35 @@ TEST(SegmentMotions, EveryPlaneFindsItsOwnBodysMotion) {
   EXPECT_GE(box, 1);  // the box's large face (its others are below 5000 px here)
 }
 
+TEST(SegmentMotions, MoreStepsConvergeAndStopEarly) {
+  // With steps to spare the box face gets to its 4 cm motion (the defaults leave 8 mm), and
+  // the levels end once no plane moves: 60 allowed steps per level give the same bits as 80.
+  const testing::TrackCase& c = bigBox();
+  const int P = static_cast<int>(c.seg.planes.size());
+  const std::vector<SE3> start(static_cast<size_t>(P), c.pair.cameraMotion());
+  SegmentMotionOptions so;
+  so.coarsest_iterations = so.iterations = 60;
+  const std::vector<SegmentMotion> a =
+      estimateSegmentMotions(c.prev, c.cur, c.seg.segment_labels, P, start, TrackOptions{}, so);
+  so.coarsest_iterations = so.iterations = 80;
+  const std::vector<SegmentMotion> b =
+      estimateSegmentMotions(c.prev, c.cur, c.seg.segment_labels, P, start, TrackOptions{}, so);
+  ASSERT_EQ(a.size(), b.size());
+  int box = 0;
+  for (size_t i = 0; i < a.size(); ++i) {
+    EXPECT_LT(a[i].steps, 120) << "plane " << i;
+    EXPECT_EQ(a[i].steps, b[i].steps);
+    EXPECT_TRUE(a[i].T.matrix() == b[i].T.matrix()) << i;
+    if (c.gt_body[i] == 1 && c.seg.planes[i].pixels >= 50000) {
+      EXPECT_LT(translationError(a[i].T, c.pair.egocentricMotion(0)), 0.002) << "plane " << i;
+      ++box;
+    }
+  }
+  EXPECT_EQ(box, 1);
+  // The defaults run at most 3 + 3 steps.
+  EXPECT_LE(run(c)[0].steps, 6);
+}
+
 TEST(SegmentMotions, SameBitsForAnyThreadCount) {
   const testing::TrackCase& c = bigBox();
   const int saved = cv::getNumThreads();
