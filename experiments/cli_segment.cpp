@@ -237,6 +237,7 @@ void runSegment(const SegmentArgs& a) {
   const track::TrackOptions& track_options = sys.track;
   std::unique_ptr<track::FramePyramid> pyramid_prev;
   core::SE3 velocity;
+  std::vector<std::optional<core::SE3>> dense_prev;  // the previous pair's dense motions
   for (std::size_t i = first; i < last; ++i) {
     const datasets::TumFrame f = seq.loadFrame(i);
     try {
@@ -259,10 +260,11 @@ void runSegment(const SegmentArgs& a) {
         const auto matches = motion::matchFeatures(f_prev, f_cur, sys.matching);
         assoc = motion::associatePlanes(s_prev, s, seq.intrinsics().K, sys.association);
         const system::DenseEvidence dense{pyramid_prev.get(), pyramid.get(), velocity,
-                                          &track_options};
+                                          &track_options, &dense_prev};
         mm = system::segmentMultimotionWithDense(s_prev, s, f_prev, f_cur, matches, *assoc,
                                                  mm_options, std::nullopt, &dense);
         velocity = mm->bodies.empty() ? core::SE3() : mm->bodies[0].prior.T;
+        dense_prev = system::denseMotions(*mm);
       }
       pyramid_prev = std::move(pyramid);
       ids.update(assoc ? &*assoc : nullptr, s.planes.size());

@@ -78,6 +78,10 @@ struct PlaneMotionOptions {
   /// a level stops early once no plane moves.
   int dense_coarsest_iterations = 3;
   int dense_iterations = 3;
+  /// Start a plane's dense motion at its associated previous plane's dense motion (a constant
+  /// egocentric velocity) instead of the frame's expected camera motion, where its pixels agree
+  /// with that better on the coarsest level.
+  bool dense_previous_start = false;
   /// Levenberg-Marquardt iterations per solve (Ceres). The problems have 6 unknowns and start
   /// within a few cm / deg of the optimum; 20 is never reached in the tests (typical: 3-6).
   int max_iterations = 20;

@@ -19,11 +19,20 @@ namespace tessera::system {
 /// Attaches the terms to `observations` (one per plane of `cur`, in plane order) when
 /// options.dense_weight > 0; every plane's dense motion starts at `initial` (the camera motion
 /// expected for the frame).
+/// With options.dense_previous_start and `previous` (per previous-frame plane, its dense
+/// motion in the previous frame pair), a plane associated with a previous plane that had one
+/// may start there instead (track::estimateSegmentMotions' alternatives): a box keeps its
+/// motion from frame to frame, the camera's motion is 1-2 cm away from it.
 void attachDensePlaneTerms(std::vector<motion::PlaneObservation>& observations,
                            const track::FramePyramid& prev, const track::FramePyramid& cur,
                            const segment::FrameSegmentation& seg, const core::SE3& initial,
                            const motion::PlaneMotionOptions& options,
-                           const track::TrackOptions& track_options);
+                           const track::TrackOptions& track_options,
+                           const std::vector<std::optional<core::SE3>>* previous = nullptr);
+
+/// Per plane of `result`, its dense motion (nullopt without one): DenseEvidence::previous for
+/// the next frame.
+std::vector<std::optional<core::SE3>> denseMotions(const motion::MultimotionResult& result);
 
 /// The two frames' pyramids and the dense solver's options for the dense evidence.
 struct DenseEvidence {
@@ -31,6 +40,8 @@ struct DenseEvidence {
   const track::FramePyramid* cur = nullptr;
   core::SE3 initial;  ///< where every plane's dense motion starts
   const track::TrackOptions* track_options = nullptr;
+  /// The previous frame pair's dense motions per previous plane (denseMotions), or null.
+  const std::vector<std::optional<core::SE3>>* previous = nullptr;
 };
 
 /// Stages 3-4 from the outputs of stages 1-2 (motion::segmentMultimotion's stage-1-2

@@ -148,6 +148,8 @@ struct System::State {
   std::unique_ptr<track::JointTracker> tracker;
   std::unique_ptr<track::FramePyramid> pyramid_ref;
   std::unique_ptr<OpenCvOdometry> peer;
+  // Per plane of seg_ref: its dense motion against the reference's own reference.
+  std::vector<std::optional<core::SE3>> dense_ref;
 };
 
 System::System(const SystemOptions& options, const core::Intrinsics& K, const core::SE3& start_pose)
@@ -323,6 +325,7 @@ FrameResult System::track(const FrameInput& in) {
   motion::FrameFeatures feat_cur;
   track::SegmentPriors priors;
   std::vector<int> body_of_plane(seg.planes.size(), -1);
+  std::vector<std::optional<core::SE3>> dense_cur;  // this pair's dense plane motions
   std::vector<motion::KeypointMatch> matches;
   std::optional<motion::PlaneAssociation> assoc;
   std::unique_ptr<track::FramePyramid> pyramid;
@@ -385,10 +388,11 @@ FrameResult System::track(const FrameInput& in) {
       r.timings.association += msSince(t0);
       t0 = Clock::now();
       const DenseEvidence dense{s.pyramid_ref.get(), pyramid.get(), prior_T.value_or(velocity_T),
-                                &options_.track};
+                                &options_.track, &s.dense_ref};
       const motion::MultimotionResult mm =
           segmentMultimotionWithDense(s.seg_ref, seg, s.feat_ref, feat_cur, matches, *assoc,
                                       options_.multimotion, prior_T, &dense);
+      dense_cur = denseMotions(mm);
       r.timings.multimotion = msSince(t0);
       body_of_plane = mm.body_of_plane;
       priors.body_of_plane = mm.body_of_plane;
@@ -524,6 +528,7 @@ FrameResult System::track(const FrameInput& in) {
   s.feat_ref = std::move(feat_cur);
   s.depth_ref = depth.clone();
   s.pyramid_ref = std::move(pyramid);
+  s.dense_ref = std::move(dense_cur);
   s.reference_has_data = true;
   return finish(T, true, measured);
 }

@@ -85,6 +85,7 @@ const std::vector<Field<motion::PlaneMotionOptions>>& planeMotionFields() {
       field("dense_measured_sigma", &F::dense_measured_sigma),
       field("dense_coarsest_iterations", &F::dense_coarsest_iterations),
       field("dense_iterations", &F::dense_iterations),
+      field("dense_previous_start", &F::dense_previous_start),
       field("stable_extent_ratio", &F::stable_extent_ratio),
       field("min_matches", &F::min_matches),
       field("min_spread", &F::min_spread),

@@ -42,16 +42,56 @@ std::vector<double> cauchyScales(const SegmentResidualSums& s, const TrackOption
   return c;
 }
 
+// Per segment: the mean of log(1 + (v / c)^2) over the residuals that exist, and their count.
+void cauchyCosts(const LevelPixels& px, const Residuals& r, const std::vector<double>& c,
+                 std::vector<double>& mean, std::vector<double>& count) {
+  const int segments = static_cast<int>(c.size());
+  mean.assign(c.size(), 0.0);
+  count.assign(c.size(), 0.0);
+  for (int k = 0; k < px.size(); ++k) {
+    const int sg = px.segment[static_cast<size_t>(k)];
+    if (sg < 0 || sg >= segments) continue;
+    const double ci = c[static_cast<size_t>(sg)];
+    for (float v : {r.photometric[static_cast<size_t>(k)], r.geometric[static_cast<size_t>(k)]}) {
+      if (!std::isnan(v)) {
+        mean[static_cast<size_t>(sg)] += std::log1p((v / ci) * (v / ci));
+        count[static_cast<size_t>(sg)] += 1;
+      }
+    }
+  }
+  for (size_t i = 0; i < c.size(); ++i) mean[i] /= std::max(1.0, count[i]);
+}
+
+// T[i] := alternatives[i] where segment i's pixels agree with it better (see the header).
+void chooseStarts(const LevelPixels& px, const PyramidLevel& Lp,
+                  const std::vector<std::optional<core::SE3>>& alternatives, const TrackOptions& o,
+                  std::vector<core::SE3>& T) {
+  const int segments = static_cast<int>(T.size());
+  Residuals r0, r1;
+  computeSegmentResiduals(px, Lp, std::vector<std::optional<core::SE3>>(T.begin(), T.end()), o, r0);
+  computeSegmentResiduals(px, Lp, alternatives, o, r1);
+  const std::vector<double> c = cauchyScales(absoluteSums(px, r0, segments), o);
+  std::vector<double> e0, n0, e1, n1;
+  cauchyCosts(px, r0, c, e0, n0);
+  cauchyCosts(px, r1, c, e1, n1);
+  for (size_t i = 0; i < T.size(); ++i) {
+    if (alternatives[i] && n1[i] >= 1 && n1[i] >= 0.8 * n0[i] && (n0[i] < 1 || e1[i] < e0[i])) {
+      T[i] = *alternatives[i];
+    }
+  }
+}
+
 }  // namespace
 
-std::vector<SegmentMotion> estimateSegmentMotions(const FramePyramid& prev, const FramePyramid& cur,
-                                                  const cv::Mat& labels, int segments,
-                                                  const std::vector<core::SE3>& initial,
-                                                  const TrackOptions& o,
-                                                  const SegmentMotionOptions& so) {
-  if (static_cast<int>(initial.size()) != segments) {
+std::vector<SegmentMotion> estimateSegmentMotions(
+    const FramePyramid& prev, const FramePyramid& cur, const cv::Mat& labels, int segments,
+    const std::vector<core::SE3>& initial, const TrackOptions& o, const SegmentMotionOptions& so,
+    const std::vector<std::optional<core::SE3>>& alternatives) {
+  if (static_cast<int>(initial.size()) != segments ||
+      (!alternatives.empty() && static_cast<int>(alternatives.size()) != segments)) {
     throw core::ParameterError("estimateSegmentMotions: " + std::to_string(initial.size()) +
-                               " starting motions for " + std::to_string(segments) + " segments");
+                               " starting motions and " + std::to_string(alternatives.size()) +
+                               " alternatives for " + std::to_string(segments) + " segments");
   }
   const int levels = std::min(prev.levels(), cur.levels());
   if (so.finest_level < 0 || so.coarsest_level < so.finest_level || so.coarsest_level >= levels ||
@@ -71,6 +111,7 @@ std::vector<SegmentMotion> estimateSegmentMotions(const FramePyramid& prev, cons
     const PyramidLevel& Lc = cur.level(l);
     const cv::Mat lab = resampleLabels(labels, Lc.depth.cols, Lc.depth.rows);
     const LevelPixels px = collectPixels(Lp, Lc, lab, true, o);
+    if (l == so.coarsest_level && !alternatives.empty()) chooseStarts(px, Lp, alternatives, o, T);
     const int iterations = l == so.coarsest_level ? so.coarsest_iterations : so.iterations;
     Residuals r;
     for (int it = 0; it < iterations; ++it) {

@@ -7,6 +7,7 @@
 // (docs/motion.md, "lambda_h"), becomes measurable. Used by the system (stage 3's e_i gets a
 // quadratic term around this motion) and by `tessera segment --evaluate`.
 #include <opencv2/core.hpp>
+#include <optional>
 #include <vector>
 
 #include "slam/core/se3.h"
@@ -44,13 +45,16 @@ struct SegmentMotionOptions {
 };
 
 /// Motions of segments 0 .. segments - 1 of `labels` (the current frame's segment index image
-/// at input resolution, -1 = none), each started at initial[i]. Deterministic for any thread
-/// count. Throws core::ParameterError when `initial` has the wrong size or the levels are out of
-/// the pyramids' range.
-std::vector<SegmentMotion> estimateSegmentMotions(const FramePyramid& prev, const FramePyramid& cur,
-                                                  const cv::Mat& labels, int segments,
-                                                  const std::vector<core::SE3>& initial,
-                                                  const TrackOptions& track_options,
-                                                  const SegmentMotionOptions& options = {});
+/// at input resolution, -1 = none), each started at initial[i], or at alternatives[i] where
+/// one is given (`alternatives` empty or of size `segments`) and the segment's pixels agree
+/// with it better on the coarsest level: a lower mean Cauchy cost, under the scale of the
+/// residuals at initial[i], over at least 80 % as many residuals. Deterministic for any thread
+/// count. Throws core::ParameterError when `initial` or `alternatives` has the wrong size or
+/// the levels are out of the pyramids' range.
+std::vector<SegmentMotion> estimateSegmentMotions(
+    const FramePyramid& prev, const FramePyramid& cur, const cv::Mat& labels, int segments,
+    const std::vector<core::SE3>& initial, const TrackOptions& track_options,
+    const SegmentMotionOptions& options = {},
+    const std::vector<std::optional<core::SE3>>& alternatives = {});
 
 }  // namespace tessera::track

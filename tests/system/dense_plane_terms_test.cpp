@@ -78,6 +78,54 @@ void expectLargePlanesMeasured(int pyramid_levels) {
 
 TEST(DensePlaneTerms, LargePlanesAreMeasuredWithoutKeypoints) { expectLargePlanesMeasured(5); }
 
+TEST(DensePlaneTerms, APreviousPlanesMotionIsAStartWhenAskedFor) {
+  // Started 2 cm / 0.7 deg from the truth the 3 steps per level leave terms inconsistent
+  // with it; with dense_previous_start and each plane's previous motion at the truth (a plane
+  // keeping its motion from the last frame pair) every large plane's term is consistent again.
+  // Without the option the previous motions are ignored, to the bit.
+  const Case& c = renderedCase();
+  const track::TrackOptions to;
+  const track::FramePyramid prev =
+      track::FramePyramid::build(c.pair.prev.bgr, c.pair.prev.depth, c.pair.K, to);
+  const track::FramePyramid cur =
+      track::FramePyramid::build(c.pair.cur.bgr, c.pair.cur.depth, c.pair.K, to);
+  const SE3 truth = c.pair.T_cur_prev().inverse();
+  const SE3 far =
+      SE3::exp((core::Vec6() << 0.015, -0.01, 0.005, 0.008, -0.008, 0.004).finished()) * truth;
+  motion::PlaneMotionOptions o;
+  auto attach = [&](const motion::PlaneMotionOptions& opt,
+                    const std::vector<std::optional<SE3>>* previous) {
+    std::vector<motion::PlaneObservation> obs = bareObservations(c, opt);
+    for (std::size_t i = 0; i < obs.size(); ++i) obs[i].prev_plane = static_cast<int>(i);
+    attachDensePlaneTerms(obs, prev, cur, c.cur, far, opt, to, previous);
+    return obs;
+  };
+  const std::vector<std::optional<SE3>> previous(c.cur.planes.size(), truth);
+  const std::vector<motion::PlaneObservation> plain = attach(o, nullptr);
+  const std::vector<motion::PlaneObservation> ignored = attach(o, &previous);
+  o.dense_previous_start = true;
+  const std::vector<motion::PlaneObservation> used = attach(o, &previous);
+  int large = 0, inconsistent_plain = 0;
+  for (std::size_t i = 0; i < used.size(); ++i) {
+    ASSERT_EQ(plain[i].dense.has_value(), ignored[i].dense.has_value());
+    if (plain[i].dense) {
+      EXPECT_TRUE(plain[i].dense->T.matrix() == ignored[i].dense->T.matrix()) << "plane " << i;
+    }
+    if (c.cur.planes[i].pixels < 20000) continue;
+    ++large;
+    ASSERT_TRUE(used[i].dense.has_value()) << "plane " << i;
+    auto chi2 = [&](const motion::PlaneObservation& ob) {
+      return (ob.dense->sqrt_information * motion::denseResidual(*ob.dense, truth)).squaredNorm();
+    };
+    EXPECT_LT(chi2(used[i]), 22.46) << "plane " << i;
+    // From the far start two of the three large planes end inconsistent (chi-square 38 and
+    // 46; the third 4.0), from the previous motion all three are consistent (0.2-13).
+    inconsistent_plain += chi2(plain[i]) > 22.46 ? 1 : 0;
+  }
+  EXPECT_GE(large, 2);
+  EXPECT_GE(inconsistent_plain, 1);
+}
+
 TEST(DensePlaneTerms, AOneLevelPyramidRunsOnTheLevelItHas) { expectLargePlanesMeasured(1); }
 
 TEST(DensePlaneTerms, WeightZeroAttachesNothing) {

@@ -102,6 +102,43 @@ TEST(SegmentMotions, MoreStepsConvergeAndStopEarly) {
   EXPECT_LE(run(c)[0].steps, 6);
 }
 
+TEST(SegmentMotions, AnAlternativeStartIsTakenOnlyWhereThePixelsPreferIt) {
+  // Every plane is offered its own body's true motion, and the large wall also a start 10 cm
+  // off: the box face takes the truth and ends nearer to it than from the camera's motion; the
+  // wall refuses the bad start and ends exactly where it ends without alternatives.
+  const testing::TrackCase& c = bigBox();
+  const int P = static_cast<int>(c.seg.planes.size());
+  const std::vector<SE3> start(static_cast<size_t>(P), c.pair.cameraMotion());
+  std::vector<std::optional<SE3>> alt(static_cast<size_t>(P));
+  int wall = -1, face = -1;
+  for (int i = 0; i < P; ++i) {
+    const int body = c.gt_body[static_cast<size_t>(i)];
+    if (body < 0 || c.seg.planes[static_cast<size_t>(i)].pixels < 50000) continue;
+    if (body == 0) {
+      wall = i;
+      alt[static_cast<size_t>(i)] =
+          SE3::exp((core::Vec6() << 0.1, 0, 0, 0, 0, 0).finished()) * c.pair.cameraMotion();
+    } else {
+      face = i;
+      alt[static_cast<size_t>(i)] = c.pair.egocentricMotion(body - 1);
+    }
+  }
+  ASSERT_GE(wall, 0);
+  ASSERT_GE(face, 0);
+  const std::vector<SegmentMotion> plain = run(c);
+  const std::vector<SegmentMotion> with = estimateSegmentMotions(
+      c.prev, c.cur, c.seg.segment_labels, P, start, TrackOptions{}, {}, alt);
+  const SE3 box = c.pair.egocentricMotion(0);
+  EXPECT_LT(translationError(with[static_cast<size_t>(face)].T, box),
+            0.5 * translationError(plain[static_cast<size_t>(face)].T, box));
+  EXPECT_TRUE(with[static_cast<size_t>(wall)].T.matrix() ==
+              plain[static_cast<size_t>(wall)].T.matrix());
+  EXPECT_THROW(
+      estimateSegmentMotions(c.prev, c.cur, c.seg.segment_labels, P, start, TrackOptions{}, {},
+                             std::vector<std::optional<SE3>>(static_cast<size_t>(P + 1))),
+      core::ParameterError);
+}
+
 TEST(SegmentMotions, SameBitsForAnyThreadCount) {
   const testing::TrackCase& c = bigBox();
   const int saved = cv::getNumThreads();
