@@ -127,6 +127,11 @@ nlohmann::ordered_json motionJson(const std::vector<int>& ids, const motion::Pla
          {"keypoints", body.prior.keypoints},
          {"inliers", body.prior.inliers},
          {"reliable", body.prior.reliable}});
+    if (const auto& D = body.prior.dense_T; D) {
+      const Eigen::Quaterniond qd = D->quaternion();
+      bodies.back()["dense_T_prev_cur"] = {{"t", vec(D->translation())},
+                                           {"q_xyzw", {qd.x(), qd.y(), qd.z(), qd.w()}}};
+    }
   }
   j["bodies"] = bodies;
   j["body_of_plane"] = m->body_of_plane;

@@ -306,11 +306,18 @@ nlohmann::ordered_json SegmentEvaluator::addFrame(double stamp, const std::strin
             moving_t_.push_back(d.translation);
             moving_r_.push_back(d.rotation_deg);
             moving_chi2_.push_back(chi2);
+            const eval::MotionError dr =
+                eval::motionError(body.prior.dense_T.value_or(body.prior.T), *T);
+            refined_moving_t_.push_back(dr.translation);
+            refined_moving_r_.push_back(dr.rotation_deg);
+            entry["refined_error_m"] = dr.translation;
             const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(
                 body.prior.covariance.topLeftCorner<3, 3>());
             if (std::sqrt(es.eigenvalues().maxCoeff()) < kPreciseSigma) {
               precise_t_.push_back(d.translation);
               precise_r_.push_back(d.rotation_deg);
+              refined_precise_t_.push_back(dr.translation);
+              refined_precise_r_.push_back(dr.rotation_deg);
             }
           } else {
             ++moving_bodies_unreliable_;
@@ -327,6 +334,9 @@ nlohmann::ordered_json SegmentEvaluator::addFrame(double stamp, const std::strin
       static_chi2_.push_back(eval::motionChi2(prior.T, prior.covariance, cam_motion));
       static_t_.push_back(d.translation);
       static_r_.push_back(d.rotation_deg);
+      const eval::MotionError dr = eval::motionError(prior.dense_T.value_or(prior.T), cam_motion);
+      refined_static_t_.push_back(dr.translation);
+      refined_static_r_.push_back(dr.rotation_deg);
       j["static_body"] = {
           {"body", static_body}, {"error_m", d.translation}, {"error_deg", d.rotation_deg}};
     } else {
@@ -384,7 +394,9 @@ nlohmann::ordered_json SegmentEvaluator::summary() const {
                       {"median_error_deg", num(median(static_r_))},
                       {"p90_error_m", num(quantile(static_t_, 0.9))},
                       {"p90_error_deg", num(quantile(static_r_, 0.9))},
-                      {"consistent_share", num(consistentShare(static_chi2_))}};
+                      {"consistent_share", num(consistentShare(static_chi2_))},
+                      {"refined_median_error_m", num(median(refined_static_t_))},
+                      {"refined_median_error_deg", num(median(refined_static_r_))}};
   j["moving_bodies"] = {{"bodies", moving_bodies_},
                         {"unreliable", moving_bodies_unreliable_},
                         {"median_error_m", num(median(moving_t_))},
@@ -394,7 +406,11 @@ nlohmann::ordered_json SegmentEvaluator::summary() const {
                         {"consistent_share", num(consistentShare(moving_chi2_))},
                         {"precise", precise_t_.size()},
                         {"precise_median_error_m", num(median(precise_t_))},
-                        {"precise_median_error_deg", num(median(precise_r_))}};
+                        {"precise_median_error_deg", num(median(precise_r_))},
+                        {"refined_median_error_m", num(median(refined_moving_t_))},
+                        {"refined_median_error_deg", num(median(refined_moving_r_))},
+                        {"refined_precise_median_error_m", num(median(refined_precise_t_))},
+                        {"refined_precise_median_error_deg", num(median(refined_precise_r_))}};
   j["plane_motions"] = {{"static_planes", own_static_t_.size()},
                         {"static_median_error_m", num(median(own_static_t_))},
                         {"static_median_error_deg", num(median(own_static_r_))},
@@ -431,6 +447,11 @@ std::string SegmentEvaluator::report() const {
       "bodies: median {:.2f} mm {:.3f} deg ({} reliable of {})\n",
       1000 * median(static_t_), median(static_r_), static_t_.size(), static_bodies_missing_,
       1000 * median(moving_t_), median(moving_r_), moving_t_.size(), moving_bodies_);
+  s += fmt::format(
+      "dense-refined body motions: static median {:.2f} mm {:.3f} deg; moving median {:.2f} mm "
+      "{:.3f} deg\n",
+      1000 * median(refined_static_t_), median(refined_static_r_), 1000 * median(refined_moving_t_),
+      median(refined_moving_r_));
   s += fmt::format(
       "plane motions (measured planes' own): static median {:.2f} mm {:.3f} deg ({}), moving "
       "median {:.2f} mm {:.3f} deg ({})\n",

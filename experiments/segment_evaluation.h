@@ -96,6 +96,9 @@ class SegmentEvaluator {
   // motion of its instance (the camera's for static planes).
   std::vector<double> own_static_t_, own_static_r_, own_moving_t_, own_moving_r_;
   std::vector<double> dense_static_t_, dense_moving_t_;  // the same planes' dense motions alone
+  // The bodies' dense-refined motions (RigidBodyPrior::dense_T, else T) beside their priors.
+  std::vector<double> refined_static_t_, refined_static_r_, refined_moving_t_, refined_moving_r_;
+  std::vector<double> refined_precise_t_, refined_precise_r_;
   int static_bodies_missing_ = 0, moving_bodies_ = 0, moving_bodies_unreliable_ = 0;
   std::map<std::string, int> missed_by_face_;  // for the report: which GT faces are missed
 };

@@ -112,6 +112,12 @@ struct RigidBodyPriorOptions {
   /// Refinement rounds on the inliers: solve eq. 2 over the inliers plus the body's plane terms,
   /// re-select inliers at the refined motion, repeat. 2 rounds settle the inlier set.
   int refine_rounds = 2;
+  /// After the refinement, each reliable body's motion is also solved with its planes' dense
+  /// terms (RigidBodyPrior::dense_T): its pixels determine a body 2-3x better per frame than
+  /// its keypoints (docs/motion.md, "Session 10"). T, which stage 5 uses, stays the keypoints':
+  /// fed to the tracker, dense_T lost (ATE 1.24x synthetic, 1.28x real), its errors being
+  /// systematic over frames where the keypoints' are white.
+  bool dense_refinement = true;
   /// Seed of the samplers: body m uses a generator seeded from (seed, m), so the result does not
   /// depend on which thread handles which body.
   std::uint64_t seed = 0x7e55e7a;

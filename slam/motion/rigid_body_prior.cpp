@@ -155,6 +155,14 @@ RigidBodyPrior estimateRigidBodyPrior(const std::vector<const PlaneObservation*>
     core::Mat6 H = motionHessian(terms, T, popt);
     if (!out.reliable) H += priorInformation(weak_prior);
     out.covariance = invertInformation(H);
+    if (out.reliable && opt.dense_refinement) {
+      bool any = false;
+      for (std::size_t p = 0; p < planes.size(); ++p) {
+        subsets[p].dense = planes[p]->dense;
+        any = any || subsets[p].dense.has_value();
+      }
+      if (any) out.dense_T = solveMotion(terms, T, nullptr, popt).T;
+    }
   }
   if (best_inliers < 3 || !out.reliable) {
     // Fallback: all the body's data (Huber-robust) with the weak prior.

@@ -4,6 +4,7 @@
 // the eq. 2 solver with the body's plane terms as additional constraints, with a Gauss-Newton
 // covariance. The dense solver (stage 5, G_p) compares the camera motion with these priors.
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,12 @@ struct RigidBodyPrior {
   /// RANSAC found at least min_inliers inliers. When false, T is the eq. 2 solve over all the
   /// body's data with the weak prior (a body of weak planes, or too few consistent matches).
   bool reliable = false;
+  /// A reliable body's motion solved on the inliers and plane terms plus its planes' dense
+  /// terms (RigidBodyPriorOptions::dense_refinement): the best per-frame estimate of its
+  /// egocentric motion (object tracks, `tessera segment`); covariance as T's, which it is not
+  /// tighter than in the sensor's systematic errors. nullopt when unreliable or no plane has a
+  /// dense term.
+  std::optional<core::SE3> dense_T;
 };
 
 /// `planes`: the body's observations (all of them, measured or not). `initial`: the starting

@@ -107,6 +107,7 @@ const std::vector<Field<motion::RigidBodyPriorOptions>>& bodyPriorFields() {
                                           field("min_sample_spread", &F::min_sample_spread),
                                           field("min_inliers", &F::min_inliers),
                                           field("refine_rounds", &F::refine_rounds),
+                                          field("dense_refinement", &F::dense_refinement),
                                           field("seed", &F::seed)};
   return f;
 }

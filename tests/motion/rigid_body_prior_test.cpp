@@ -102,5 +102,44 @@ TEST(RigidBodyPrior, TooFewMatchesIsUnreliableWithAPriorFilledCovariance) {
   for (int i = 0; i < 3; ++i) EXPECT_LE(std::sqrt(p.covariance(i, i)), 0.05 + 1e-9);
 }
 
+TEST(RigidBodyPrior, DenseRefinementUsesThePlanesDenseTermsAndLeavesThePriorAlone) {
+  // 12 matches per face (noisy at 2-2.4 m) and a dense term per face at the true motion: the
+  // dense-refined motion is nearer the truth than the keypoint prior, which is the same to the
+  // bit with and without the refinement (stage 5 reads T). Unreliable bodies, bodies without
+  // dense terms and the option off give no dense_T.
+  std::mt19937 rng(31);
+  const SE3 T = motionOf(0.03, 0.01, -0.02, 0.8, -0.5, 0.3);
+  std::vector<PlaneObservation> faces = boxFaces(T, 12, 0.0, rng);
+  const RigidBodyPriorOptions opt;
+  const RigidBodyPrior bare = estimateRigidBodyPrior(pointers(faces), SE3(), weakMotionPrior({}),
+                                                     bodySeed(opt.seed, 0), opt, {});
+  ASSERT_TRUE(bare.reliable);
+  EXPECT_FALSE(bare.dense_T.has_value());  // no plane has a dense term
+
+  const PlaneMotionOptions popt;
+  for (PlaneObservation& f : faces) {
+    f.dense = makeDenseMotionTerm(T, 1e8 * core::Mat6::Identity(), popt);
+  }
+  const RigidBodyPrior p = estimateRigidBodyPrior(pointers(faces), SE3(), weakMotionPrior({}),
+                                                  bodySeed(opt.seed, 0), opt, {});
+  ASSERT_TRUE(p.dense_T.has_value());
+  EXPECT_TRUE(p.T.matrix() == bare.T.matrix());
+  EXPECT_TRUE(p.covariance == bare.covariance);
+  EXPECT_LT(translationError(*p.dense_T, T), 0.5 * translationError(p.T, T));
+  EXPECT_LT(translationError(*p.dense_T, T), 0.003);  // within the 2 mm floor's reach
+
+  RigidBodyPriorOptions off = opt;
+  off.dense_refinement = false;
+  EXPECT_FALSE(estimateRigidBodyPrior(pointers(faces), SE3(), weakMotionPrior({}),
+                                      bodySeed(opt.seed, 0), off, {})
+                   .dense_T.has_value());
+  std::vector<PlaneObservation> few = boxFaces(T, 1, 0.0, rng);
+  for (PlaneObservation& f : few) f.dense = faces[0].dense;
+  const RigidBodyPrior u =
+      estimateRigidBodyPrior(pointers(few), SE3(), weakMotionPrior({}), 1, opt, {});
+  EXPECT_FALSE(u.reliable);
+  EXPECT_FALSE(u.dense_T.has_value());
+}
+
 }  // namespace
 }  // namespace tessera::motion

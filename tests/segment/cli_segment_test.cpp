@@ -187,6 +187,8 @@ TEST(CliSegment, EvaluateScoresASyntheticSequence) {
   EXPECT_LE(recall, 1.0);
   EXPECT_EQ(m.at("static_body").at("frames").get<int>(), 2);  // pairs, not frames
   EXPECT_LT(m.at("static_body").at("median_error_m").get<double>(), 0.05);
+  // The dense-refined static body too.
+  EXPECT_LT(m.at("static_body").at("refined_median_error_m").get<double>(), 0.05);
   // Stage 3 alone: the measured static planes' own motions follow the camera too.
   const nlohmann::json& pm = m.at("plane_motions");
   ASSERT_GT(pm.at("static_planes").get<int>(), 0);
