@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include <utility>
+
 #include "slam/segment/frame_segmenter.h"
 #include "tests/motion/rendered_pair.h"
 
@@ -42,14 +44,18 @@ std::vector<motion::PlaneObservation> bareObservations(const Case& c,
   return motion::buildPlaneObservations(c.prev, c.cur, {}, {}, {}, none, o);
 }
 
+// The two frames' pyramids.
+std::pair<track::FramePyramid, track::FramePyramid> pyramids(const Case& c,
+                                                             const track::TrackOptions& to) {
+  return {track::FramePyramid::build(c.pair.prev.bgr, c.pair.prev.depth, c.pair.K, to),
+          track::FramePyramid::build(c.pair.cur.bgr, c.pair.cur.depth, c.pair.K, to)};
+}
+
 void expectLargePlanesMeasured(int pyramid_levels) {
   const Case& c = renderedCase();
   track::TrackOptions to;
   to.pyramid_levels = pyramid_levels;
-  const track::FramePyramid prev =
-      track::FramePyramid::build(c.pair.prev.bgr, c.pair.prev.depth, c.pair.K, to);
-  const track::FramePyramid cur =
-      track::FramePyramid::build(c.pair.cur.bgr, c.pair.cur.depth, c.pair.K, to);
+  const auto [prev, cur] = pyramids(c, to);
   const motion::PlaneMotionOptions o;
   std::vector<motion::PlaneObservation> obs = bareObservations(c, o);
   for (const auto& ob : obs) ASSERT_FALSE(ob.measured());
@@ -85,10 +91,10 @@ TEST(DensePlaneTerms, APreviousPlanesMotionIsAStartWhenAskedFor) {
   // Without the option the previous motions are ignored, to the bit.
   const Case& c = renderedCase();
   const track::TrackOptions to;
-  const track::FramePyramid prev =
-      track::FramePyramid::build(c.pair.prev.bgr, c.pair.prev.depth, c.pair.K, to);
-  const track::FramePyramid cur =
-      track::FramePyramid::build(c.pair.cur.bgr, c.pair.cur.depth, c.pair.K, to);
+  // Named references, not a structured binding: the lambda below captures them (C++17).
+  const auto frames = pyramids(c, to);
+  const track::FramePyramid& prev = frames.first;
+  const track::FramePyramid& cur = frames.second;
   const SE3 truth = c.pair.T_cur_prev().inverse();
   const SE3 far =
       SE3::exp((core::Vec6() << 0.015, -0.01, 0.005, 0.008, -0.008, 0.004).finished()) * truth;
@@ -131,10 +137,7 @@ TEST(DensePlaneTerms, AOneLevelPyramidRunsOnTheLevelItHas) { expectLargePlanesMe
 TEST(DensePlaneTerms, WeightZeroAttachesNothing) {
   const Case& c = renderedCase();
   const track::TrackOptions to;
-  const track::FramePyramid prev =
-      track::FramePyramid::build(c.pair.prev.bgr, c.pair.prev.depth, c.pair.K, to);
-  const track::FramePyramid cur =
-      track::FramePyramid::build(c.pair.cur.bgr, c.pair.cur.depth, c.pair.K, to);
+  const auto [prev, cur] = pyramids(c, to);
   motion::PlaneMotionOptions o;
   o.dense_weight = 0.0;
   std::vector<motion::PlaneObservation> obs = bareObservations(c, o);
