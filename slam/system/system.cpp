@@ -401,6 +401,7 @@ FrameResult System::track(const FrameInput& in) {
         body.T = b.prior.T;
         body.covariance = b.prior.covariance;
         body.reliable = b.prior.reliable;
+        if (options_.track.initial_from_dense_bodies) body.start_T = b.prior.dense_T;
         priors.bodies.push_back(body);
       }
       // G_r's plane-edge weight: b_ij, discounted where the keypoints could not have seen a

@@ -131,7 +131,8 @@ struct BodyTerm {
   core::SE3 T;
   core::Mat6 A;
   std::vector<int> planes;
-  bool measured = false;  // reliable with a covariance (stage 4 measured its motion)
+  bool measured = false;             // reliable with a covariance (stage 4 measured its motion)
+  std::optional<core::SE3> start_T;  // SegmentPriors::Body::start_T
 };
 
 // TrackOptions::initial_from_bodies: the start of the coarse-to-fine solve among the given
@@ -159,6 +160,7 @@ std::optional<core::SE3> selectInitialMotion(const TrackInput& in,
       continue;
     }
     cand.push_back(b.T);
+    if (b.start_T) cand.push_back(*b.start_T);
   }
   if (cand.size() == 1) return std::nullopt;
   Residuals r;
@@ -279,7 +281,8 @@ TrackResult JointTracker::track(const TrackInput& in) {
                            o.body_sigma_unknown_translation,
                            o.body_sigma_unknown_rotation_deg * kDegToRad),
            {},
-           b.reliable && b.covariance.allFinite() && b.covariance.cwiseAbs().maxCoeff() > 0.0});
+           b.reliable && b.covariance.allFinite() && b.covariance.cwiseAbs().maxCoeff() > 0.0,
+           b.start_T});
     }
     for (int i = 0; i < P; ++i) {
       const int b = in.priors.body_of_plane[static_cast<size_t>(i)];

@@ -39,6 +39,9 @@ struct SegmentPriors {
     core::SE3 T;                                 ///< egocentric motion prior xi~_m
     core::Mat6 covariance = core::Mat6::Zero();  ///< of xi in exp(xi) T; zero = unknown
     bool reliable = false;                       ///< RANSAC found enough inliers
+    /// A second estimate of the motion offered only as a start of the solve
+    /// (initial_from_bodies), e.g. the body's dense-refined motion; never a term of the cost.
+    std::optional<core::SE3> start_T;
   };
   std::vector<Body> bodies;
   /// G_r's weight in [0, 1] per edge of the current frame's plane graph, in its edge order:

@@ -167,6 +167,13 @@ struct TrackOptions {
   /// 0-299 5.29 -> 5.23 cm; the presets (ours-prior and ours) and the augmented no-object
   /// control are unchanged to the printed digits.
   bool initial_from_bodies = true;
+  /// The bodies' dense-refined motions (motion::RigidBodyPrior::dense_T) as further start
+  /// candidates, never as cost terms (the tracker fed with them as priors lost: docs/motion.md
+  /// "Session 10"). Measured (session 10): ours-prior on the presets and the augmented kitchen
+  /// within 0.02 cm (the odometry gate above admits the same starts), `ours` on 7-Scenes kitchen
+  /// 3.46 / 5.51 / 5.22 -> 3.75 / 4.18 / 5.47 cm on frames 0-299 / 300-599 / 600-899; geometric
+  /// mean of the real-based ATE ratios 0.978, synthetic 1.000.
+  bool initial_from_dense_bodies = true;
   /// Level of that comparison (0 = finest; clamped to the coarsest): 2 is 80x60 at QVGA, where
   /// the comparison costs a fraction of a millisecond and still resolves millimetres.
   int initial_select_level = 2;

@@ -433,6 +433,25 @@ TEST(JointTracker, InitialFromBodiesStartsAtTheBestBodyPrior) {
   EXPECT_TRUE(off.T_prev_cur.matrix() == g.T_prev_cur.matrix());
 }
 
+// SegmentPriors::Body::start_T (TrackOptions::initial_from_dense_bodies in the system): a
+// body's second estimate is a start candidate like its prior. Here every prior sits at the far
+// warm start, so only a start_T near the truth can move the start; without one nothing does.
+TEST(JointTracker, ABodysStartOnlyMotionIsAStartCandidate) {
+  const testing::TrackCase& c = staticCase();
+  const SE3 truth = c.pair.cameraMotion();
+  TrackInput in = c.input();
+  in.priors = c.priors();
+  in.initial = SE3::exp((Vec6() << 0.02, -0.015, 0.015, 0.015, -0.015, 0.01).finished()) * truth;
+  for (auto& b : in.priors.bodies) b.T = in.initial;
+  TrackOptions o = tuned();
+  o.initial_from_bodies = true;
+  EXPECT_FALSE(JointTracker(o).track(in).started_at_body_prior);
+  for (auto& b : in.priors.bodies) {
+    b.start_T = SE3::exp((Vec6() << 0.002, 0.0, -0.001, 0.0, 0.001, 0.0).finished()) * truth;
+  }
+  EXPECT_TRUE(JointTracker(o).track(in).started_at_body_prior);
+}
+
 // ratio_gates_rho: a static body whose keypoint prior is 2 cm off (4 sigma of its covariance)
 // makes G_p call the room dynamic; its prior does not explain the room's pixels better than xi_c,
 // so the gate drops that claim. The big box, whose prior does explain it, is still found.
