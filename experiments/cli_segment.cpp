@@ -269,7 +269,7 @@ void runSegment(const SegmentArgs& a) {
         mm = system::segmentMultimotionWithDense(s_prev, s, f_prev, f_cur, matches, *assoc,
                                                  mm_options, std::nullopt, &dense);
         velocity = mm->bodies.empty() ? core::SE3() : mm->bodies[0].prior.T;
-        dense_prev = system::denseMotions(*mm);
+        if (mm_options.plane.dense_previous_start) dense_prev = system::denseMotions(*mm);
       }
       pyramid_prev = std::move(pyramid);
       ids.update(assoc ? &*assoc : nullptr, s.planes.size());

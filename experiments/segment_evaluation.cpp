@@ -259,12 +259,12 @@ nlohmann::ordered_json SegmentEvaluator::addFrame(double stamp, const std::strin
     nlohmann::ordered_json own = nlohmann::ordered_json::array();
     for (int i = 0; i < P && i < static_cast<int>(multimotion->planes.size()); ++i) {
       if (!eligible[i] || labels[i] < 0 || (labels[i] > 0 && gt_->isPerson(labels[i]))) continue;
-      const std::optional<core::SE3> T =
-          labels[i] == 0 ? std::optional<core::SE3>(cam_motion) : egoOf(labels[i]);
+      const std::optional<core::SE3> T = labels[i] == 0 ? cam_motion : egoOf(labels[i]);
       if (!T) continue;
+      const bool is_static = labels[i] == 0;
       const eval::MotionError d = eval::motionError(multimotion->planes[i].own_T, *T);
-      (labels[i] == 0 ? own_static_t_ : own_moving_t_).push_back(d.translation);
-      (labels[i] == 0 ? own_static_r_ : own_moving_r_).push_back(d.rotation_deg);
+      (is_static ? own_static_t_ : own_moving_t_).push_back(d.translation);
+      (is_static ? own_static_r_ : own_moving_r_).push_back(d.rotation_deg);
       own.push_back({{"plane", i},
                      {"label", labels[i]},
                      {"matches", multimotion->planes[i].matches},
@@ -275,7 +275,7 @@ nlohmann::ordered_json SegmentEvaluator::addFrame(double stamp, const std::strin
         own.back()["dense_error_m"] = dd.translation;
         own.back()["dense_error_deg"] = dd.rotation_deg;
         own.back()["dense_chi2"] = num(eval::motionChi2(D->T, D->covariance, *T));
-        (labels[i] == 0 ? dense_static_t_ : dense_moving_t_).push_back(dd.translation);
+        (is_static ? dense_static_t_ : dense_moving_t_).push_back(dd.translation);
       }
     }
     j["plane_motions"] = own;

@@ -32,9 +32,9 @@ struct RigidBodyPrior {
   bool reliable = false;
   /// A reliable body's motion solved on the inliers and plane terms plus its planes' dense
   /// terms (RigidBodyPriorOptions::dense_refinement): the best per-frame estimate of its
-  /// egocentric motion (object tracks, `tessera segment`); covariance as T's, which it is not
-  /// tighter than in the sensor's systematic errors. nullopt when unreliable or no plane has a
-  /// dense term.
+  /// egocentric motion (object tracks, `tessera segment`). It has no covariance of its own:
+  /// the dense terms' errors are systematic, so T's keypoint covariance is the honest bound.
+  /// nullopt when unreliable or no plane has a dense term.
   std::optional<core::SE3> dense_T;
 };
 

@@ -325,7 +325,8 @@ FrameResult System::track(const FrameInput& in) {
   motion::FrameFeatures feat_cur;
   track::SegmentPriors priors;
   std::vector<int> body_of_plane(seg.planes.size(), -1);
-  std::vector<std::optional<core::SE3>> dense_cur;  // this pair's dense plane motions
+  // This pair's dense plane motions, kept for the next pair's starts (dense_previous_start).
+  std::vector<std::optional<core::SE3>> dense_cur;
   std::vector<motion::KeypointMatch> matches;
   std::optional<motion::PlaneAssociation> assoc;
   std::unique_ptr<track::FramePyramid> pyramid;
@@ -392,7 +393,7 @@ FrameResult System::track(const FrameInput& in) {
       const motion::MultimotionResult mm =
           segmentMultimotionWithDense(s.seg_ref, seg, s.feat_ref, feat_cur, matches, *assoc,
                                       options_.multimotion, prior_T, &dense);
-      dense_cur = denseMotions(mm);
+      if (options_.multimotion.plane.dense_previous_start) dense_cur = denseMotions(mm);
       r.timings.multimotion = msSince(t0);
       body_of_plane = mm.body_of_plane;
       priors.body_of_plane = mm.body_of_plane;

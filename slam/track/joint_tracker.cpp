@@ -151,6 +151,9 @@ std::optional<core::SE3> selectInitialMotion(const TrackInput& in,
   const LevelPixels px =
       collectPixels(in.prev->level(l), in.cur->level(l), labels[static_cast<size_t>(l)], G, o);
   if (px.size() < kMinLevelPixels) return std::nullopt;
+  // The gate decides which bodies may start the solve (those whose keypoint prior is near the
+  // odometry); an admitted body offers its start-only motion too. Gating start_T on its own
+  // was measured: ours-prior overtake 4.90 -> 5.07 cm, seed 2 7.12 -> 7.31 (docs/motion.md).
   std::vector<core::SE3> cand{in.initial};
   for (const BodyTerm& b : bodies) {
     if (!b.measured) continue;

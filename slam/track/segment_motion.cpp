@@ -11,20 +11,21 @@ namespace tessera::track {
 
 namespace {
 
-// Per segment: the sum of |v| and the count of the residuals that exist.
-struct SegmentResidualSums {
+// Per segment of `px`: the sum of f(v, segment) over its residuals that exist (photometric and
+// geometric), and their count.
+struct SegmentSums {
   std::vector<double> sum, count;
 };
-
-SegmentResidualSums absoluteSums(const LevelPixels& px, const Residuals& r, int segments) {
+template <typename F>
+SegmentSums segmentSums(const LevelPixels& px, const Residuals& r, int segments, F f) {
   const size_t S = static_cast<size_t>(segments);
-  SegmentResidualSums s{std::vector<double>(S, 0.0), std::vector<double>(S, 0.0)};
+  SegmentSums s{std::vector<double>(S, 0.0), std::vector<double>(S, 0.0)};
   for (int k = 0; k < px.size(); ++k) {
     const int sg = px.segment[static_cast<size_t>(k)];
     if (sg < 0 || sg >= segments) continue;
     for (float v : {r.photometric[static_cast<size_t>(k)], r.geometric[static_cast<size_t>(k)]}) {
       if (!std::isnan(v)) {
-        s.sum[static_cast<size_t>(sg)] += std::abs(v);
+        s.sum[static_cast<size_t>(sg)] += f(v, sg);
         s.count[static_cast<size_t>(sg)] += 1;
       }
     }
@@ -34,7 +35,10 @@ SegmentResidualSums absoluteSums(const LevelPixels& px, const Residuals& r, int 
 
 // Each segment's Cauchy scale from its own residuals, as the solver's c from the frame's
 // (cauchy_c_factor x the mean |rho|).
-std::vector<double> cauchyScales(const SegmentResidualSums& s, const TrackOptions& o) {
+std::vector<double> cauchyScales(const LevelPixels& px, const Residuals& r, int segments,
+                                 const TrackOptions& o) {
+  const SegmentSums s =
+      segmentSums(px, r, segments, [](float v, int) { return std::abs(static_cast<double>(v)); });
   std::vector<double> c(s.sum.size());
   for (size_t i = 0; i < c.size(); ++i) {
     c[i] = std::max(1e-3, o.cauchy_c_factor * (s.count[i] > 0 ? s.sum[i] / s.count[i] : 1.0));
@@ -42,24 +46,12 @@ std::vector<double> cauchyScales(const SegmentResidualSums& s, const TrackOption
   return c;
 }
 
-// Per segment: the mean of log(1 + (v / c)^2) over the residuals that exist, and their count.
-void cauchyCosts(const LevelPixels& px, const Residuals& r, const std::vector<double>& c,
-                 std::vector<double>& mean, std::vector<double>& count) {
-  const int segments = static_cast<int>(c.size());
-  mean.assign(c.size(), 0.0);
-  count.assign(c.size(), 0.0);
-  for (int k = 0; k < px.size(); ++k) {
-    const int sg = px.segment[static_cast<size_t>(k)];
-    if (sg < 0 || sg >= segments) continue;
-    const double ci = c[static_cast<size_t>(sg)];
-    for (float v : {r.photometric[static_cast<size_t>(k)], r.geometric[static_cast<size_t>(k)]}) {
-      if (!std::isnan(v)) {
-        mean[static_cast<size_t>(sg)] += std::log1p((v / ci) * (v / ci));
-        count[static_cast<size_t>(sg)] += 1;
-      }
-    }
-  }
-  for (size_t i = 0; i < c.size(); ++i) mean[i] /= std::max(1.0, count[i]);
+// Per segment: the sum of log(1 + (v / c)^2) over the residuals that exist, and their count.
+SegmentSums cauchyCosts(const LevelPixels& px, const Residuals& r, const std::vector<double>& c) {
+  return segmentSums(px, r, static_cast<int>(c.size()), [&](float v, int sg) {
+    const double x = v / c[static_cast<size_t>(sg)];
+    return std::log1p(x * x);
+  });
 }
 
 // T[i] := alternatives[i] where segment i's pixels agree with it better (see the header).
@@ -70,12 +62,12 @@ void chooseStarts(const LevelPixels& px, const PyramidLevel& Lp,
   Residuals r0, r1;
   computeSegmentResiduals(px, Lp, std::vector<std::optional<core::SE3>>(T.begin(), T.end()), o, r0);
   computeSegmentResiduals(px, Lp, alternatives, o, r1);
-  const std::vector<double> c = cauchyScales(absoluteSums(px, r0, segments), o);
-  std::vector<double> e0, n0, e1, n1;
-  cauchyCosts(px, r0, c, e0, n0);
-  cauchyCosts(px, r1, c, e1, n1);
+  const std::vector<double> c = cauchyScales(px, r0, segments, o);
+  const SegmentSums e0 = cauchyCosts(px, r0, c), e1 = cauchyCosts(px, r1, c);
   for (size_t i = 0; i < T.size(); ++i) {
-    if (alternatives[i] && n1[i] >= 1 && n1[i] >= 0.8 * n0[i] && (n0[i] < 1 || e1[i] < e0[i])) {
+    const double n0 = e0.count[i], n1 = e1.count[i];
+    if (alternatives[i] && n1 >= 1 && n1 >= 0.8 * n0 &&
+        (n0 < 1 || e1.sum[i] / n1 < e0.sum[i] / n0)) {
       T[i] = *alternatives[i];
     }
   }
@@ -105,7 +97,6 @@ std::vector<SegmentMotion> estimateSegmentMotions(
   if (segments == 0) return out;
   std::vector<core::SE3> T = initial;
   const size_t S = static_cast<size_t>(segments);
-  int steps = 0;
   for (int l = so.coarsest_level; l >= so.finest_level; --l) {
     const PyramidLevel& Lp = prev.level(l);
     const PyramidLevel& Lc = cur.level(l);
@@ -115,10 +106,9 @@ std::vector<SegmentMotion> estimateSegmentMotions(
     const int iterations = l == so.coarsest_level ? so.coarsest_iterations : so.iterations;
     Residuals r;
     for (int it = 0; it < iterations; ++it) {
-      ++steps;
       std::vector<std::optional<core::SE3>> Topt(T.begin(), T.end());
       computeSegmentResiduals(px, Lp, Topt, o, r);
-      const std::vector<double> c = cauchyScales(absoluteSums(px, r, segments), o);
+      const std::vector<double> c = cauchyScales(px, r, segments, o);
       const std::vector<SegmentNormalEquations> ne = segmentNormalEquations(px, Lp, T, c, o);
       bool moved = false;
       for (size_t i = 0; i < S; ++i) {
@@ -145,10 +135,7 @@ std::vector<SegmentMotion> estimateSegmentMotions(
       if (!moved) break;
     }
   }
-  for (size_t i = 0; i < S; ++i) {
-    out[i].T = T[i];
-    out[i].steps = steps;
-  }
+  for (size_t i = 0; i < S; ++i) out[i].T = T[i];
   return out;
 }
 

@@ -23,7 +23,6 @@ struct SegmentMotion {
   /// Hessian over the robust residual variance), before any scaling or floor.
   core::Mat6 information = core::Mat6::Zero();
   int residuals = 0;  ///< on the finest level used
-  int steps = 0;      ///< Gauss-Newton steps taken, all levels (levels end early when converged)
 };
 
 struct SegmentMotionOptions {

@@ -401,15 +401,21 @@ TEST(DenseResiduals, SegmentResidualsEqualTheFullPassWhereTheMotionIsTheSame) {
   EXPECT_GT(compared, 1000);
 }
 
-// initial_from_bodies: from a warm start 3 cm and 1.3 deg off, the solve starts at the static
-// body's prior (2 mm off) and ends at the truth; a body outside the odometry gate is never a
-// candidate.
+// The static pair with its body priors and a warm start 3 cm and 1.3 deg from the truth.
+TrackInput farStartInput(const testing::TrackCase& c) {
+  TrackInput in = c.input();
+  in.priors = c.priors();
+  in.initial = SE3::exp((Vec6() << 0.02, -0.015, 0.015, 0.015, -0.015, 0.01).finished()) *
+               c.pair.cameraMotion();
+  return in;
+}
+
+// initial_from_bodies: from the far warm start, the solve starts at the static body's prior
+// (2 mm off) and ends at the truth; a body outside the odometry gate is never a candidate.
 TEST(JointTracker, InitialFromBodiesStartsAtTheBestBodyPrior) {
   const testing::TrackCase& c = staticCase();
   const SE3 truth = c.pair.cameraMotion();
-  TrackInput in = c.input();
-  in.priors = c.priors();
-  in.initial = SE3::exp((Vec6() << 0.02, -0.015, 0.015, 0.015, -0.015, 0.01).finished()) * truth;
+  TrackInput in = farStartInput(c);
   TrackOptions o = tuned();
   o.initial_from_bodies = true;
   const TrackResult r = JointTracker(o).track(in);
@@ -434,14 +440,13 @@ TEST(JointTracker, InitialFromBodiesStartsAtTheBestBodyPrior) {
 }
 
 // SegmentPriors::Body::start_T (TrackOptions::initial_from_dense_bodies in the system): a
-// body's second estimate is a start candidate like its prior. Here every prior sits at the far
-// warm start, so only a start_T near the truth can move the start; without one nothing does.
+// body's second estimate is a start candidate with its prior, admitted by the prior's gate.
+// Here every prior sits at the far warm start, so only a start_T near the truth can move the
+// start; without one nothing does.
 TEST(JointTracker, ABodysStartOnlyMotionIsAStartCandidate) {
   const testing::TrackCase& c = staticCase();
   const SE3 truth = c.pair.cameraMotion();
-  TrackInput in = c.input();
-  in.priors = c.priors();
-  in.initial = SE3::exp((Vec6() << 0.02, -0.015, 0.015, 0.015, -0.015, 0.01).finished()) * truth;
+  TrackInput in = farStartInput(c);
   for (auto& b : in.priors.bodies) b.T = in.initial;
   TrackOptions o = tuned();
   o.initial_from_bodies = true;
@@ -450,6 +455,11 @@ TEST(JointTracker, ABodysStartOnlyMotionIsAStartCandidate) {
     b.start_T = SE3::exp((Vec6() << 0.002, 0.0, -0.001, 0.0, 0.001, 0.0).finished()) * truth;
   }
   EXPECT_TRUE(JointTracker(o).track(in).started_at_body_prior);
+  // The odometry gate judges the body by its prior: odometry near the truth leaves the priors
+  // at the far start outside it, and their start_T with them.
+  in.odometry = truth;
+  o.initial_prior_gate = 0.6;
+  EXPECT_FALSE(JointTracker(o).track(in).started_at_body_prior);
 }
 
 // ratio_gates_rho: a static body whose keypoint prior is 2 cm off (4 sigma of its covariance)
