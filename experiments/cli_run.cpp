@@ -105,6 +105,7 @@ std::vector<core::SE3> priorAtFrames(const std::string& path, const datasets::Tu
 // run.json), so that no stale frame enters the evaluation; other folders are never cleaned.
 void cleanEarlierRun(const std::string& out) {
   if (!fs::exists(fs::path(out) / "run.json")) return;
+  fs::remove(fs::path(out) / "map.ply");  // a run without the map must not leave an old one
   const fs::path labels = fs::path(out) / "labels";
   if (!fs::is_directory(labels)) return;
   for (const auto& e : fs::directory_iterator(labels)) {
@@ -208,6 +209,10 @@ void runRun(const RunArgs& a) {
                          {"bodies", r.bodies},
                          {"dynamic_tracks", r.dynamic_tracks},
                          {"total_ms", r.timings.total}});
+    if (options.map.enabled) {
+      per_frame.back()["map_refined"] = r.map_refined;
+      per_frame.back()["map_surfels"] = r.map_surfels;
+    }
     if (r.tracked) {
       ++tracked;
     } else {
@@ -224,6 +229,7 @@ void runRun(const RunArgs& a) {
   const std::string traj_path = (fs::path(a.out) / "trajectory.txt").string();
   datasets::writeTumTrajectory(
       traj_path, trajectory, "tessera run --variant " + system::variantName(variant) + " " + a.dir);
+  const bool wrote_map = slam.writeMap((fs::path(a.out) / "map.ply").string());
 
   // ---- evaluation -------------------------------------------------------------------------
   nlohmann::ordered_json ev;
@@ -316,6 +322,7 @@ void runRun(const RunArgs& a) {
   j["fps"] = wall_s > 0 ? n / wall_s : 0.0;
   j["peak_rss_mb"] = peakRssMb();
   j["static_share_mean"] = static_share_sum / n;
+  j["map"] = wrote_map ? nlohmann::ordered_json("map.ply") : nlohmann::ordered_json();
   j["eval"] = ev.is_null() ? nlohmann::ordered_json() : ev;
   j["parameters"] = slam.options().toJson();
   j["per_frame"] = per_frame;

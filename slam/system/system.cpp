@@ -11,6 +11,8 @@
 #include <set>
 
 #include "slam/core/error.h"
+#include "slam/map/model_alignment.h"
+#include "slam/map/surfel_map.h"
 #include "slam/motion/feature_matching.h"
 #include "slam/motion/merge_scores.h"
 #include "slam/motion/multimotion.h"
@@ -22,6 +24,7 @@
 #include "slam/system/frame_labels.h"
 #include "slam/system/opencv_odometry.h"
 #include "slam/system/plane_motion_history.h"
+#include "slam/track/dense_residuals.h"
 #include "slam/track/joint_tracker.h"
 
 namespace tessera::system {
@@ -117,6 +120,7 @@ std::vector<std::pair<const char*, double>> StageTimings::named() const {
           {"multimotion", multimotion},
           {"pyramid", pyramid},
           {"track", track},
+          {"map", map},
           {"labels", labels},
           {"total", total}};
 }
@@ -150,6 +154,7 @@ struct System::State {
   std::unique_ptr<OpenCvOdometry> peer;
   // Per plane of seg_ref: its dense motion against the reference's own reference.
   std::vector<std::optional<core::SE3>> dense_ref;
+  std::unique_ptr<map::SurfelMap> map;  // stage 6 (map.enabled)
 };
 
 System::System(const SystemOptions& options, const core::Intrinsics& K, const core::SE3& start_pose)
@@ -167,6 +172,14 @@ System::System(const SystemOptions& options, const core::Intrinsics& K, const co
       PlaneMotionHistoryOptions{options_.track.history_window, options_.track.history_sigma_floor});
   if (variantUsesDenseSolver(v))
     state_->tracker = std::make_unique<track::JointTracker>(options_.track);
+  if (variantUsesDenseSolver(v) && options_.map.enabled) {
+    const track::TrackOptions& t = options_.track;
+    core::DepthNoiseModel noise;
+    noise.axial_a = t.depth_noise_a;
+    noise.axial_b = t.depth_noise_b;
+    noise.axial_z0 = t.depth_noise_z0;
+    state_->map = std::make_unique<map::SurfelMap>(options_.map, noise);
+  }
   if (v == Variant::kOpenCvRgbd || v == Variant::kOpenCvRgbdIcp) {
     state_->peer =
         std::make_unique<OpenCvOdometry>(v == Variant::kOpenCvRgbdIcp, K_, options_.opencv);
@@ -174,6 +187,12 @@ System::System(const SystemOptions& options, const core::Intrinsics& K, const co
 }
 
 System::~System() = default;
+
+bool System::writeMap(const std::string& path) const {
+  if (!state_->map) return false;
+  state_->map->writePly(path);
+  return true;
+}
 
 FrameResult System::track(const FrameInput& in) {
   const auto t_start = Clock::now();
@@ -421,6 +440,7 @@ FrameResult System::track(const FrameInput& in) {
 
   core::SE3 T;
   bool measured = false;
+  double last_prior_weight = 0.0;  // H's weight in this frame's solve (stage 6 reuses it)
   std::vector<double> gamma(seg.numSegments(), 1.0);
   const std::vector<int>& plane_id_now = s.plane_ids.ids();
   // Multi-frame motion evidence of every plane's track, from the frames before this one; the
@@ -457,6 +477,7 @@ FrameResult System::track(const FrameInput& in) {
     const track::TrackResult tr = s.tracker->track(ti);
     r.timings.track = msSince(t0);
     T = tr.T_prev_cur;
+    last_prior_weight = tr.prior_weight;
     if (tr.valid) {
       measured = true;
       if (s.extractor && options_.track.history_weight > 0) {
@@ -495,6 +516,49 @@ FrameResult System::track(const FrameInput& in) {
   } else {
     r.tracked = false;
     r.fallback = "first frame";
+  }
+
+  // ---- stage 6: refine against the map's prediction, fuse the static pixels ----------------
+  if (s.map && (measured || !s.has_reference)) {
+    t0 = Clock::now();
+    const track::PyramidLevel& L0 = pyramid->level(0);
+    const cv::Mat lab = track::resampleLabels(seg.segment_labels, L0.depth.cols, L0.depth.rows);
+    // Per finest-level pixel its segment's gamma (every pixel static before the first solve).
+    cv::Mat weight(L0.depth.size(), CV_32FC1, cv::Scalar(0.0f));
+    cv::Mat static_labels(L0.depth.size(), CV_32SC1, cv::Scalar(-1));
+    const double thr = options_.track.static_threshold;
+    for (int v = 0; v < lab.rows; ++v) {
+      const int* l = lab.ptr<int>(v);
+      float* w = weight.ptr<float>(v);
+      int* sl = static_labels.ptr<int>(v);
+      for (int u = 0; u < lab.cols; ++u) {
+        if (l[u] < 0 || l[u] >= static_cast<int>(gamma.size())) continue;
+        const double g = gamma[static_cast<std::size_t>(l[u])];
+        w[u] = options_.map.fuse_all_pixels ? 1.0f : static_cast<float>(g);
+        if (g >= thr || options_.map.align_all_pixels) sl[u] = 0;
+      }
+    }
+    if (measured) {
+      const map::Prediction pred = s.map->render(s.reference_pose, L0.K);
+      if (pred.valid > 0) {
+        const track::PyramidLevel model =
+            track::buildLevel(pred.grey, pred.depth, L0.K, options_.track);
+        map::RefinementInput ri;
+        ri.model = &model;
+        ri.cur = &L0;
+        ri.static_labels = static_labels;
+        ri.initial = T;
+        ri.odometry = prior_T;
+        ri.prior_weight = last_prior_weight;
+        const map::RefinementResult rr = map::refineAgainstModel(ri, options_.map, options_.track);
+        if (rr.applied) T = rr.T_prev_cur;
+        r.map_refined = rr.applied;
+      }
+    }
+    const core::SE3 pose = s.has_reference ? s.reference_pose * T : s.start_pose;
+    s.map->fuse(L0, pose, weight, static_cast<int>(r.index));
+    r.map_surfels = static_cast<int>(s.map->surfels().size());
+    r.timings.map = msSince(t0);
   }
 
   // ---- labels -------------------------------------------------------------------------------

@@ -21,6 +21,8 @@
 //   5 track::JointTracker                       T_prev_cur and gamma per segment, with
 //                                               SegmentPriors from 3-4 and xi~_c = the odometry
 //                                               increment odom_{t-1}^-1 odom_t
+//   6 map::refineAgainstModel, SurfelMap::fuse  (map.enabled) T_prev_cur refined against the
+//                                               map rendered at pose_{t-1}; static pixels fused
 //   pose_t = pose_{t-1} T_prev_cur; labels from gamma; frame t becomes the reference of t+1.
 #include <memory>
 #include <opencv2/core.hpp>
@@ -56,6 +58,7 @@ struct StageTimings {
   double multimotion = 0;  ///< stages 3-4
   double pyramid = 0;      ///< the dense solver's frame pyramid
   double track = 0;        ///< the dense solver (or the OpenCV peer's odometry)
+  double map = 0;          ///< stage 6: prediction, refinement and fusion (map.enabled)
   double labels = 0;       ///< label image and body track ids
   double total = 0;        ///< the whole track() call
 
@@ -84,6 +87,10 @@ struct FrameResult {
   int superpixels = 0;
   int bodies = 0;
   int dynamic_tracks = 0;  ///< distinct track ids in `labels`
+  /// Stage 6 (map.enabled): the motion was refined against the map's prediction; surfels in
+  /// the map after this frame's fusion.
+  bool map_refined = false;
+  int map_surfels = 0;
   StageTimings timings;
 };
 
@@ -105,6 +112,9 @@ class System {
   /// The options as run (variant adjustments applied).
   const SystemOptions& options() const { return options_; }
   const core::Intrinsics& intrinsics() const { return K_; }
+  /// Writes the background map's stable surfels as PLY (map::SurfelMap::writePly); false when
+  /// the run has no map (map.enabled off, or a variant without the dense solver).
+  bool writeMap(const std::string& path) const;
 
  private:
   struct State;

@@ -141,6 +141,31 @@ const std::vector<Field<OpenCvOdometryOptions>>& opencvFields() {
   return f;
 }
 
+const std::vector<Field<map::MapOptions>>& mapFields() {
+  using F = map::MapOptions;
+  static const std::vector<Field<F>> f = {
+      field("enabled", &F::enabled),
+      field("max_depth", &F::max_depth),
+      field("radial_sigma", &F::radial_sigma),
+      field("min_static_weight", &F::min_static_weight),
+      field("fuse_all_pixels", &F::fuse_all_pixels),
+      field("align_all_pixels", &F::align_all_pixels),
+      field("stable_confidence", &F::stable_confidence),
+      field("unstable_frames", &F::unstable_frames),
+      field("association_min", &F::association_min),
+      field("association_sigmas", &F::association_sigmas),
+      field("association_angle_deg", &F::association_angle_deg),
+      field("free_space_min", &F::free_space_min),
+      field("free_space_sigmas", &F::free_space_sigmas),
+      field("free_space_penalty", &F::free_space_penalty),
+      field("refine_iterations", &F::refine_iterations),
+      field("min_model_coverage", &F::min_model_coverage),
+      field("max_correction_translation", &F::max_correction_translation),
+      field("max_correction_rotation_deg", &F::max_correction_rotation_deg),
+      field("max_splat_pixels", &F::max_splat_pixels)};
+  return f;
+}
+
 template <typename O>
 nlohmann::ordered_json toJsonBy(const O& o, const std::vector<Field<O>>& fields) {
   nlohmann::ordered_json j;
@@ -215,6 +240,7 @@ void SystemOptions::validate() const {
   multimotion.validate();
   track.validate();
   opencv.validate();
+  map.validate();
   if (!(min_valid_depth_fraction >= 0.0 && min_valid_depth_fraction < 1.0)) {
     throw core::ParameterError("SystemOptions.min_valid_depth_fraction must be in [0, 1)");
   }
@@ -255,6 +281,8 @@ SystemOptions SystemOptions::fromYaml(const std::string& path) {
         applyBy(o.association, v, associationFields(), path, key);
       } else if (key == "opencv") {
         applyBy(o.opencv, v, opencvFields(), path, key);
+      } else if (key == "map") {
+        applyBy(o.map, v, mapFields(), path, key);
       } else if (key == "multimotion") {
         applyBy(o.multimotion, v, multimotionFields(), path, key, {"plane", "prior"});
         if (v["plane"])
@@ -265,7 +293,7 @@ SystemOptions SystemOptions::fromYaml(const std::string& path) {
         throw core::InputError(path, "unknown key '" + key +
                                          "' (valid: variant, min_valid_depth_fraction, "
                                          "association_uses_prior, segment, features, matching, "
-                                         "association, multimotion, track, opencv)");
+                                         "association, multimotion, track, opencv, map)");
       }
     } catch (const YAML::Exception& e) {
       throw core::InputError(path, "bad value for '" + key + "': " + e.what());
@@ -304,6 +332,7 @@ nlohmann::ordered_json SystemOptions::toJson() const {
   j["multimotion"] = mm;
   j["track"] = o.track.toJson();
   j["opencv"] = toJsonBy(o.opencv, opencvFields());
+  j["map"] = toJsonBy(o.map, mapFields());
   return j;
 }
 

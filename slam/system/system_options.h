@@ -12,11 +12,13 @@
 //   multimotion: {lambda_2: 30, plane: {lambda_h: 1e4}, prior: {inlier_chi2: 11.34}}
 //   track:       {...}                                # track::TrackOptions fields
 //   opencv:      {max_depth: 4.0, ...}                # OpenCvOdometryOptions
+//   map:         {enabled: true, ...}                 # map::MapOptions (stage 6)
 //
 // Unknown keys are errors naming the file and the key. docs/run.md lists every field.
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "slam/map/map_options.h"
 #include "slam/motion/motion_options.h"
 #include "slam/motion/multimotion_options.h"
 #include "slam/segment/segment_options.h"
@@ -41,6 +43,8 @@ struct SystemOptions {
   motion::MultimotionOptions multimotion;
   track::TrackOptions track;
   OpenCvOdometryOptions opencv;
+  /// Stage 6: the background surfel map and the frame-to-model refinement.
+  map::MapOptions map;
   /// A frame with fewer valid depth pixels than this share of the image is treated as a frame
   /// without depth: its motion is the prior's (or the constant-velocity model's), it is flagged,
   /// and it does not become the reference of the next frame. 5 %: below it the dense solver and

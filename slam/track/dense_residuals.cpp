@@ -71,6 +71,13 @@ inline void evalPixel(const LevelPixels& px, int k, const Warp& W, const Pyramid
   const int u0 = static_cast<int>(u), v0 = static_cast<int>(v);
   const float a = u - static_cast<float>(u0), b = v - static_cast<float>(v0);
 
+  const float* d0 = prev.depth.ptr<float>(v0) + u0;
+  const float* d1 = prev.depth.ptr<float>(v0 + 1) + u0;
+  const float s0 = d0[0], s1 = d0[1], s2 = d1[0], s3 = d1[1];
+  const bool depth4 = s0 > 0.0f && s1 > 0.0f && s2 > 0.0f && s3 > 0.0f;
+  // A rendered model has no intensity where it has no surface.
+  if (prev.grey_needs_depth && !depth4) return;
+
   const float I = bilinear(prev.grey, u0, v0, a, b);
   const float wI = alpha * px.w_I[k];
   e.rho_I = wI * (I - px.intensity[k]);
@@ -83,10 +90,7 @@ inline void evalPixel(const LevelPixels& px, int k, const Warp& W, const Pyramid
     jacobian(q, g, e.J_I, wI);
   }
 
-  const float* d0 = prev.depth.ptr<float>(v0) + u0;
-  const float* d1 = prev.depth.ptr<float>(v0 + 1) + u0;
-  const float s0 = d0[0], s1 = d0[1], s2 = d1[0], s3 = d1[1];
-  if (s0 <= 0.0f || s1 <= 0.0f || s2 <= 0.0f || s3 <= 0.0f) return;
+  if (!depth4) return;
   const float lo = std::min(std::min(s0, s1), std::min(s2, s3));
   const float hi = std::max(std::max(s0, s1), std::max(s2, s3));
   if (hi - lo > merge_abs + merge_rel * lo) return;  // no interpolation across an occlusion

@@ -100,6 +100,10 @@ void forEachStripe(int n, Body body) {
   });
 }
 
+/// Floor of the Cauchy scale, in units of the weighted residuals (sigmas): exact synthetic data
+/// would otherwise give c = 0.
+constexpr double kMinCauchyScale = 1e-3;
+
 /// Cauchy F(r) = c^2/2 log(1 + (r/c)^2).
 inline double cauchy(double r, double c) {
   const double q = r / c;

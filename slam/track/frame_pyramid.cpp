@@ -91,6 +91,18 @@ void gradients(PyramidLevel& L, const TrackOptions& o) {
       const float sx = (u == 0 || u == w - 1) ? 1.0f : 0.5f;
       gx[u] = sx * (g[ur] - g[ul]);
       gy[u] = sy * (gd[u] - gu[u]);
+      if (L.grey_needs_depth) {
+        // Only neighbours with a surface have an intensity (one-sided next to a hole).
+        auto oneSided = [](bool has_a, bool has_b, float here, float a, float b) {
+          if (has_a && has_b) return 0.5f * (b - a);
+          if (has_b) return b - here;
+          if (has_a) return here - a;
+          return 0.0f;
+        };
+        gx[u] = oneSided(u > 0 && d[u - 1] > 0.0f, u + 1 < w && d[u + 1] > 0.0f, g[u],
+                         u > 0 ? g[u - 1] : 0.0f, u + 1 < w ? g[u + 1] : 0.0f);
+        gy[u] = oneSided(v > 0 && du[u] > 0.0f, v + 1 < h && dd[u] > 0.0f, g[u], gu[u], gd[u]);
+      }
       if (d[u] <= 0.0f) {
         zx[u] = zy[u] = 0.0f;
         continue;
@@ -103,6 +115,27 @@ void gradients(PyramidLevel& L, const TrackOptions& o) {
 }
 
 }  // namespace
+
+PyramidLevel buildLevel(const cv::Mat& grey, const cv::Mat& depth, const core::Intrinsics& K,
+                        const TrackOptions& o) {
+  if (grey.type() != CV_32FC1 || depth.type() != CV_32FC1) {
+    throw core::ParameterError("buildLevel: grey and depth must be CV_32FC1");
+  }
+  if (grey.size() != depth.size() || K.width != grey.cols || K.height != grey.rows) {
+    throw core::ParameterError("buildLevel: grey " + std::to_string(grey.cols) + "x" +
+                               std::to_string(grey.rows) + ", depth " + std::to_string(depth.cols) +
+                               "x" + std::to_string(depth.rows) + " and intrinsics " +
+                               std::to_string(K.width) + "x" + std::to_string(K.height) +
+                               " must agree");
+  }
+  PyramidLevel L;
+  L.grey = grey;
+  L.depth = depth;
+  L.K = K;
+  L.grey_needs_depth = true;  // before gradients(): they then skip holes
+  gradients(L, o);
+  return L;
+}
 
 FramePyramid FramePyramid::build(const cv::Mat& bgr, const cv::Mat& depth,
                                  const core::Intrinsics& K, const TrackOptions& o) {

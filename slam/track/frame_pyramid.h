@@ -18,7 +18,17 @@ struct PyramidLevel {
   cv::Mat grey_dx, grey_dy, depth_dx, depth_dy;
   core::Intrinsics K;  ///< of this level (Intrinsics::scaled: pixel-centre convention)
   int valid = 0;       ///< pixels with valid depth
+  /// The intensity exists only where the depth does (a rendered model view, buildLevel): the
+  /// photometric residual then needs the same four valid depth samples as the geometric one.
+  bool grey_needs_depth = false;
 };
+
+/// One level from its grey (CV_32FC1 in [0, 1]) and depth (CV_32FC1 metres, 0 = invalid) images
+/// with the gradients of FramePyramid's levels: a rendered model view (slam/map) becomes a
+/// reference the dense residuals can warp into (grey_needs_depth set). Throws core::ParameterError
+/// on wrong types or sizes that disagree with each other or with K.
+PyramidLevel buildLevel(const cv::Mat& grey, const cv::Mat& depth, const core::Intrinsics& K,
+                        const TrackOptions& o);
 
 class FramePyramid {
  public:

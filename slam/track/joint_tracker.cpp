@@ -20,9 +20,6 @@ constexpr double kDegToRad = M_PI / 180.0;
 // Levels with fewer usable pixels than this are skipped (a 20x15 level of a mostly invalid
 // frame): six unknowns need far more than six residuals to be anything but noise.
 constexpr int kMinLevelPixels = 60;
-// Floor of the Cauchy scale, in units of the weighted residuals (sigmas): exact synthetic data
-// would otherwise give c = 0.
-constexpr double kMinCauchyScale = 1e-3;
 
 // One stripe's share of the per-pixel robust costs of an alternation (JointTracker::track).
 struct EvidenceSums {

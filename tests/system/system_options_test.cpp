@@ -40,7 +40,8 @@ TEST(SystemOptions, NestedSectionsOverrideTheirStages) {
                 "association: {max_plane_distance: 0.05}\n"
                 "multimotion: {lambda_2: 25, plane: {lambda_h: 1000}, prior: {min_inliers: 8}}\n"
                 "track: {static_threshold: 0.6, pyramid_levels: 4}\n"
-                "opencv: {max_depth: 5.0}\n"));
+                "opencv: {max_depth: 5.0}\n"
+                "map: {enabled: true, stable_confidence: 2.5}\n"));
   EXPECT_EQ(o.variant, Variant::kSfLike);
   EXPECT_DOUBLE_EQ(o.min_valid_depth_fraction, 0.1);
   EXPECT_EQ(o.segment.min_plane_pixels, 2000);
@@ -55,6 +56,8 @@ TEST(SystemOptions, NestedSectionsOverrideTheirStages) {
   EXPECT_DOUBLE_EQ(o.track.static_threshold, 0.6);
   EXPECT_EQ(o.track.pyramid_levels, 4);
   EXPECT_DOUBLE_EQ(o.opencv.max_depth, 5.0);
+  EXPECT_TRUE(o.map.enabled);
+  EXPECT_DOUBLE_EQ(o.map.stable_confidence, 2.5);
 }
 
 TEST(SystemOptions, ErrorsNameTheKey) {
@@ -68,6 +71,9 @@ TEST(SystemOptions, ErrorsNameTheKey) {
   EXPECT_NE(errorOf("segment: {block_sise: 3}\n").find("block_sise"), std::string::npos);
   EXPECT_NE(errorOf("track: {static_threshold: 2}\n").find("in 'track'"), std::string::npos);
   EXPECT_NE(errorOf("matching: {ratio: abc}\n").find("matching.ratio"), std::string::npos);
+  EXPECT_NE(errorOf("map: {enable: true}\n").find("map.enable"), std::string::npos);
+  EXPECT_NE(errorOf("map: {refine_iterations: -1}\n").find("MapOptions.refine_iterations"),
+            std::string::npos);
   EXPECT_NE(errorOf("min_valid_depth_fraction: 1.5\n").find("min_valid_depth_fraction"),
             std::string::npos);
 }
@@ -88,8 +94,8 @@ TEST(SystemOptions, JsonHasEveryStageAndTheVariant) {
   o.variant = Variant::kDenseStatic;
   const nlohmann::ordered_json j = o.toJson();
   EXPECT_EQ(j["variant"], "dense-static");
-  for (const char* k :
-       {"segment", "features", "matching", "association", "multimotion", "track", "opencv"}) {
+  for (const char* k : {"segment", "features", "matching", "association", "multimotion", "track",
+                        "opencv", "map"}) {
     EXPECT_TRUE(j.contains(k)) << k;
   }
   EXPECT_EQ(j["track"]["estimate_gamma"], false);  // as run

@@ -5,11 +5,13 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <opencv2/core.hpp>
 
 #include "eval/ate.h"
 #include "slam/core/error.h"
 #include "synthetic_sequence.h"
+#include "tests/testing/test_data.h"
 
 namespace tessera::system {
 namespace {
@@ -18,9 +20,11 @@ using testing::pushClearSequence;
 using testing::SyntheticSequence;
 
 std::vector<FrameResult> runVariant(Variant v, const SyntheticSequence& s, int frames,
-                                    const std::vector<int>& no_depth = {}) {
+                                    const std::vector<int>& no_depth = {}, bool map = false,
+                                    const std::string& map_path = "") {
   SystemOptions o;
   o.variant = v;
+  o.map.enabled = map;
   System slam(o, s.K, s.groundtruth[0].pose);
   std::vector<FrameResult> out;
   for (int i = 0; i < frames; ++i) {
@@ -33,6 +37,9 @@ std::vector<FrameResult> runVariant(Variant v, const SyntheticSequence& s, int f
     in.stamp = s.frames[i].stamp;
     in.odometry = s.prior[i].pose;
     out.push_back(slam.track(in));
+  }
+  if (!map_path.empty()) {
+    EXPECT_EQ(slam.writeMap(map_path), map);
   }
   return out;
 }
@@ -135,6 +142,33 @@ TEST(System, DeterministicForAnyThreadCount) {
     EXPECT_TRUE(one[i].pose.matrix() == two[i].pose.matrix()) << i;
     EXPECT_EQ(cv::countNonZero(one[i].labels != two[i].labels), 0) << i;
   }
+}
+
+TEST(System, TheMapRefinesOnceItCoversTheFrameAndIsTheSameForAnyThreadCount) {
+  const SyntheticSequence& s = pushClearSequence();
+  const std::string dir = testing::makeTempDir("system-map");
+  const int saved = cv::getNumThreads();
+  cv::setNumThreads(1);
+  const std::vector<FrameResult> one =
+      runVariant(Variant::kOursPrior, s, 14, {}, true, dir + "/map.ply");
+  cv::setNumThreads(2);
+  const std::vector<FrameResult> two = runVariant(Variant::kOursPrior, s, 14, {}, true);
+  cv::setNumThreads(saved);
+  // Young: nothing stable to render for the first frames (a surfel needs ~4 observations).
+  EXPECT_FALSE(one[1].map_refined);
+  EXPECT_TRUE(one.back().map_refined);
+  EXPECT_GT(one.back().map_surfels, 10000);
+  EXPECT_GT(one.back().timings.map, 0.0);
+  for (std::size_t i = 0; i < one.size(); ++i) {
+    EXPECT_TRUE(one[i].pose.matrix() == two[i].pose.matrix()) << i;
+    EXPECT_EQ(one[i].map_surfels, two[i].map_surfels) << i;
+  }
+  EXPECT_TRUE(std::filesystem::exists(dir + "/map.ply"));
+  // Without the map nothing is written and nothing is refined.
+  const std::vector<FrameResult> off =
+      runVariant(Variant::kOursPrior, s, 3, {}, false, dir + "/none.ply");
+  EXPECT_FALSE(std::filesystem::exists(dir + "/none.ply"));
+  EXPECT_FALSE(off.back().map_refined);
 }
 
 TEST(System, OursPriorBeatsThePriorOnTheDynamicSequence) {

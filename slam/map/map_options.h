@@ -1,0 +1,65 @@
+#pragma once
+// Every parameter of stage 6 (METHOD.md: background map and pose refinement, eq. 9), with the
+// reason for its default. Lengths in metres, angles in degrees.
+namespace tessera::map {
+
+struct MapOptions {
+  /// Stage 6 on: the solved motion of stage 5 is refined against the map's prediction, and the
+  /// static pixels are fused into the map (variants with the dense solver).
+  bool enabled = false;
+  /// Pixels farther than this are not fused (StaticFusion's cut-off ~4.5 m: a structured-light
+  /// sensor's axial noise there is ~2.6 cm, more than a surfel could average out).
+  double max_depth = 4.5;
+  /// Observation weight = gamma x exp(-r^2 / (2 s^2)), r the pixel's distance from the image
+  /// centre over the half diagonal (ElasticFusion's radial confidence, s = 0.6): lens borders are
+  /// the least calibrated part of the image.
+  double radial_sigma = 0.6;
+  /// A pixel's gamma below this is not fused at all (the labels' own static threshold).
+  double min_static_weight = 0.5;
+  /// Measurement switches (off = the method as METHOD.md has it): fuse every pixel with weight
+  /// 1 whatever its gamma, and align every pixel instead of the static ones only. On a static
+  /// real sequence, where stage 5 calls ~45 % of the pixels dynamic, both help (docs/map.md);
+  /// on the dynamic presets they fuse the movers.
+  bool fuse_all_pixels = false;
+  bool align_all_pixels = false;
+  /// A surfel is stable, i.e. rendered into predictions, once its summed weight reaches this:
+  /// about 3 observations near the image centre. One frame's surfels are no better than the
+  /// previous frame itself; a few averaged observations are what makes the prediction quieter.
+  double stable_confidence = 3.0;
+  /// An unstable surfel not re-observed within this many frames of its creation is dropped
+  /// (ElasticFusion's time window): a moving object's trail and sensor outliers do not stay.
+  int unstable_frames = 20;
+  /// A measurement is the same surface as a surfel projecting into its pixel when their depths
+  /// differ by less than max(association_min, association_sigmas x sigma_z(z)) and their normals
+  /// by less than association_angle_deg. 1 cm and 3 sigma: the noise plus the pose error of one
+  /// frame; 45 deg: normals from depth differences are noisy at 2-3 m and at grazing views, and
+  /// the surfel's averaged normal only settles over several observations.
+  double association_min = 0.01;
+  double association_sigmas = 3.0;
+  double association_angle_deg = 45.0;
+  /// Free space: a surfel that projects onto a static pixel more than
+  /// max(free_space_min, free_space_sigmas x sigma_z) in front of what the pixel measures is
+  /// no longer there (a box that moved away): its confidence drops by free_space_penalty x the
+  /// pixel's weight and it goes at zero. 5 cm: well beyond the association gate, so
+  /// misregistration does not erase the background; penalty 2: a surface fused from N frames is
+  /// gone after N / 2 frames that see through it, before a slow mover's old place is re-used.
+  double free_space_min = 0.05;
+  double free_space_sigmas = 5.0;
+  double free_space_penalty = 2.0;
+  /// Gauss-Newton steps of the refinement at the finest level (eq. 9: finest level only).
+  int refine_iterations = 6;
+  /// The refinement runs only when the prediction covers at least this share of the frame's
+  /// static pixels: a young or partial map would pull the pose toward its own few surfels.
+  double min_model_coverage = 0.5;
+  /// A refinement that moves the pose by more than this from stage 5's solution is rejected
+  /// (the stage-5 motion is kept): a wrong association of map and frame, not a correction.
+  double max_correction_translation = 0.05;
+  double max_correction_rotation_deg = 3.0;
+  /// Splats: a surfel covers its projected radius, clamped to this many pixels around its centre.
+  int max_splat_pixels = 2;
+
+  /// Throws core::ParameterError naming the first invalid field.
+  void validate() const;
+};
+
+}  // namespace tessera::map

@@ -1,0 +1,4 @@
+tessera_add_test(test_map DEPS tessera_map tessera_render)
+# Rendered multi-body scenes shared with the motion suite.
+target_sources(test_map PRIVATE ${PROJECT_SOURCE_DIR}/tests/motion/multibody_scene.cpp
+               ${PROJECT_SOURCE_DIR}/tests/motion/rendered_pair.cpp)

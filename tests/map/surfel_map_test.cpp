@@ -1,0 +1,272 @@
+#include "slam/map/surfel_map.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <iterator>
+#include <opencv2/core/utility.hpp>
+#include <vector>
+
+#include "slam/core/error.h"
+#include "slam/map/model_alignment.h"
+#include "slam/track/dense_residuals.h"
+#include "tests/motion/multibody_scene.h"
+#include "tests/testing/test_data.h"
+
+namespace tessera::map {
+namespace {
+
+using core::SE3;
+using core::Vec3;
+using core::Vec6;
+
+render::Renderer& sharedRenderer() {
+  static render::Renderer r;
+  return r;
+}
+
+// A scene seen from a camera path: frame k at camera_prev exp(k step).
+struct Views {
+  std::vector<track::FramePyramid> pyramids;
+  std::vector<SE3> poses;
+};
+
+Views renderViews(testing::MultibodyScene s, int frames) {
+  Views out;
+  const SE3 start = s.camera_prev;
+  const Vec6 step = (Vec6() << 0.012, -0.006, 0.008, 0.004, 0.009, -0.003).finished();
+  track::TrackOptions o;
+  for (int k = 0; k < frames; ++k) {
+    s.camera_prev = s.camera_cur = start * SE3::exp(step * k);
+    const testing::MultibodyPair p = testing::renderMultibody(sharedRenderer(), s);
+    out.pyramids.push_back(track::FramePyramid::build(p.prev.bgr, p.prev.depth, p.K, o));
+    out.poses.push_back(p.prev.T_world_camera);
+  }
+  return out;
+}
+
+// The two-box room at rest.
+const Views& views() {
+  static const Views v = renderViews(testing::twoBoxScene(), 6);
+  return v;
+}
+
+cv::Mat ones(const track::PyramidLevel& L) {
+  return cv::Mat(L.depth.size(), CV_32FC1, cv::Scalar(1.0f));
+}
+
+double translationError(const SE3& a, const SE3& b) {
+  return (a.inverse() * b).translation().norm();
+}
+double rotationErrorDeg(const SE3& a, const SE3& b) {
+  return (a.inverse() * b).log().tail<3>().norm() * 180.0 / M_PI;
+}
+
+// A map of frames 0-4 fused at their true poses (a surfel near the image centre is stable after
+// about 4 observations).
+SurfelMap fusedMap(int frames = 5, const MapOptions& o = {}) {
+  SurfelMap m(o);
+  for (int k = 0; k < frames; ++k) {
+    const track::PyramidLevel& L = views().pyramids[static_cast<size_t>(k)].level(0);
+    m.fuse(L, views().poses[static_cast<size_t>(k)], ones(L), k);
+  }
+  return m;
+}
+
+TEST(SurfelMap, APredictionReproducesTheFramesItWasFusedFrom) {
+  const SurfelMap m = fusedMap();
+  ASSERT_GT(m.stableCount(), 10000);
+  const track::PyramidLevel& L = views().pyramids[2].level(0);
+  const Prediction p = m.render(views().poses[2], L.K);
+  // Over the pixels both have: depth within a few mm (noise-free renders: only the surfels'
+  // disc approximation and averaging of three views), intensity within a few grey levels.
+  int both = 0, frame_valid = 0, centre_valid = 0, centre_both = 0, depth_close = 0;
+  std::vector<float> grey_diff, depth_diff;
+  for (int v = 0; v < L.depth.rows; ++v) {
+    for (int u = 0; u < L.depth.cols; ++u) {
+      const float z = L.depth.at<float>(v, u), zp = p.depth.at<float>(v, u);
+      const bool centre =
+          std::abs(u - L.K.cx) < L.depth.cols / 4.0 && std::abs(v - L.K.cy) < L.depth.rows / 4.0;
+      if (z > 0) ++frame_valid;
+      if (z > 0 && centre) ++centre_valid;
+      if (!(z > 0 && zp > 0)) continue;
+      ++both;
+      if (centre) ++centre_both;
+      if (std::abs(zp - z) < 0.005f + 0.002f * z) ++depth_close;
+      depth_diff.push_back(zp - z);
+      grey_diff.push_back(std::abs(p.grey.at<float>(v, u) - L.grey.at<float>(v, u)));
+    }
+  }
+  auto median = [](std::vector<float> x) {
+    std::nth_element(x.begin(), x.begin() + x.size() / 2, x.end());
+    return x[x.size() / 2];
+  };
+  // The centre is seen in every frame (stable); the borders only in some, with low weights.
+  EXPECT_GT(centre_both, 0.85 * centre_valid);
+  EXPECT_GT(both, 0.5 * frame_valid);
+  EXPECT_GT(depth_close, 0.95 * both);
+  EXPECT_LT(std::abs(median(depth_diff)), 0.0005);
+  EXPECT_LT(median(grey_diff), 0.02);
+}
+
+TEST(SurfelMap, RefinementAgainstThePredictionRecoversTheTrueMotion) {
+  const SurfelMap m = fusedMap();
+  const track::PyramidLevel& cur = views().pyramids[5].level(0);
+  const SE3 ref_pose = views().poses[4];
+  const SE3 truth = ref_pose.inverse() * views().poses[5];
+  const Prediction p = m.render(ref_pose, cur.K);
+  const track::TrackOptions o;
+  const track::PyramidLevel model = track::buildLevel(p.grey, p.depth, cur.K, o);
+  RefinementInput in;
+  in.model = &model;
+  in.cur = &cur;
+  in.static_labels = cv::Mat(cur.depth.size(), CV_32SC1, cv::Scalar(0));
+  // Start 1 cm and 0.5 deg off the truth.
+  in.initial = SE3::exp((Vec6() << 0.008, -0.005, 0.003, 0.004, -0.006, 0.003).finished()) * truth;
+  const RefinementResult r = refineAgainstModel(in, MapOptions{}, o);
+  ASSERT_TRUE(r.applied) << r.message;
+  EXPECT_GT(r.coverage, 0.5);
+  EXPECT_NEAR(r.gain, 1.0, 0.01);
+  EXPECT_LT(translationError(r.T_prev_cur, truth), 0.001);
+  EXPECT_LT(rotationErrorDeg(r.T_prev_cur, truth), 0.05);
+}
+
+TEST(SurfelMap, RefinementTakesTheFramesExposureOut) {
+  // The current frame 6 % brighter than the map (auto-exposure): without the gain, a textured
+  // scene's photometric residuals would read the change as a motion.
+  const SurfelMap m = fusedMap();
+  const track::PyramidLevel& L = views().pyramids[5].level(0);
+  const track::TrackOptions o;
+  const track::PyramidLevel cur = track::buildLevel(L.grey * 1.06, L.depth, L.K, o);
+  const SE3 truth = views().poses[4].inverse() * views().poses[5];
+  const Prediction p = m.render(views().poses[4], L.K);
+  const track::PyramidLevel model = track::buildLevel(p.grey, p.depth, L.K, o);
+  RefinementInput in;
+  in.model = &model;
+  in.cur = &cur;
+  in.static_labels = cv::Mat(L.depth.size(), CV_32SC1, cv::Scalar(0));
+  in.initial = SE3::exp((Vec6() << 0.006, 0.004, -0.003, -0.003, 0.004, 0.002).finished()) * truth;
+  const RefinementResult r = refineAgainstModel(in, MapOptions{}, o);
+  ASSERT_TRUE(r.applied) << r.message;
+  EXPECT_NEAR(r.gain, 1.06, 0.01);
+  EXPECT_LT(translationError(r.T_prev_cur, truth), 0.001);
+  EXPECT_LT(rotationErrorDeg(r.T_prev_cur, truth), 0.05);
+}
+
+TEST(SurfelMap, RefinementNeedsTheMapToCoverTheFrameAndStaysWithinItsGate) {
+  const SurfelMap young = fusedMap(1);  // nothing stable yet
+  const track::PyramidLevel& cur = views().pyramids[1].level(0);
+  const track::TrackOptions o;
+  const SE3 truth = views().poses[0].inverse() * views().poses[1];
+  {
+    const Prediction p = young.render(views().poses[0], cur.K);
+    EXPECT_EQ(p.valid, 0);
+    const track::PyramidLevel model = track::buildLevel(p.grey, p.depth, cur.K, o);
+    RefinementInput in;
+    in.model = &model;
+    in.cur = &cur;
+    in.static_labels = cv::Mat(cur.depth.size(), CV_32SC1, cv::Scalar(0));
+    in.initial = truth;
+    const RefinementResult r = refineAgainstModel(in, MapOptions{}, o);
+    EXPECT_FALSE(r.applied);
+    EXPECT_NE(r.message.find("the map covers"), std::string::npos) << r.message;
+    EXPECT_TRUE(r.T_prev_cur.matrix() == truth.matrix());
+  }
+  // A correction beyond the gate is refused: the map is right, the start 10 cm off.
+  const SurfelMap m = fusedMap();
+  const track::PyramidLevel& c5 = views().pyramids[5].level(0);
+  const Prediction p = m.render(views().poses[4], c5.K);
+  const track::PyramidLevel model = track::buildLevel(p.grey, p.depth, c5.K, o);
+  MapOptions tight;
+  tight.max_correction_translation = 0.002;
+  const SE3 truth5 = views().poses[4].inverse() * views().poses[5];
+  const SE3 start = SE3::exp((Vec6() << 0.006, 0.0, 0.0, 0.0, 0.0, 0.0).finished()) * truth5;
+  RefinementInput in;
+  in.model = &model;
+  in.cur = &c5;
+  in.static_labels = cv::Mat(c5.depth.size(), CV_32SC1, cv::Scalar(0));
+  in.initial = start;
+  const RefinementResult r = refineAgainstModel(in, tight, o);
+  EXPECT_FALSE(r.applied);
+  EXPECT_EQ(r.message, "the correction exceeds the gate");
+  EXPECT_TRUE(r.T_prev_cur.matrix() == start.matrix());
+  EXPECT_THROW(refineAgainstModel(RefinementInput{}, MapOptions{}, o), core::ParameterError);
+}
+
+TEST(SurfelMap, ABoxThatLeavesIsRemovedByFreeSpace) {
+  testing::MultibodyScene s = testing::twoBoxScene();
+  const Views with = renderViews(s, 5);
+  s.boxes.erase(s.boxes.begin());  // box a is carried away
+  const Views without = renderViews(s, 4);
+  SurfelMap m;
+  for (int k = 0; k < 5; ++k) {
+    const track::PyramidLevel& L = with.pyramids[static_cast<size_t>(k)].level(0);
+    m.fuse(L, with.poses[static_cast<size_t>(k)], ones(L), k);
+  }
+  // Surfels on box a: within its 0.8 m cube around (1.2, -0.7, 0.4), above the floor.
+  auto onBox = [&]() {
+    int n = 0;
+    for (const Surfel& x : m.surfels()) {
+      const Eigen::Vector3f d = x.position - Eigen::Vector3f(1.2f, -0.7f, 0.4f);
+      if (d.cwiseAbs().maxCoeff() < 0.45f && x.position.z() > 0.03f) ++n;
+    }
+    return n;
+  };
+  const int before = onBox();
+  ASSERT_GT(before, 1000);
+  int freed = 0;
+  for (int k = 0; k < 4; ++k) {
+    const track::PyramidLevel& L = without.pyramids[static_cast<size_t>(k)].level(0);
+    freed += m.fuse(L, without.poses[static_cast<size_t>(k)], ones(L), 5 + k).freed;
+  }
+  EXPECT_GT(freed, before / 2);
+  EXPECT_LT(onBox(), before / 20) << "before " << before;
+}
+
+TEST(SurfelMap, UnstableSurfelsExpireAndWeightsBelowTheThresholdAreNotFused) {
+  MapOptions o;
+  o.unstable_frames = 3;
+  SurfelMap m(o);
+  const track::PyramidLevel& L = views().pyramids[0].level(0);
+  // Half the weight threshold everywhere: nothing fused.
+  EXPECT_EQ(m.fuse(L, views().poses[0], ones(L) * 0.25, 0).created, 0);
+  const FusionStats first = m.fuse(L, views().poses[0], ones(L), 0);
+  EXPECT_GT(first.created, 10000);
+  EXPECT_EQ(m.stableCount(), 0);
+  // Seen once and never again (the frames see nothing: zero weight): gone after the window.
+  const cv::Mat none = ones(L) * 0.0;
+  for (int k = 1; k <= 3; ++k) EXPECT_EQ(m.fuse(L, views().poses[0], none, k).expired, 0);
+  EXPECT_EQ(m.fuse(L, views().poses[0], none, 4).expired, first.created);
+  EXPECT_TRUE(m.surfels().empty());
+  EXPECT_THROW(m.fuse(L, views().poses[0], cv::Mat(3, 3, CV_32FC1), 5), core::ParameterError);
+}
+
+TEST(SurfelMap, SameBitsForAnyThreadCountAndAPlyOfTheStableSurfels) {
+  const int saved = cv::getNumThreads();
+  cv::setNumThreads(1);
+  const SurfelMap a = fusedMap();
+  cv::setNumThreads(2);
+  const SurfelMap b = fusedMap();
+  cv::setNumThreads(saved);
+  ASSERT_EQ(a.surfels().size(), b.surfels().size());
+  for (size_t i = 0; i < a.surfels().size(); ++i) {
+    ASSERT_TRUE(a.surfels()[i].position == b.surfels()[i].position) << i;
+    ASSERT_EQ(a.surfels()[i].confidence, b.surfels()[i].confidence) << i;
+  }
+  const std::string dir = testing::makeTempDir("surfel-ply");
+  const std::string path = dir + "/map.ply";
+  a.writePly(path);
+  std::ifstream f(path, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  const std::string end = "end_header\n";
+  const size_t header = bytes.find(end);
+  ASSERT_NE(header, std::string::npos);
+  EXPECT_NE(bytes.find("element vertex " + std::to_string(a.stableCount()) + "\n"),
+            std::string::npos);
+  EXPECT_EQ(bytes.size() - header - end.size(), static_cast<size_t>(a.stableCount()) * (8 * 4 + 3));
+  EXPECT_THROW(a.writePly(dir + "/no/such/dir/map.ply"), core::InputError);
+}
+
+}  // namespace
+}  // namespace tessera::map
