@@ -48,3 +48,9 @@ add_executable(bench_track bench_track.cpp ${PROJECT_SOURCE_DIR}/tests/track/tra
 target_link_libraries(bench_track PRIVATE tessera_track tessera_render tessera_datasets benchmark::benchmark)
 target_compile_definitions(bench_track PRIVATE TESSERA_SHARED_DATA_DIR="${TESSERA_SHARED_DATA_DIR}")
 tessera_target_warnings(bench_track)
+
+# Stage 6: render, refine and fuse on a kitchen map.
+add_executable(bench_map bench_map.cpp)
+target_link_libraries(bench_map PRIVATE tessera_map tessera_datasets benchmark::benchmark)
+target_compile_definitions(bench_map PRIVATE TESSERA_SHARED_DATA_DIR="${TESSERA_SHARED_DATA_DIR}")
+tessera_target_warnings(bench_map)
