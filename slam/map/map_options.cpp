@@ -22,10 +22,14 @@ void MapOptions::validate() const {
   need(free_space_min > 0.0 && free_space_sigmas >= 0.0 && free_space_penalty >= 0.0,
        "free_space_min must be > 0, free_space_sigmas and free_space_penalty >= 0");
   need(refine_iterations >= 0, "refine_iterations must be >= 0");
+  need(refine_photometric_scale >= 0.0, "refine_photometric_scale must be >= 0");
   need(min_model_coverage >= 0.0 && min_model_coverage <= 1.0,
        "min_model_coverage must be in [0, 1]");
   need(max_correction_translation > 0.0 && max_correction_rotation_deg > 0.0,
        "max_correction_translation and max_correction_rotation_deg must be > 0");
+  need(veto_min_coverage >= 0.0 && veto_min_coverage <= 1.0 && veto_min_inliers >= 0.0 &&
+           veto_min_inliers <= 1.0 && veto_sigmas > 0.0,
+       "veto_min_coverage and veto_min_inliers must be in [0, 1], veto_sigmas > 0");
   need(max_splat_pixels >= 0 && max_splat_pixels <= 8, "max_splat_pixels must be in [0, 8]");
 }
 

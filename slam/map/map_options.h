@@ -23,9 +23,11 @@ struct MapOptions {
   bool fuse_all_pixels = false;
   bool align_all_pixels = false;
   /// A surfel is stable, i.e. rendered into predictions, once its summed weight reaches this:
-  /// about 3 observations near the image centre. One frame's surfels are no better than the
-  /// previous frame itself; a few averaged observations are what makes the prediction quieter.
-  double stable_confidence = 3.0;
+  /// about 9 observations near the image centre. One frame's surfels are no better than the
+  /// previous frame itself; averaged observations are what makes the prediction quieter. 3
+  /// was measured too: a young map then pulls the pose (walking 2.47 against 0.77 cm ATE,
+  /// geometric mean over the presets 0.927 against 0.867 of the map's absence; docs/map.md).
+  double stable_confidence = 8.0;
   /// An unstable surfel not re-observed within this many frames of its creation is dropped
   /// (ElasticFusion's time window): a moving object's trail and sensor outliers do not stay.
   int unstable_frames = 20;
@@ -48,6 +50,8 @@ struct MapOptions {
   double free_space_penalty = 2.0;
   /// Gauss-Newton steps of the refinement at the finest level (eq. 9: finest level only).
   int refine_iterations = 6;
+  /// The refinement's photometric weight as a multiple of stage 5's alpha_I (1 = the same).
+  double refine_photometric_scale = 1.0;
   /// The refinement runs only when the prediction covers at least this share of the frame's
   /// static pixels: a young or partial map would pull the pose toward its own few surfels.
   double min_model_coverage = 0.5;
@@ -55,6 +59,14 @@ struct MapOptions {
   /// (the stage-5 motion is kept): a wrong association of map and frame, not a correction.
   double max_correction_translation = 0.05;
   double max_correction_rotation_deg = 3.0;
+  /// Static veto (labels): a segment stage 5 calls dynamic is labelled static (gamma raised to
+  /// the static threshold) when at least veto_min_coverage of its pixels land on the map's
+  /// prediction and at least veto_min_inliers of those agree with it within veto_sigmas of the
+  /// depth noise. Off by default: measured in docs/map.md.
+  bool static_veto = false;
+  double veto_min_coverage = 0.7;
+  double veto_min_inliers = 0.8;
+  double veto_sigmas = 2.5;
   /// Splats: a surfel covers its projected radius, clamped to this many pixels around its centre.
   int max_splat_pixels = 2;
 

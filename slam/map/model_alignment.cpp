@@ -15,7 +15,9 @@ constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 }  // namespace
 
 RefinementResult refineAgainstModel(const RefinementInput& in, const MapOptions& mo,
-                                    const track::TrackOptions& o) {
+                                    const track::TrackOptions& track_options) {
+  track::TrackOptions o = track_options;
+  o.photometric_weight *= mo.refine_photometric_scale;
   if (in.model == nullptr || in.cur == nullptr) {
     throw core::ParameterError("refineAgainstModel: model and current level are required");
   }
@@ -51,7 +53,7 @@ RefinementResult refineAgainstModel(const RefinementInput& in, const MapOptions&
   const float alpha = static_cast<float>(o.photometric_weight);
   double sm = 0, sc = 0;
   for (size_t k = 0; k < r.photometric.size(); ++k) {
-    if (std::isnan(r.photometric[k]) || std::isnan(r.geometric[k])) continue;
+    if (!(alpha > 0.0f) || std::isnan(r.photometric[k]) || std::isnan(r.geometric[k])) continue;
     const double ic = px.intensity[k];
     sm += ic + r.photometric[k] / (alpha * px.w_I[k]);
     sc += ic;

@@ -208,6 +208,7 @@ Prediction SurfelMap::render(const core::SE3& T_world_cam, const core::Intrinsic
     Eigen::Vector3f pc, nc;
     float facing, radius;
     int r;
+    float reach2;  ///< squared pixel distance beyond which the disc cannot reach
     const Surfel* s;
   };
   std::vector<Splat> splats;
@@ -221,7 +222,8 @@ Prediction SurfelMap::render(const core::SE3& T_world_cam, const core::Intrinsic
     const float uf = fx * pc.x() / pc.z() + cx, vf = fy * pc.y() / pc.z() + cy;
     const int r = std::min(max_r, static_cast<int>(s.radius * 0.5f * (fx + fy) / pc.z()));
     if (uf + r < -0.5f || vf + r < -0.5f || uf - r > w - 0.5f || vf - r > h - 0.5f) continue;
-    splats.push_back({uf, vf, pc, nc, facing, s.radius, r, &s});
+    const float reach = s.radius * 0.5f * (fx + fy) / pc.z() + 0.5f;
+    splats.push_back({uf, vf, pc, nc, facing, s.radius, r, reach * reach, &s});
   }
   // Depth where pixel (u, v)'s ray meets the splat's disc, n . (z ray) = n . p, or 0 where the
   // ray misses the disc (the centre pixel always gets the centre's depth): splats must not
@@ -240,6 +242,10 @@ Prediction SurfelMap::render(const core::SE3& T_world_cam, const core::Intrinsic
     const int uc = static_cast<int>(std::lround(sp.uf)), vc = static_cast<int>(std::lround(sp.vf));
     for (int v = std::max(0, vc - sp.r); v <= std::min(h - 1, vc + sp.r); ++v) {
       for (int u = std::max(0, uc - sp.r); u <= std::min(w - 1, uc + sp.r); ++u) {
+        // The disc's image is within its radius over the depth of its centre (plus half a
+        // pixel): a cheap test before the ray's.
+        const float du = u - sp.uf, dv = v - sp.vf;
+        if (du * du + dv * dv > sp.reach2 && !(u == uc && v == vc)) continue;
         const float z = depthAt(sp, u, v, u == uc && v == vc);
         if (z > 0.0f) body(u, v, z);
       }

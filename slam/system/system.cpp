@@ -11,6 +11,7 @@
 #include <set>
 
 #include "slam/core/error.h"
+#include "slam/map/model_agreement.h"
 #include "slam/map/model_alignment.h"
 #include "slam/map/surfel_map.h"
 #include "slam/motion/feature_matching.h"
@@ -524,20 +525,25 @@ FrameResult System::track(const FrameInput& in) {
     const track::PyramidLevel& L0 = pyramid->level(0);
     const cv::Mat lab = track::resampleLabels(seg.segment_labels, L0.depth.cols, L0.depth.rows);
     // Per finest-level pixel its segment's gamma (every pixel static before the first solve).
-    cv::Mat weight(L0.depth.size(), CV_32FC1, cv::Scalar(0.0f));
-    cv::Mat static_labels(L0.depth.size(), CV_32SC1, cv::Scalar(-1));
     const double thr = options_.track.static_threshold;
-    for (int v = 0; v < lab.rows; ++v) {
-      const int* l = lab.ptr<int>(v);
-      float* w = weight.ptr<float>(v);
-      int* sl = static_labels.ptr<int>(v);
-      for (int u = 0; u < lab.cols; ++u) {
-        if (l[u] < 0 || l[u] >= static_cast<int>(gamma.size())) continue;
-        const double g = gamma[static_cast<std::size_t>(l[u])];
-        w[u] = options_.map.fuse_all_pixels ? 1.0f : static_cast<float>(g);
-        if (g >= thr || options_.map.align_all_pixels) sl[u] = 0;
+    const int nseg = static_cast<int>(gamma.size());
+    auto perPixel = [&](cv::Mat& weight, cv::Mat& static_labels) {
+      weight = cv::Mat(L0.depth.size(), CV_32FC1, cv::Scalar(0.0f));
+      static_labels = cv::Mat(L0.depth.size(), CV_32SC1, cv::Scalar(-1));
+      for (int v = 0; v < lab.rows; ++v) {
+        const int* l = lab.ptr<int>(v);
+        float* w = weight.ptr<float>(v);
+        int* sl = static_labels.ptr<int>(v);
+        for (int u = 0; u < lab.cols; ++u) {
+          if (l[u] < 0 || l[u] >= nseg) continue;
+          const double g = gamma[static_cast<std::size_t>(l[u])];
+          w[u] = options_.map.fuse_all_pixels ? 1.0f : static_cast<float>(g);
+          if (g >= thr || options_.map.align_all_pixels) sl[u] = 0;
+        }
       }
-    }
+    };
+    cv::Mat weight, static_labels;
+    perPixel(weight, static_labels);
     if (measured) {
       const map::Prediction pred = s.map->render(s.reference_pose, L0.K);
       if (pred.valid > 0) {
@@ -553,6 +559,35 @@ FrameResult System::track(const FrameInput& in) {
         const map::RefinementResult rr = map::refineAgainstModel(ri, options_.map, options_.track);
         if (rr.applied) T = rr.T_prev_cur;
         r.map_refined = rr.applied;
+        if (options_.map.static_veto && rr.applied && options_.track.estimate_gamma) {
+          const std::vector<map::SegmentAgreement> agree = map::segmentAgreement(
+              model, L0, lab, nseg, T, options_.map.veto_sigmas, options_.track);
+          bool changed = false;
+          for (int i = 0; i < nseg; ++i) {
+            const map::SegmentAgreement& a = agree[static_cast<std::size_t>(i)];
+            double& g = gamma[static_cast<std::size_t>(i)];
+            if (g < thr && a.coverage >= options_.map.veto_min_coverage &&
+                a.inliers >= options_.map.veto_min_inliers) {
+              g = thr;
+              changed = true;
+            }
+          }
+          if (changed) {
+            perPixel(weight, static_labels);
+            // alpha_s as the solver defines it: over the finest level's labelled valid pixels.
+            double n = 0, st = 0;
+            for (int v = 0; v < lab.rows; ++v) {
+              const int* l = lab.ptr<int>(v);
+              const float* z = L0.depth.ptr<float>(v);
+              for (int u = 0; u < lab.cols; ++u) {
+                if (l[u] < 0 || l[u] >= nseg || !(z[u] > 0.0f)) continue;
+                n += 1;
+                if (gamma[static_cast<std::size_t>(l[u])] >= thr) st += 1;
+              }
+            }
+            if (n > 0) r.static_share = st / n;
+          }
+        }
       }
     }
     const core::SE3 pose = s.has_reference ? s.reference_pose * T : s.start_pose;

@@ -159,9 +159,14 @@ const std::vector<Field<map::MapOptions>>& mapFields() {
       field("free_space_sigmas", &F::free_space_sigmas),
       field("free_space_penalty", &F::free_space_penalty),
       field("refine_iterations", &F::refine_iterations),
+      field("refine_photometric_scale", &F::refine_photometric_scale),
       field("min_model_coverage", &F::min_model_coverage),
       field("max_correction_translation", &F::max_correction_translation),
       field("max_correction_rotation_deg", &F::max_correction_rotation_deg),
+      field("static_veto", &F::static_veto),
+      field("veto_min_coverage", &F::veto_min_coverage),
+      field("veto_min_inliers", &F::veto_min_inliers),
+      field("veto_sigmas", &F::veto_sigmas),
       field("max_splat_pixels", &F::max_splat_pixels)};
   return f;
 }

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "slam/core/error.h"
+#include "slam/map/model_agreement.h"
 #include "slam/map/model_alignment.h"
 #include "slam/track/dense_residuals.h"
 #include "tests/motion/multibody_scene.h"
@@ -65,7 +66,15 @@ double rotationErrorDeg(const SE3& a, const SE3& b) {
 
 // A map of frames 0-4 fused at their true poses (a surfel near the image centre is stable after
 // about 4 observations).
-SurfelMap fusedMap(int frames = 5, const MapOptions& o = {}) {
+// Stable after about 4 observations near the centre (the default asks for ~9; five views are
+// what the tests render).
+MapOptions testOptions() {
+  MapOptions o;
+  o.stable_confidence = 3.0;
+  return o;
+}
+
+SurfelMap fusedMap(int frames = 5, const MapOptions& o = testOptions()) {
   SurfelMap m(o);
   for (int k = 0; k < frames; ++k) {
     const track::PyramidLevel& L = views().pyramids[static_cast<size_t>(k)].level(0);
@@ -124,7 +133,7 @@ TEST(SurfelMap, RefinementAgainstThePredictionRecoversTheTrueMotion) {
   in.static_labels = cv::Mat(cur.depth.size(), CV_32SC1, cv::Scalar(0));
   // Start 1 cm and 0.5 deg off the truth.
   in.initial = SE3::exp((Vec6() << 0.008, -0.005, 0.003, 0.004, -0.006, 0.003).finished()) * truth;
-  const RefinementResult r = refineAgainstModel(in, MapOptions{}, o);
+  const RefinementResult r = refineAgainstModel(in, testOptions(), o);
   ASSERT_TRUE(r.applied) << r.message;
   EXPECT_GT(r.coverage, 0.5);
   EXPECT_NEAR(r.gain, 1.0, 0.01);
@@ -147,7 +156,7 @@ TEST(SurfelMap, RefinementTakesTheFramesExposureOut) {
   in.cur = &cur;
   in.static_labels = cv::Mat(L.depth.size(), CV_32SC1, cv::Scalar(0));
   in.initial = SE3::exp((Vec6() << 0.006, 0.004, -0.003, -0.003, 0.004, 0.002).finished()) * truth;
-  const RefinementResult r = refineAgainstModel(in, MapOptions{}, o);
+  const RefinementResult r = refineAgainstModel(in, testOptions(), o);
   ASSERT_TRUE(r.applied) << r.message;
   EXPECT_NEAR(r.gain, 1.06, 0.01);
   EXPECT_LT(translationError(r.T_prev_cur, truth), 0.001);
@@ -168,7 +177,7 @@ TEST(SurfelMap, RefinementNeedsTheMapToCoverTheFrameAndStaysWithinItsGate) {
     in.cur = &cur;
     in.static_labels = cv::Mat(cur.depth.size(), CV_32SC1, cv::Scalar(0));
     in.initial = truth;
-    const RefinementResult r = refineAgainstModel(in, MapOptions{}, o);
+    const RefinementResult r = refineAgainstModel(in, testOptions(), o);
     EXPECT_FALSE(r.applied);
     EXPECT_NE(r.message.find("the map covers"), std::string::npos) << r.message;
     EXPECT_TRUE(r.T_prev_cur.matrix() == truth.matrix());
@@ -178,7 +187,7 @@ TEST(SurfelMap, RefinementNeedsTheMapToCoverTheFrameAndStaysWithinItsGate) {
   const track::PyramidLevel& c5 = views().pyramids[5].level(0);
   const Prediction p = m.render(views().poses[4], c5.K);
   const track::PyramidLevel model = track::buildLevel(p.grey, p.depth, c5.K, o);
-  MapOptions tight;
+  MapOptions tight = testOptions();
   tight.max_correction_translation = 0.002;
   const SE3 truth5 = views().poses[4].inverse() * views().poses[5];
   const SE3 start = SE3::exp((Vec6() << 0.006, 0.0, 0.0, 0.0, 0.0, 0.0).finished()) * truth5;
@@ -194,12 +203,41 @@ TEST(SurfelMap, RefinementNeedsTheMapToCoverTheFrameAndStaysWithinItsGate) {
   EXPECT_THROW(refineAgainstModel(RefinementInput{}, MapOptions{}, o), core::ParameterError);
 }
 
+TEST(SurfelMap, SegmentsThatMovedSinceTheyWereFusedNoLongerAgreeWithTheMap) {
+  const SurfelMap m = fusedMap();
+  const track::PyramidLevel& L = views().pyramids[5].level(0);
+  const track::TrackOptions o;
+  // Segment 0 the left half as rendered; segment 1 the right half pushed 15 cm away from the
+  // camera (a surface that moved); segment 2 has no pixels.
+  cv::Mat depth = L.depth.clone();
+  cv::Mat labels(L.depth.size(), CV_32SC1, cv::Scalar(0));
+  for (int v = 0; v < depth.rows; ++v) {
+    for (int u = depth.cols / 2; u < depth.cols; ++u) {
+      labels.at<int>(v, u) = 1;
+      if (depth.at<float>(v, u) > 0) depth.at<float>(v, u) += 0.15f;
+    }
+  }
+  const track::PyramidLevel cur = track::buildLevel(L.grey, depth, L.K, o);
+  const Prediction p = m.render(views().poses[4], L.K);
+  const track::PyramidLevel model = track::buildLevel(p.grey, p.depth, L.K, o);
+  const SE3 truth = views().poses[4].inverse() * views().poses[5];
+  const std::vector<SegmentAgreement> a = segmentAgreement(model, cur, labels, 3, truth, 2.5, o);
+  ASSERT_EQ(a.size(), 3u);
+  EXPECT_GT(a[0].pixels, 10000);
+  EXPECT_GT(a[0].coverage, 0.5);
+  EXPECT_GT(a[0].inliers, 0.9);
+  EXPECT_GT(a[1].coverage, 0.3);
+  EXPECT_LT(a[1].inliers, 0.05);
+  EXPECT_EQ(a[2].pixels, 0);
+  EXPECT_EQ(a[2].coverage, 0.0);
+}
+
 TEST(SurfelMap, ABoxThatLeavesIsRemovedByFreeSpace) {
   testing::MultibodyScene s = testing::twoBoxScene();
   const Views with = renderViews(s, 5);
   s.boxes.erase(s.boxes.begin());  // box a is carried away
   const Views without = renderViews(s, 4);
-  SurfelMap m;
+  SurfelMap m(testOptions());
   for (int k = 0; k < 5; ++k) {
     const track::PyramidLevel& L = with.pyramids[static_cast<size_t>(k)].level(0);
     m.fuse(L, with.poses[static_cast<size_t>(k)], ones(L), k);

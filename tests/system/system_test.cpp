@@ -20,11 +20,12 @@ using testing::pushClearSequence;
 using testing::SyntheticSequence;
 
 std::vector<FrameResult> runVariant(Variant v, const SyntheticSequence& s, int frames,
-                                    const std::vector<int>& no_depth = {}, bool map = false,
+                                    const std::vector<int>& no_depth = {},
+                                    const map::MapOptions* map = nullptr,
                                     const std::string& map_path = "") {
   SystemOptions o;
   o.variant = v;
-  o.map.enabled = map;
+  if (map) o.map = *map;
   System slam(o, s.K, s.groundtruth[0].pose);
   std::vector<FrameResult> out;
   for (int i = 0; i < frames; ++i) {
@@ -39,7 +40,7 @@ std::vector<FrameResult> runVariant(Variant v, const SyntheticSequence& s, int f
     out.push_back(slam.track(in));
   }
   if (!map_path.empty()) {
-    EXPECT_EQ(slam.writeMap(map_path), map);
+    EXPECT_EQ(slam.writeMap(map_path), map != nullptr && map->enabled);
   }
   return out;
 }
@@ -147,14 +148,18 @@ TEST(System, DeterministicForAnyThreadCount) {
 TEST(System, TheMapRefinesOnceItCoversTheFrameAndIsTheSameForAnyThreadCount) {
   const SyntheticSequence& s = pushClearSequence();
   const std::string dir = testing::makeTempDir("system-map");
+  // Stable after ~4 observations (the default asks for ~9: more frames than this test runs).
+  map::MapOptions mo;
+  mo.enabled = true;
+  mo.stable_confidence = 3.0;
   const int saved = cv::getNumThreads();
   cv::setNumThreads(1);
   const std::vector<FrameResult> one =
-      runVariant(Variant::kOursPrior, s, 14, {}, true, dir + "/map.ply");
+      runVariant(Variant::kOursPrior, s, 14, {}, &mo, dir + "/map.ply");
   cv::setNumThreads(2);
-  const std::vector<FrameResult> two = runVariant(Variant::kOursPrior, s, 14, {}, true);
+  const std::vector<FrameResult> two = runVariant(Variant::kOursPrior, s, 14, {}, &mo);
   cv::setNumThreads(saved);
-  // Young: nothing stable to render for the first frames (a surfel needs ~4 observations).
+  // Young: nothing stable to render for the first frames.
   EXPECT_FALSE(one[1].map_refined);
   EXPECT_TRUE(one.back().map_refined);
   EXPECT_GT(one.back().map_surfels, 10000);
@@ -166,7 +171,7 @@ TEST(System, TheMapRefinesOnceItCoversTheFrameAndIsTheSameForAnyThreadCount) {
   EXPECT_TRUE(std::filesystem::exists(dir + "/map.ply"));
   // Without the map nothing is written and nothing is refined.
   const std::vector<FrameResult> off =
-      runVariant(Variant::kOursPrior, s, 3, {}, false, dir + "/none.ply");
+      runVariant(Variant::kOursPrior, s, 3, {}, nullptr, dir + "/none.ply");
   EXPECT_FALSE(std::filesystem::exists(dir + "/none.ply"));
   EXPECT_FALSE(off.back().map_refined);
 }

@@ -1,0 +1,31 @@
+#pragma once
+// How well each segment of the current frame agrees with the map's prediction at the refined
+// motion: the share of its pixels that land on the model, and of those, the share whose depth
+// residual is within the sensor noise. Stage 5 judges a segment against the previous frame
+// only; a surface that agrees with a map fused over many frames is static whatever one frame's
+// residual says (MapOptions::static_veto), while a box that moved since it was fused no longer
+// agrees with its old surfels.
+#include <opencv2/core.hpp>
+#include <vector>
+
+#include "slam/core/se3.h"
+#include "slam/track/frame_pyramid.h"
+#include "slam/track/track_options.h"
+
+namespace tessera::map {
+
+struct SegmentAgreement {
+  int pixels = 0;         ///< valid pixels of the segment at the level
+  double coverage = 0.0;  ///< share of them with a model depth where they land
+  double inliers = 0.0;   ///< share of the covered ones with |depth residual| < gate sigmas
+};
+
+/// `labels`: CV_32SC1 segment index per level pixel (-1 none), `segments` their count;
+/// `gate_sigmas` in units of the depth noise (pre-weights without their temporal part).
+std::vector<SegmentAgreement> segmentAgreement(const track::PyramidLevel& model,
+                                               const track::PyramidLevel& cur,
+                                               const cv::Mat& labels, int segments,
+                                               const core::SE3& T_prev_cur, double gate_sigmas,
+                                               const track::TrackOptions& o);
+
+}  // namespace tessera::map
