@@ -14,13 +14,15 @@
 #include "slam/track/dense_residuals.h"
 #include "tests/motion/multibody_scene.h"
 #include "tests/testing/test_data.h"
+#include "tests/track/track_scene.h"
 
 namespace tessera::map {
 namespace {
 
 using core::SE3;
-using core::Vec3;
 using core::Vec6;
+using testing::rotationErrorDeg;
+using testing::translationError;
 
 render::Renderer& sharedRenderer() {
   static render::Renderer r;
@@ -57,15 +59,6 @@ cv::Mat ones(const track::PyramidLevel& L) {
   return cv::Mat(L.depth.size(), CV_32FC1, cv::Scalar(1.0f));
 }
 
-double translationError(const SE3& a, const SE3& b) {
-  return (a.inverse() * b).translation().norm();
-}
-double rotationErrorDeg(const SE3& a, const SE3& b) {
-  return (a.inverse() * b).log().tail<3>().norm() * 180.0 / M_PI;
-}
-
-// A map of frames 0-4 fused at their true poses (a surfel near the image centre is stable after
-// about 4 observations).
 // Stable after about 4 observations near the centre (the default asks for ~9; five views are
 // what the tests render).
 MapOptions testOptions() {
