@@ -8,6 +8,7 @@
 
 #include "slam/core/atomic_file.h"
 #include "slam/core/error.h"
+#include "slam/track/dense_residuals.h"
 
 namespace tessera::map {
 
@@ -99,81 +100,109 @@ FusionStats SurfelMap::fuse(const track::PyramidLevel& level, const core::SE3& T
   std::vector<uint8_t> covered(static_cast<size_t>(npx), 0);
   FusionStats st;
   std::vector<uint8_t> remove(surfels_.size(), 0);
+  // The projections in fixed stripes (the same bits for any thread count), the per-pixel
+  // choices in surfel order.
+  const int ns = static_cast<int>(surfels_.size());
+  std::vector<int> proj(static_cast<size_t>(ns), -1);
+  std::vector<float> proj_dz(static_cast<size_t>(ns), 0.0f);
+  std::vector<uint8_t> faces(static_cast<size_t>(ns), 0);
+  track::forEachStripe(ns, [&](int, int begin, int end) {
+    for (int i = begin; i < end; ++i) {
+      const Surfel& s = surfels_[static_cast<size_t>(i)];
+      const Eigen::Vector3f pc = Rt * (s.position - t);
+      if (!(pc.z() > kMinRenderDepth)) continue;
+      const double uf = K.fx * pc.x() / pc.z() + K.cx, vf = K.fy * pc.y() / pc.z() + K.cy;
+      const int u = static_cast<int>(std::lround(uf)), v = static_cast<int>(std::lround(vf));
+      if (u < 0 || v < 0 || u >= w || v >= h) continue;
+      const float zm = level.depth.at<float>(v, u);
+      if (!(zm > 0.0f)) continue;
+      proj[static_cast<size_t>(i)] = v * w + u;
+      proj_dz[static_cast<size_t>(i)] = pc.z() - zm;
+      // The candidate must face the camera; the pixel's own normal is checked in step 2.
+      faces[static_cast<size_t>(i)] = (Rt * s.normal).dot(pc) < 0.0f ? 1 : 0;
+    }
+  });
   for (size_t i = 0; i < surfels_.size(); ++i) {
-    Surfel& s = surfels_[i];
-    const Eigen::Vector3f pc = Rt * (s.position - t);
-    if (!(pc.z() > kMinRenderDepth)) continue;
-    const double uf = K.fx * pc.x() / pc.z() + K.cx, vf = K.fy * pc.y() / pc.z() + K.cy;
-    const int u = static_cast<int>(std::lround(uf)), v = static_cast<int>(std::lround(vf));
-    if (u < 0 || v < 0 || u >= w || v >= h) continue;
+    if (proj[i] < 0) continue;
+    const size_t q = static_cast<size_t>(proj[i]);
+    const int u = proj[i] % w, v = proj[i] / w;
     const float zm = level.depth.at<float>(v, u);
-    if (!(zm > 0.0f)) continue;
-    const float dz = pc.z() - zm;
-    const size_t q = static_cast<size_t>(v * w + u);
+    const float dz = proj_dz[i];
     if (std::abs(dz) <= assocTol(zm)) {
       covered[q] = 1;
-      const Eigen::Vector3f nc = Rt * s.normal;
-      // The normal test uses the surfel's camera-frame normal against the view ray's side: the
-      // pixel's own normal is checked in step 2 (this pass only ranks candidates).
-      if (nc.dot(pc) < 0.0f && std::abs(dz) < best_dz[q]) {
+      if (faces[i] && std::abs(dz) < best_dz[q]) {
         best_dz[q] = std::abs(dz);
         best[q] = static_cast<int>(i);
       }
     } else if (dz < -freeTol(zm)) {
       const float wgt = weightAt(u, v);
       if (wgt > 0.0f) {
+        Surfel& s = surfels_[i];
         s.confidence -= static_cast<float>(o.free_space_penalty) * wgt;
         if (s.confidence <= 0.0f) remove[i] = 1;
       }
     }
   }
 
-  // 2. Fuse or create, pixels row-major.
+  // 2. Fuse or create, in fixed stripes of rows. A surfel is the candidate of the one pixel its
+  //    centre projects to, so no two pixels update the same surfel; new surfels are appended in
+  //    stripe order, i.e. row-major as a serial pass would.
   const double half_diag = 0.5 * std::sqrt(static_cast<double>(w) * w + static_cast<double>(h) * h);
   const double inv2s2 = 1.0 / (2.0 * o.radial_sigma * o.radial_sigma);
   const float f = static_cast<float>(0.5 * (K.fx + K.fy));
-  for (int v = 0; v < h; ++v) {
-    for (int u = 0; u < w; ++u) {
-      const float g = weightAt(u, v);
-      if (g <= 0.0f) continue;
-      const float z = level.depth.at<float>(v, u);
-      if (!(z > 0.0f) || z > o.max_depth) continue;
-      Eigen::Vector3f pc, nc;
-      if (!pixelPointNormal(level, u, v, assocTol, pc, nc)) continue;
-      const double du = u - K.cx, dv = v - K.cy;
-      const double r2 = (du * du + dv * dv) / (half_diag * half_diag);
-      const float wobs = g * static_cast<float>(std::exp(-r2 * inv2s2));
-      if (!(wobs > 0.0f)) continue;
-      const float cos_view = std::abs(nc.dot(pc.normalized()));
-      const float radius = static_cast<float>(std::sqrt(2.0)) * z / f / std::max(cos_view, 0.25f);
-      const Eigen::Vector3f pw = R * pc + t, nw = R * nc;
-      const float grey = level.grey.at<float>(v, u);
-      const size_t q = static_cast<size_t>(v * w + u);
-      const int b = best[q];
-      if (b >= 0 && !remove[static_cast<size_t>(b)] &&
-          surfels_[static_cast<size_t>(b)].normal.dot(nw) >= cos_assoc) {
-        Surfel& s = surfels_[static_cast<size_t>(b)];
-        const float c = s.confidence, sum = c + wobs;
-        s.position = (c * s.position + wobs * pw) / sum;
-        const Eigen::Vector3f nn = c * s.normal + wobs * nw;
-        if (nn.norm() > 0.0f) s.normal = nn.normalized();
-        s.grey = (c * s.grey + wobs * grey) / sum;
-        s.radius = std::min(s.radius, radius);
-        s.confidence = sum;
-        s.last_seen = frame;
-        ++st.fused;
-      } else if (!covered[q]) {
-        Surfel s;
-        s.position = pw;
-        s.normal = nw;
-        s.grey = grey;
-        s.radius = radius;
-        s.confidence = wobs;
-        s.first_seen = s.last_seen = frame;
-        surfels_.push_back(s);
-        ++st.created;
+  std::vector<std::vector<Surfel>> created(static_cast<size_t>(track::kStripes));
+  std::vector<int> fused(static_cast<size_t>(track::kStripes), 0);
+  track::forEachStripe(h, [&](int stripe, int v0, int v1) {
+    std::vector<Surfel>& made = created[static_cast<size_t>(stripe)];
+    made.clear();
+    for (int v = v0; v < v1; ++v) {
+      for (int u = 0; u < w; ++u) {
+        const float g = weightAt(u, v);
+        if (g <= 0.0f) continue;
+        const float z = level.depth.at<float>(v, u);
+        if (!(z > 0.0f) || z > o.max_depth) continue;
+        Eigen::Vector3f pc, nc;
+        if (!pixelPointNormal(level, u, v, assocTol, pc, nc)) continue;
+        const double du = u - K.cx, dv = v - K.cy;
+        const double r2 = (du * du + dv * dv) / (half_diag * half_diag);
+        const float wobs = g * static_cast<float>(std::exp(-r2 * inv2s2));
+        if (!(wobs > 0.0f)) continue;
+        const float cos_view = std::abs(nc.dot(pc.normalized()));
+        const float radius = static_cast<float>(std::sqrt(2.0)) * z / f / std::max(cos_view, 0.25f);
+        const Eigen::Vector3f pw = R * pc + t, nw = R * nc;
+        const float grey = level.grey.at<float>(v, u);
+        const size_t q = static_cast<size_t>(v * w + u);
+        const int b = best[q];
+        if (b >= 0 && !remove[static_cast<size_t>(b)] &&
+            surfels_[static_cast<size_t>(b)].normal.dot(nw) >= cos_assoc) {
+          Surfel& s = surfels_[static_cast<size_t>(b)];
+          const float c = s.confidence, sum = c + wobs;
+          s.position = (c * s.position + wobs * pw) / sum;
+          const Eigen::Vector3f nn = c * s.normal + wobs * nw;
+          if (nn.norm() > 0.0f) s.normal = nn.normalized();
+          s.grey = (c * s.grey + wobs * grey) / sum;
+          s.radius = std::min(s.radius, radius);
+          s.confidence = sum;
+          s.last_seen = frame;
+          ++fused[static_cast<size_t>(stripe)];
+        } else if (!covered[q]) {
+          Surfel s;
+          s.position = pw;
+          s.normal = nw;
+          s.grey = grey;
+          s.radius = radius;
+          s.confidence = wobs;
+          s.first_seen = s.last_seen = frame;
+          made.push_back(s);
+        }
       }
     }
+  });
+  for (int k = 0; k < track::kStripes; ++k) {
+    st.fused += fused[static_cast<size_t>(k)];
+    st.created += static_cast<int>(created[static_cast<size_t>(k)].size());
+    surfels_.insert(surfels_.end(), created[static_cast<size_t>(k)].begin(),
+                    created[static_cast<size_t>(k)].end());
   }
 
   // 3. Remove free-space violators and unstable surfels past their window (stable order).
@@ -211,20 +240,29 @@ Prediction SurfelMap::render(const core::SE3& T_world_cam, const core::Intrinsic
     float reach2;  ///< squared pixel distance beyond which the disc cannot reach
     const Surfel* s;
   };
+  // Built in fixed stripes of surfels and concatenated in stripe order (the serial order).
+  std::vector<std::vector<Splat>> parts(static_cast<size_t>(track::kStripes));
+  track::forEachStripe(static_cast<int>(surfels_.size()), [&](int stripe, int begin, int end) {
+    std::vector<Splat>& part = parts[static_cast<size_t>(stripe)];
+    part.clear();
+    for (int i = begin; i < end; ++i) {
+      const Surfel& s = surfels_[static_cast<size_t>(i)];
+      if (!stable(s)) continue;
+      const Eigen::Vector3f pc = Rt * (s.position - t);
+      if (!(pc.z() > kMinRenderDepth)) continue;
+      const Eigen::Vector3f nc = Rt * s.normal;
+      const float facing = nc.dot(pc);
+      if (!(facing < 0.0f)) continue;  // seen from behind
+      const float uf = fx * pc.x() / pc.z() + cx, vf = fy * pc.y() / pc.z() + cy;
+      const int r = std::min(max_r, static_cast<int>(s.radius * 0.5f * (fx + fy) / pc.z()));
+      if (uf + r < -0.5f || vf + r < -0.5f || uf - r > w - 0.5f || vf - r > h - 0.5f) continue;
+      const float reach = s.radius * 0.5f * (fx + fy) / pc.z() + 0.5f;
+      part.push_back({uf, vf, pc, nc, facing, s.radius, r, reach * reach, &s});
+    }
+  });
   std::vector<Splat> splats;
-  for (const Surfel& s : surfels_) {
-    if (!stable(s)) continue;
-    const Eigen::Vector3f pc = Rt * (s.position - t);
-    if (!(pc.z() > kMinRenderDepth)) continue;
-    const Eigen::Vector3f nc = Rt * s.normal;
-    const float facing = nc.dot(pc);
-    if (!(facing < 0.0f)) continue;  // seen from behind
-    const float uf = fx * pc.x() / pc.z() + cx, vf = fy * pc.y() / pc.z() + cy;
-    const int r = std::min(max_r, static_cast<int>(s.radius * 0.5f * (fx + fy) / pc.z()));
-    if (uf + r < -0.5f || vf + r < -0.5f || uf - r > w - 0.5f || vf - r > h - 0.5f) continue;
-    const float reach = s.radius * 0.5f * (fx + fy) / pc.z() + 0.5f;
-    splats.push_back({uf, vf, pc, nc, facing, s.radius, r, reach * reach, &s});
-  }
+  for (const std::vector<Splat>& part : parts)
+    splats.insert(splats.end(), part.begin(), part.end());
   // Depth where pixel (u, v)'s ray meets the splat's disc, n . (z ray) = n . p, or 0 where the
   // ray misses the disc (the centre pixel always gets the centre's depth): splats must not
   // spread a surface beyond its own footprint, or silhouettes grow into the background and
@@ -238,9 +276,10 @@ Prediction SurfelMap::render(const core::SE3& T_world_cam, const core::Intrinsic
     if (!(zi > kMinRenderDepth) || (zi * ray - sp.pc).norm() > sp.radius) return 0.0f;
     return zi;
   };
-  auto forPixels = [&](const Splat& sp, auto&& body) {
+  // The splat's pixels in rows [v0, v1).
+  auto forPixels = [&](const Splat& sp, int v0, int v1, auto&& body) {
     const int uc = static_cast<int>(std::lround(sp.uf)), vc = static_cast<int>(std::lround(sp.vf));
-    for (int v = std::max(0, vc - sp.r); v <= std::min(h - 1, vc + sp.r); ++v) {
+    for (int v = std::max(v0, vc - sp.r); v <= std::min(v1 - 1, vc + sp.r); ++v) {
       for (int u = std::max(0, uc - sp.r); u <= std::min(w - 1, uc + sp.r); ++u) {
         // The disc's image is within its radius over the depth of its centre (plus half a
         // pixel): a cheap test before the ray's.
@@ -254,42 +293,47 @@ Prediction SurfelMap::render(const core::SE3& T_world_cam, const core::Intrinsic
   // Pass 1: the nearest surface per pixel. Pass 2: every splat on that surface (within the
   // association gate of it) blended with a Gaussian of its centre's pixel distance, so the
   // prediction's intensity is that of the surfels over the pixel, not of whichever one of the
-  // overlapping splats is a millimetre nearer (which would shift slanted textures).
+  // overlapping splats is a millimetre nearer (which would shift slanted textures). Both in
+  // fixed bands of rows, each visiting every splat in order: a pixel sees its splats in the
+  // serial order whatever the thread count.
   cv::Mat zmin(h, w, CV_32FC1, cv::Scalar(0.0f));
-  for (const Splat& sp : splats) {
-    forPixels(sp, [&](int u, int v, float z) {
-      float& m = zmin.at<float>(v, u);
-      if (m == 0.0f || z < m) m = z;
-    });
-  }
   cv::Mat wsum(h, w, CV_32FC1, cv::Scalar(0.0f));
   const MapOptions& o = options_;
-  for (const Splat& sp : splats) {
-    forPixels(sp, [&](int u, int v, float z) {
-      const float m = zmin.at<float>(v, u);
-      const float tol = static_cast<float>(
-          std::max(o.association_min, o.association_sigmas * noise_.axialSigma(m)));
-      if (z - m > tol) return;
-      const float du = u - sp.uf, dv = v - sp.vf;
-      const float wt = std::exp(-(du * du + dv * dv) / (2.0f * 0.5f * 0.5f));
-      wsum.at<float>(v, u) += wt;
-      pr.depth.at<float>(v, u) += wt * z;
-      pr.grey.at<float>(v, u) += wt * sp.s->grey;
-    });
-  }
-  for (int v = 0; v < h; ++v) {
-    const float* ws = wsum.ptr<float>(v);
-    float* zr = pr.depth.ptr<float>(v);
-    float* gr = pr.grey.ptr<float>(v);
-    for (int u = 0; u < w; ++u) {
-      if (ws[u] > 1e-6f) {
-        zr[u] /= ws[u];
-        gr[u] /= ws[u];
-      } else {
-        zr[u] = gr[u] = 0.0f;
+  track::forEachStripe(h, [&](int, int v0, int v1) {
+    if (v0 >= v1) return;
+    for (const Splat& sp : splats) {
+      forPixels(sp, v0, v1, [&](int u, int v, float z) {
+        float& m = zmin.at<float>(v, u);
+        if (m == 0.0f || z < m) m = z;
+      });
+    }
+    for (const Splat& sp : splats) {
+      forPixels(sp, v0, v1, [&](int u, int v, float z) {
+        const float m = zmin.at<float>(v, u);
+        const float tol = static_cast<float>(
+            std::max(o.association_min, o.association_sigmas * noise_.axialSigma(m)));
+        if (z - m > tol) return;
+        const float du = u - sp.uf, dv = v - sp.vf;
+        const float wt = std::exp(-(du * du + dv * dv) / (2.0f * 0.5f * 0.5f));
+        wsum.at<float>(v, u) += wt;
+        pr.depth.at<float>(v, u) += wt * z;
+        pr.grey.at<float>(v, u) += wt * sp.s->grey;
+      });
+    }
+    for (int v = v0; v < v1; ++v) {
+      const float* ws = wsum.ptr<float>(v);
+      float* zr = pr.depth.ptr<float>(v);
+      float* gr = pr.grey.ptr<float>(v);
+      for (int u = 0; u < w; ++u) {
+        if (ws[u] > 1e-6f) {
+          zr[u] /= ws[u];
+          gr[u] /= ws[u];
+        } else {
+          zr[u] = gr[u] = 0.0f;
+        }
       }
     }
-  }
+  });
   pr.valid = cv::countNonZero(pr.depth > 0.0f);
   return pr;
 }

@@ -7,8 +7,9 @@
 //   m.fuse(level, T_world_cam, static_weight, frame);   // after the pose of `frame` is final
 //   map::Prediction p = m.render(T_world_cam, K_level);  // stable surfels only
 //
-// Everything runs serially in a fixed order (pixels row-major, surfels in creation order), so
-// the map and its predictions are the same bits for any thread count. Fusion and prediction
+// Every pass runs in fixed stripes (track::forEachStripe) and every pixel sees its surfels in
+// creation order, new surfels are appended row-major: the map and its predictions are the same
+// bits for any thread count, and the same as a serial pass would give. Fusion and prediction
 // work at the dense solver's finest level (QVGA at VGA input): the refinement aligns that level.
 #include <opencv2/core.hpp>
 #include <string>

@@ -2,11 +2,12 @@
 // is absent): a map fused from 30 frames at their ground-truth poses, then the three per-frame
 // operations of a run: render the prediction at a pose, refine the next frame against it, fuse a
 // frame. Counters: surfels (stable), the refinement's error against the ground truth (mm, deg)
-// and its exposure gain. Run: build/bin/bench_map
+// and its exposure gain; argument = OpenCV threads. Run: build/bin/bench_map
 #include <benchmark/benchmark.h>
 
 #include <cstdlib>
 #include <filesystem>
+#include <opencv2/core/utility.hpp>
 #include <string>
 #include <vector>
 
@@ -57,8 +58,11 @@ void BM_MapRenderKitchen(benchmark::State& state) {
     state.SkipWithError("7scenes-kitchen-1000 not found (set TESSERA_DATA)");
     return;
   }
+  const int saved = cv::getNumThreads();
+  cv::setNumThreads(static_cast<int>(state.range(0)));
   const core::Intrinsics& K = k.pyramids[30].level(0).K;
   for (auto _ : state) benchmark::DoNotOptimize(k.map.render(k.poses[29], K));
+  cv::setNumThreads(saved);
   state.counters["surfels"] = static_cast<double>(k.map.surfels().size());
   state.counters["stable"] = k.map.stableCount();
 }
@@ -69,6 +73,8 @@ void BM_MapRefineKitchen(benchmark::State& state) {
     state.SkipWithError("7scenes-kitchen-1000 not found (set TESSERA_DATA)");
     return;
   }
+  const int saved = cv::getNumThreads();
+  cv::setNumThreads(static_cast<int>(state.range(0)));
   const track::TrackOptions o;
   const track::PyramidLevel& cur = k.pyramids[30].level(0);
   const map::Prediction p = k.map.render(k.poses[29], cur.K);
@@ -88,6 +94,7 @@ void BM_MapRefineKitchen(benchmark::State& state) {
   state.counters["err_deg"] = e.log().tail<3>().norm() * 180.0 / M_PI;
   state.counters["gain"] = r.gain;
   state.counters["applied"] = r.applied;
+  cv::setNumThreads(saved);
 }
 
 void BM_MapFuseKitchen(benchmark::State& state) {
@@ -96,6 +103,8 @@ void BM_MapFuseKitchen(benchmark::State& state) {
     state.SkipWithError("7scenes-kitchen-1000 not found (set TESSERA_DATA)");
     return;
   }
+  const int saved = cv::getNumThreads();
+  cv::setNumThreads(static_cast<int>(state.range(0)));
   const track::PyramidLevel& L = k.pyramids[31].level(0);
   const cv::Mat w(L.depth.size(), CV_32FC1, cv::Scalar(1.0f));
   for (auto _ : state) {
@@ -104,11 +113,12 @@ void BM_MapFuseKitchen(benchmark::State& state) {
     state.ResumeTiming();
     benchmark::DoNotOptimize(m.fuse(L, k.poses[31], w, 31));
   }
+  cv::setNumThreads(saved);
 }
 
 }  // namespace
 
-BENCHMARK(BM_MapRenderKitchen)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_MapRefineKitchen)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_MapFuseKitchen)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_MapRenderKitchen)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_MapRefineKitchen)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_MapFuseKitchen)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();
