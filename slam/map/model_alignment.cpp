@@ -52,8 +52,8 @@ RefinementResult refineAgainstModel(const RefinementInput& in, const MapOptions&
   // pulled toward 1 by the start's misalignment), applied to the model's intensity and gradients.
   const float alpha = static_cast<float>(o.photometric_weight);
   double sm = 0, sc = 0;
-  for (size_t k = 0; k < r.photometric.size(); ++k) {
-    if (!(alpha > 0.0f) || std::isnan(r.photometric[k]) || std::isnan(r.geometric[k])) continue;
+  for (size_t k = 0; alpha > 0.0f && k < r.photometric.size(); ++k) {
+    if (std::isnan(r.photometric[k]) || std::isnan(r.geometric[k])) continue;
     const double ic = px.intensity[k];
     sm += ic + r.photometric[k] / (alpha * px.w_I[k]);
     sc += ic;
@@ -70,6 +70,8 @@ RefinementResult refineAgainstModel(const RefinementInput& in, const MapOptions&
   const std::vector<double> gamma = {1.0};
   core::SE3 T = in.initial;
   for (int it = 0; it < mo.refine_iterations; ++it) {
+    // (The first step's residuals at `initial` exist already, from the coverage and gain.)
+    if (it > 0) track::computeResiduals(px, Mg, T, o, r);
     // Cauchy scale and the robust mean F^ (H's unit) from the residuals at T, as stage 5.
     double abs_sum = 0, n = 0;
     for (size_t k = 0; k < r.geometric.size(); ++k) {
@@ -106,15 +108,10 @@ RefinementResult refineAgainstModel(const RefinementInput& in, const MapOptions&
     }
     T = core::SE3::exp(delta) * T;
     ++res.iterations;
-    track::computeResiduals(px, Mg, T, o, r);
     if (delta.head<3>().norm() < o.convergence_translation &&
         delta.tail<3>().norm() < o.convergence_rotation) {
       break;
     }
-  }
-  res.pixels = 0;
-  for (size_t k = 0; k < r.geometric.size(); ++k) {
-    res.pixels += (std::isnan(r.geometric[k]) && std::isnan(r.photometric[k])) ? 0 : 1;
   }
   const core::Vec6 e = track::twistDifference(T, in.initial);
   if (e.head<3>().norm() > mo.max_correction_translation ||

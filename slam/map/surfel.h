@@ -11,8 +11,8 @@ struct Surfel {
   float grey = 0.0f;         ///< intensity in [0, 1] (the dense solver's grey)
   float radius = 0.0f;       ///< m: the footprint of the closest pixel that observed it
   float confidence = 0.0f;   ///< summed observation weights
-  int first_seen = 0;        ///< frame index of creation
-  int last_seen = 0;         ///< frame index of the last fused observation
+  /// Frame index of creation: an unstable surfel expires unstable_frames after it.
+  int first_seen = 0;
 };
 
 }  // namespace tessera::map

@@ -183,7 +183,6 @@ FusionStats SurfelMap::fuse(const track::PyramidLevel& level, const core::SE3& T
           s.grey = (c * s.grey + wobs * grey) / sum;
           s.radius = std::min(s.radius, radius);
           s.confidence = sum;
-          s.last_seen = frame;
           ++fused[static_cast<size_t>(stripe)];
         } else if (!covered[q]) {
           Surfel s;
@@ -192,7 +191,7 @@ FusionStats SurfelMap::fuse(const track::PyramidLevel& level, const core::SE3& T
           s.grey = grey;
           s.radius = radius;
           s.confidence = wobs;
-          s.first_seen = s.last_seen = frame;
+          s.first_seen = frame;
           made.push_back(s);
         }
       }

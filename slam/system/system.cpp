@@ -111,6 +111,38 @@ void wholeFrameSegmentation(const cv::Mat& depth, segment::FrameSegmentation& s)
   s.planar_pixels = 0;
 }
 
+// MapOptions::static_veto: gamma := thr for the segments labelled dynamic that land on the map's
+// prediction and agree with it. True when a label changed.
+bool applyStaticVeto(const std::vector<map::SegmentAgreement>& agree, const map::MapOptions& o,
+                     double thr, std::vector<double>& gamma) {
+  bool changed = false;
+  for (std::size_t i = 0; i < gamma.size() && i < agree.size(); ++i) {
+    if (gamma[i] < thr && agree[i].coverage >= o.veto_min_coverage &&
+        agree[i].inliers >= o.veto_min_inliers) {
+      gamma[i] = thr;
+      changed = true;
+    }
+  }
+  return changed;
+}
+
+// alpha_s as the dense solver defines it: the share of the labelled valid pixels of a level
+// (`labels` resampled to it) whose segment has gamma >= thr.
+double staticShare(const cv::Mat& labels, const cv::Mat& depth, const std::vector<double>& gamma,
+                   double thr) {
+  double n = 0, st = 0;
+  for (int v = 0; v < labels.rows; ++v) {
+    const int* l = labels.ptr<int>(v);
+    const float* z = depth.ptr<float>(v);
+    for (int u = 0; u < labels.cols; ++u) {
+      if (l[u] < 0 || l[u] >= static_cast<int>(gamma.size()) || !(z[u] > 0.0f)) continue;
+      n += 1;
+      if (gamma[static_cast<std::size_t>(l[u])] >= thr) st += 1;
+    }
+  }
+  return n > 0 ? st / n : 1.0;
+}
+
 }  // namespace
 
 std::vector<std::pair<const char*, double>> StageTimings::named() const {
@@ -559,34 +591,12 @@ FrameResult System::track(const FrameInput& in) {
         const map::RefinementResult rr = map::refineAgainstModel(ri, options_.map, options_.track);
         if (rr.applied) T = rr.T_prev_cur;
         r.map_refined = rr.applied;
-        if (options_.map.static_veto && rr.applied && options_.track.estimate_gamma) {
-          const std::vector<map::SegmentAgreement> agree = map::segmentAgreement(
-              model, L0, lab, nseg, T, options_.map.veto_sigmas, options_.track);
-          bool changed = false;
-          for (int i = 0; i < nseg; ++i) {
-            const map::SegmentAgreement& a = agree[static_cast<std::size_t>(i)];
-            double& g = gamma[static_cast<std::size_t>(i)];
-            if (g < thr && a.coverage >= options_.map.veto_min_coverage &&
-                a.inliers >= options_.map.veto_min_inliers) {
-              g = thr;
-              changed = true;
-            }
-          }
-          if (changed) {
-            perPixel(weight, static_labels);
-            // alpha_s as the solver defines it: over the finest level's labelled valid pixels.
-            double n = 0, st = 0;
-            for (int v = 0; v < lab.rows; ++v) {
-              const int* l = lab.ptr<int>(v);
-              const float* z = L0.depth.ptr<float>(v);
-              for (int u = 0; u < lab.cols; ++u) {
-                if (l[u] < 0 || l[u] >= nseg || !(z[u] > 0.0f)) continue;
-                n += 1;
-                if (gamma[static_cast<std::size_t>(l[u])] >= thr) st += 1;
-              }
-            }
-            if (n > 0) r.static_share = st / n;
-          }
+        if (options_.map.static_veto && rr.applied && options_.track.estimate_gamma &&
+            applyStaticVeto(map::segmentAgreement(model, L0, lab, nseg, T, options_.map.veto_sigmas,
+                                                  options_.track),
+                            options_.map, thr, gamma)) {
+          perPixel(weight, static_labels);
+          r.static_share = staticShare(lab, L0.depth, gamma, thr);
         }
       }
     }

@@ -74,6 +74,13 @@ void gradients(PyramidLevel& L, const TrackOptions& o) {
     if (hb) return b;
     return 0.0f;
   };
+  // A difference over the neighbours that exist (grey_needs_depth: those with depth).
+  auto oneSided = [](bool has_a, bool has_b, float here, float a, float b) {
+    if (has_a && has_b) return 0.5f * (b - a);
+    if (has_b) return b - here;
+    if (has_a) return here - a;
+    return 0.0f;
+  };
   for (int v = 0; v < h; ++v) {
     const float* g = L.grey.ptr<float>(v);
     const float* gu = L.grey.ptr<float>(std::max(v - 1, 0));
@@ -89,16 +96,11 @@ void gradients(PyramidLevel& L, const TrackOptions& o) {
     for (int u = 0; u < w; ++u) {
       const int ul = std::max(u - 1, 0), ur = std::min(u + 1, w - 1);
       const float sx = (u == 0 || u == w - 1) ? 1.0f : 0.5f;
-      gx[u] = sx * (g[ur] - g[ul]);
-      gy[u] = sy * (gd[u] - gu[u]);
-      if (L.grey_needs_depth) {
+      if (!L.grey_needs_depth) {
+        gx[u] = sx * (g[ur] - g[ul]);
+        gy[u] = sy * (gd[u] - gu[u]);
+      } else {
         // Only neighbours with a surface have an intensity (one-sided next to a hole).
-        auto oneSided = [](bool has_a, bool has_b, float here, float a, float b) {
-          if (has_a && has_b) return 0.5f * (b - a);
-          if (has_b) return b - here;
-          if (has_a) return here - a;
-          return 0.0f;
-        };
         gx[u] = oneSided(u > 0 && d[u - 1] > 0.0f, u + 1 < w && d[u + 1] > 0.0f, g[u],
                          u > 0 ? g[u - 1] : 0.0f, u + 1 < w ? g[u + 1] : 0.0f);
         gy[u] = oneSided(v > 0 && du[u] > 0.0f, v + 1 < h && dd[u] > 0.0f, g[u], gu[u], gd[u]);

@@ -52,29 +52,42 @@ const Kitchen& kitchen() {
   return k;
 }
 
-void BM_MapRenderKitchen(benchmark::State& state) {
+// The kitchen map, or nullptr after marking the benchmark skipped.
+const Kitchen* kitchenOrSkip(benchmark::State& state) {
   const Kitchen& k = kitchen();
-  if (!k.ok) {
-    state.SkipWithError("7scenes-kitchen-1000 not found (set TESSERA_DATA)");
-    return;
-  }
-  const int saved = cv::getNumThreads();
-  cv::setNumThreads(static_cast<int>(state.range(0)));
+  if (k.ok) return &k;
+  state.SkipWithError("7scenes-kitchen-1000 not found (set TESSERA_DATA)");
+  return nullptr;
+}
+
+// OpenCV's thread count for one benchmark (the argument), restored afterwards.
+class Threads {
+ public:
+  explicit Threads(int n) : saved_(cv::getNumThreads()) { cv::setNumThreads(n); }
+  ~Threads() { cv::setNumThreads(saved_); }
+  Threads(const Threads&) = delete;
+  Threads& operator=(const Threads&) = delete;
+
+ private:
+  int saved_;
+};
+
+void BM_MapRenderKitchen(benchmark::State& state) {
+  const Kitchen* kp = kitchenOrSkip(state);
+  if (!kp) return;
+  const Kitchen& k = *kp;
+  const Threads threads(static_cast<int>(state.range(0)));
   const core::Intrinsics& K = k.pyramids[30].level(0).K;
   for (auto _ : state) benchmark::DoNotOptimize(k.map.render(k.poses[29], K));
-  cv::setNumThreads(saved);
   state.counters["surfels"] = static_cast<double>(k.map.surfels().size());
   state.counters["stable"] = k.map.stableCount();
 }
 
 void BM_MapRefineKitchen(benchmark::State& state) {
-  const Kitchen& k = kitchen();
-  if (!k.ok) {
-    state.SkipWithError("7scenes-kitchen-1000 not found (set TESSERA_DATA)");
-    return;
-  }
-  const int saved = cv::getNumThreads();
-  cv::setNumThreads(static_cast<int>(state.range(0)));
+  const Kitchen* kp = kitchenOrSkip(state);
+  if (!kp) return;
+  const Kitchen& k = *kp;
+  const Threads threads(static_cast<int>(state.range(0)));
   const track::TrackOptions o;
   const track::PyramidLevel& cur = k.pyramids[30].level(0);
   const map::Prediction p = k.map.render(k.poses[29], cur.K);
@@ -94,17 +107,14 @@ void BM_MapRefineKitchen(benchmark::State& state) {
   state.counters["err_deg"] = e.log().tail<3>().norm() * 180.0 / M_PI;
   state.counters["gain"] = r.gain;
   state.counters["applied"] = r.applied;
-  cv::setNumThreads(saved);
+  state.counters["iterations"] = r.iterations;
 }
 
 void BM_MapFuseKitchen(benchmark::State& state) {
-  const Kitchen& k = kitchen();
-  if (!k.ok) {
-    state.SkipWithError("7scenes-kitchen-1000 not found (set TESSERA_DATA)");
-    return;
-  }
-  const int saved = cv::getNumThreads();
-  cv::setNumThreads(static_cast<int>(state.range(0)));
+  const Kitchen* kp = kitchenOrSkip(state);
+  if (!kp) return;
+  const Kitchen& k = *kp;
+  const Threads threads(static_cast<int>(state.range(0)));
   const track::PyramidLevel& L = k.pyramids[31].level(0);
   const cv::Mat w(L.depth.size(), CV_32FC1, cv::Scalar(1.0f));
   for (auto _ : state) {
@@ -113,7 +123,6 @@ void BM_MapFuseKitchen(benchmark::State& state) {
     state.ResumeTiming();
     benchmark::DoNotOptimize(m.fuse(L, k.poses[31], w, 31));
   }
-  cv::setNumThreads(saved);
 }
 
 }  // namespace

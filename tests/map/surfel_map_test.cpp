@@ -285,6 +285,16 @@ TEST(SurfelMap, SameBitsForAnyThreadCountAndAPlyOfTheStableSurfels) {
     ASSERT_TRUE(a.surfels()[i].position == b.surfels()[i].position) << i;
     ASSERT_EQ(a.surfels()[i].confidence, b.surfels()[i].confidence) << i;
   }
+  // The prediction's bands see their splats in the same order for any thread count.
+  const core::Intrinsics& K = views().pyramids[2].level(0).K;
+  cv::setNumThreads(1);
+  const Prediction p1 = a.render(views().poses[2], K);
+  cv::setNumThreads(2);
+  const Prediction p2 = a.render(views().poses[2], K);
+  cv::setNumThreads(saved);
+  ASSERT_GT(p1.valid, 0);
+  EXPECT_EQ(cv::norm(p1.depth, p2.depth, cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm(p1.grey, p2.grey, cv::NORM_INF), 0.0);
   const std::string dir = testing::makeTempDir("surfel-ply");
   const std::string path = dir + "/map.ply";
   a.writePly(path);
