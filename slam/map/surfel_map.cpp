@@ -233,13 +233,14 @@ Prediction SurfelMap::render(const core::SE3& T_world_cam, const core::Intrinsic
   // normal, and its pixel radius.
   struct Splat {
     float uf, vf;
+    int uc, vc;  ///< the centre's pixel
     Eigen::Vector3f pc, nc;
     float facing, radius;
     int r;
     float reach2;  ///< squared pixel distance beyond which the disc cannot reach
     const Surfel* s;
   };
-  // Built in fixed stripes of surfels and concatenated in stripe order (the serial order).
+  // Built in fixed stripes of surfels; stripe by stripe they are in the serial order.
   std::vector<std::vector<Splat>> parts(static_cast<size_t>(track::kStripes));
   track::forEachStripe(static_cast<int>(surfels_.size()), [&](int stripe, int begin, int end) {
     std::vector<Splat>& part = parts[static_cast<size_t>(stripe)];
@@ -256,12 +257,18 @@ Prediction SurfelMap::render(const core::SE3& T_world_cam, const core::Intrinsic
       const int r = std::min(max_r, static_cast<int>(s.radius * 0.5f * (fx + fy) / pc.z()));
       if (uf + r < -0.5f || vf + r < -0.5f || uf - r > w - 0.5f || vf - r > h - 0.5f) continue;
       const float reach = s.radius * 0.5f * (fx + fy) / pc.z() + 0.5f;
-      part.push_back({uf, vf, pc, nc, facing, s.radius, r, reach * reach, &s});
+      part.push_back({uf, vf, static_cast<int>(std::lround(uf)), static_cast<int>(std::lround(vf)),
+                      pc, nc, facing, s.radius, r, reach * reach, &s});
     }
   });
-  std::vector<Splat> splats;
+  // The splats in serial order: stripe by stripe (no copy into one list: at 50 k+ splats the
+  // copy into fresh memory cost as much as a rasterisation pass).
+  std::vector<const Splat*> splats;
+  size_t total = 0;
+  for (const std::vector<Splat>& part : parts) total += part.size();
+  splats.reserve(total);
   for (const std::vector<Splat>& part : parts)
-    splats.insert(splats.end(), part.begin(), part.end());
+    for (const Splat& sp : part) splats.push_back(&sp);
   // Depth where pixel (u, v)'s ray meets the splat's disc, n . (z ray) = n . p, or 0 where the
   // ray misses the disc (the centre pixel always gets the centre's depth): splats must not
   // spread a surface beyond its own footprint, or silhouettes grow into the background and
@@ -277,7 +284,7 @@ Prediction SurfelMap::render(const core::SE3& T_world_cam, const core::Intrinsic
   };
   // The splat's pixels in rows [v0, v1).
   auto forPixels = [&](const Splat& sp, int v0, int v1, auto&& body) {
-    const int uc = static_cast<int>(std::lround(sp.uf)), vc = static_cast<int>(std::lround(sp.vf));
+    const int uc = sp.uc, vc = sp.vc;
     for (int v = std::max(v0, vc - sp.r); v <= std::min(v1 - 1, vc + sp.r); ++v) {
       for (int u = std::max(0, uc - sp.r); u <= std::min(w - 1, uc + sp.r); ++u) {
         // The disc's image is within its radius over the depth of its centre (plus half a
@@ -293,31 +300,68 @@ Prediction SurfelMap::render(const core::SE3& T_world_cam, const core::Intrinsic
   // association gate of it) blended with a Gaussian of its centre's pixel distance, so the
   // prediction's intensity is that of the surfels over the pixel, not of whichever one of the
   // overlapping splats is a millimetre nearer (which would shift slanted textures). Both in
-  // fixed bands of rows, each visiting every splat in order: a pixel sees its splats in the
-  // serial order whatever the thread count.
+  // fixed bands of rows, each visiting the splats whose rows reach it in splat order: a pixel
+  // sees its splats in the serial order whatever the thread count. (Testing every splat in
+  // every band instead cost 2 x kStripes passes over all of them.)
+  std::vector<int> band_of_row(static_cast<size_t>(std::max(h, 0)));
+  for (int b = 0; b < track::kStripes; ++b) {
+    const int v0 = static_cast<int>(static_cast<long long>(h) * b / track::kStripes);
+    const int v1 = static_cast<int>(static_cast<long long>(h) * (b + 1) / track::kStripes);
+    for (int v = v0; v < v1; ++v) band_of_row[static_cast<size_t>(v)] = b;
+  }
+  std::vector<std::vector<int>> in_band(static_cast<size_t>(track::kStripes));
+  for (size_t i = 0; i < splats.size(); ++i) {
+    const Splat& sp = *splats[i];
+    const int top = std::max(0, sp.vc - sp.r), bottom = std::min(h - 1, sp.vc + sp.r);
+    if (top > bottom) continue;
+    for (int b = band_of_row[static_cast<size_t>(top)];
+         b <= band_of_row[static_cast<size_t>(bottom)]; ++b)
+      in_band[static_cast<size_t>(b)].push_back(static_cast<int>(i));
+  }
   cv::Mat zmin(h, w, CV_32FC1, cv::Scalar(0.0f));
   cv::Mat wsum(h, w, CV_32FC1, cv::Scalar(0.0f));
+  cv::Mat gate(h, w, CV_32FC1, cv::Scalar(0.0f));
   const MapOptions& o = options_;
-  track::forEachStripe(h, [&](int, int v0, int v1) {
+  // A splat pixel as pass 1 found it, so that pass 2 does not intersect the ray again.
+  struct Hit {
+    int splat;
+    int u, v;
+    float z;
+  };
+  track::forEachStripe(h, [&](int band, int v0, int v1) {
     if (v0 >= v1) return;
-    for (const Splat& sp : splats) {
-      forPixels(sp, v0, v1, [&](int u, int v, float z) {
+    const std::vector<int>& mine = in_band[static_cast<size_t>(band)];
+    // Reused by the worker thread from call to call (fresh pages every frame cost more than
+    // the pass itself); cleared, so the contents never depend on an earlier call.
+    thread_local std::vector<Hit> hits;
+    hits.clear();
+    for (int i : mine) {
+      forPixels(*splats[static_cast<size_t>(i)], v0, v1, [&](int u, int v, float z) {
         float& m = zmin.at<float>(v, u);
         if (m == 0.0f || z < m) m = z;
+        hits.push_back({i, u, v, z});
       });
     }
-    for (const Splat& sp : splats) {
-      forPixels(sp, v0, v1, [&](int u, int v, float z) {
-        const float m = zmin.at<float>(v, u);
-        const float tol = static_cast<float>(
-            std::max(o.association_min, o.association_sigmas * noise_.axialSigma(m)));
-        if (z - m > tol) return;
-        const float du = u - sp.uf, dv = v - sp.vf;
-        const float wt = std::exp(-(du * du + dv * dv) / (2.0f * 0.5f * 0.5f));
-        wsum.at<float>(v, u) += wt;
-        pr.depth.at<float>(v, u) += wt * z;
-        pr.grey.at<float>(v, u) += wt * sp.s->grey;
-      });
+    // The gate of every pixel's nearest surface, once per pixel.
+    for (int v = v0; v < v1; ++v) {
+      const float* m = zmin.ptr<float>(v);
+      float* g = gate.ptr<float>(v);
+      for (int u = 0; u < w; ++u) {
+        if (m[u] > 0.0f)
+          g[u] = static_cast<float>(
+              std::max(o.association_min, o.association_sigmas * noise_.axialSigma(m[u])));
+      }
+    }
+    for (const Hit& hit : hits) {
+      const Splat& sp = *splats[static_cast<size_t>(hit.splat)];
+      const int u = hit.u, v = hit.v;
+      const float z = hit.z;
+      if (z - zmin.at<float>(v, u) > gate.at<float>(v, u)) continue;
+      const float du = u - sp.uf, dv = v - sp.vf;
+      const float wt = std::exp(-(du * du + dv * dv) / (2.0f * 0.5f * 0.5f));
+      wsum.at<float>(v, u) += wt;
+      pr.depth.at<float>(v, u) += wt * z;
+      pr.grey.at<float>(v, u) += wt * sp.s->grey;
     }
     for (int v = v0; v < v1; ++v) {
       const float* ws = wsum.ptr<float>(v);
