@@ -67,6 +67,19 @@ struct MapOptions {
   double veto_min_coverage = 0.7;
   double veto_min_inliers = 0.8;
   double veto_sigmas = 2.5;
+  /// The map the labels are judged against: surfels of at least this confidence (-1 = the
+  /// stable ones the refinement uses). A forward-moving camera keeps seeing surfaces no surfel
+  /// has yet observed ~9 times, so the stable map covers too little to judge most segments;
+  /// for a label, 2-3 observations of the same surface are enough (a pose pulled by a young
+  /// map is what stable_confidence protects against, docs/map.md).
+  double veto_confidence = -1.0;
+  /// Dynamic veto (labels): a segment stage 5 calls static is labelled dynamic (gamma 0) when
+  /// at least veto_min_coverage of its pixels land on the prediction and their mean |depth
+  /// residual| exceeds max(dynamic_kb x the frame's mean over the covered pixels,
+  /// dynamic_min_sigmas) in units of the depth noise (StaticFusion's kb 1.5 against its model).
+  /// 0 = off. Measured in docs/map.md.
+  double dynamic_kb = 0.0;
+  double dynamic_min_sigmas = 2.0;
   /// Splats: a surfel covers its projected radius, clamped to this many pixels around its centre.
   int max_splat_pixels = 2;
 

@@ -1,5 +1,6 @@
 #include "slam/map/model_agreement.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "slam/track/dense_residuals.h"
@@ -25,13 +26,53 @@ std::vector<SegmentAgreement> segmentAgreement(const track::PyramidLevel& model,
     if (std::isnan(g)) continue;
     ++covered[i];
     // In units of the depth noise: the residual's weight without its temporal part.
-    if (std::abs(g * px.evidence_D[static_cast<size_t>(k)]) < gate_sigmas) ++inlier[i];
+    const double a = std::abs(g * px.evidence_D[static_cast<size_t>(k)]);
+    if (a < gate_sigmas) ++inlier[i];
+    out[i].mean_sigmas += a;
   }
   for (size_t i = 0; i < out.size(); ++i) {
     if (out[i].pixels > 0) out[i].coverage = static_cast<double>(covered[i]) / out[i].pixels;
-    if (covered[i] > 0) out[i].inliers = static_cast<double>(inlier[i]) / covered[i];
+    if (covered[i] > 0) {
+      out[i].inliers = static_cast<double>(inlier[i]) / covered[i];
+      out[i].mean_sigmas /= covered[i];
+    }
   }
   return out;
+}
+
+bool applyStaticVeto(const std::vector<SegmentAgreement>& agree, const MapOptions& o, double thr,
+                     std::vector<double>& gamma) {
+  bool changed = false;
+  for (std::size_t i = 0; i < gamma.size() && i < agree.size(); ++i) {
+    if (gamma[i] < thr && agree[i].coverage >= o.veto_min_coverage &&
+        agree[i].inliers >= o.veto_min_inliers) {
+      gamma[i] = thr;
+      changed = true;
+    }
+  }
+  return changed;
+}
+
+bool applyDynamicVeto(const std::vector<SegmentAgreement>& agree, const MapOptions& o, double thr,
+                      std::vector<double>& gamma) {
+  if (!(o.dynamic_kb > 0.0)) return false;
+  double sum = 0, n = 0;
+  for (const SegmentAgreement& a : agree) {
+    const double covered = a.coverage * a.pixels;
+    sum += a.mean_sigmas * covered;
+    n += covered;
+  }
+  if (n <= 0) return false;
+  const double limit = std::max(o.dynamic_kb * sum / n, o.dynamic_min_sigmas);
+  bool changed = false;
+  for (std::size_t i = 0; i < gamma.size() && i < agree.size(); ++i) {
+    if (gamma[i] >= thr && agree[i].coverage >= o.veto_min_coverage &&
+        agree[i].mean_sigmas > limit) {
+      gamma[i] = 0.0;
+      changed = true;
+    }
+  }
+  return changed;
 }
 
 }  // namespace tessera::map

@@ -9,15 +9,17 @@
 #include <vector>
 
 #include "slam/core/se3.h"
+#include "slam/map/map_options.h"
 #include "slam/track/frame_pyramid.h"
 #include "slam/track/track_options.h"
 
 namespace tessera::map {
 
 struct SegmentAgreement {
-  int pixels = 0;         ///< valid pixels of the segment at the level
-  double coverage = 0.0;  ///< share of them with a model depth where they land
-  double inliers = 0.0;   ///< share of the covered ones with |depth residual| < gate sigmas
+  int pixels = 0;            ///< valid pixels of the segment at the level
+  double coverage = 0.0;     ///< share of them with a model depth where they land
+  double inliers = 0.0;      ///< share of the covered ones with |depth residual| < gate sigmas
+  double mean_sigmas = 0.0;  ///< mean |depth residual| of the covered ones, in sigmas
 };
 
 /// `labels`: CV_32SC1 segment index per level pixel (-1 none), `segments` their count;
@@ -27,5 +29,18 @@ std::vector<SegmentAgreement> segmentAgreement(const track::PyramidLevel& model,
                                                const cv::Mat& labels, int segments,
                                                const core::SE3& T_prev_cur, double gate_sigmas,
                                                const track::TrackOptions& o);
+
+/// MapOptions::static_veto: gamma := thr for the segments with gamma < thr of which at least
+/// veto_min_coverage land on the prediction and at least veto_min_inliers of those agree with
+/// it. True when a gamma changed. `agree` and `gamma` are indexed by segment.
+bool applyStaticVeto(const std::vector<SegmentAgreement>& agree, const MapOptions& o, double thr,
+                     std::vector<double>& gamma);
+
+/// MapOptions::dynamic_kb: gamma := 0 for the segments with gamma >= thr of which at least
+/// veto_min_coverage land on the prediction with a mean |depth residual| above
+/// max(dynamic_kb x the mean over all covered pixels, dynamic_min_sigmas). True when a gamma
+/// changed. Does nothing with dynamic_kb 0.
+bool applyDynamicVeto(const std::vector<SegmentAgreement>& agree, const MapOptions& o, double thr,
+                      std::vector<double>& gamma);
 
 }  // namespace tessera::map

@@ -219,7 +219,10 @@ FusionStats SurfelMap::fuse(const track::PyramidLevel& level, const core::SE3& T
   return st;
 }
 
-Prediction SurfelMap::render(const core::SE3& T_world_cam, const core::Intrinsics& K) const {
+Prediction SurfelMap::render(const core::SE3& T_world_cam, const core::Intrinsics& K,
+                             double min_confidence) const {
+  const float cmin =
+      static_cast<float>(min_confidence < 0 ? options_.stable_confidence : min_confidence);
   const int w = K.width, h = K.height;
   Prediction pr;
   pr.grey = cv::Mat(h, w, CV_32FC1, cv::Scalar(0.0f));
@@ -247,7 +250,7 @@ Prediction SurfelMap::render(const core::SE3& T_world_cam, const core::Intrinsic
     part.clear();
     for (int i = begin; i < end; ++i) {
       const Surfel& s = surfels_[static_cast<size_t>(i)];
-      if (!stable(s)) continue;
+      if (!(s.confidence >= cmin)) continue;
       const Eigen::Vector3f pc = Rt * (s.position - t);
       if (!(pc.z() > kMinRenderDepth)) continue;
       const Eigen::Vector3f nc = Rt * s.normal;

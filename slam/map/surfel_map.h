@@ -53,8 +53,10 @@ class SurfelMap {
 
   /// The stable surfels seen from T_world_cam with intrinsics K (its width x height is the
   /// prediction's size): nearest surface per pixel, depth from the ray's intersection with the
-  /// surfel's disc plane.
-  Prediction render(const core::SE3& T_world_cam, const core::Intrinsics& K) const;
+  /// surfel's disc plane. min_confidence >= 0 renders every surfel of at least that confidence
+  /// instead (MapOptions::veto_confidence).
+  Prediction render(const core::SE3& T_world_cam, const core::Intrinsics& K,
+                    double min_confidence = -1.0) const;
 
   const std::vector<Surfel>& surfels() const { return surfels_; }
   int stableCount() const;

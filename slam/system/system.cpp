@@ -111,21 +111,6 @@ void wholeFrameSegmentation(const cv::Mat& depth, segment::FrameSegmentation& s)
   s.planar_pixels = 0;
 }
 
-// MapOptions::static_veto: gamma := thr for the segments labelled dynamic that land on the map's
-// prediction and agree with it. True when a label changed.
-bool applyStaticVeto(const std::vector<map::SegmentAgreement>& agree, const map::MapOptions& o,
-                     double thr, std::vector<double>& gamma) {
-  bool changed = false;
-  for (std::size_t i = 0; i < gamma.size() && i < agree.size(); ++i) {
-    if (gamma[i] < thr && agree[i].coverage >= o.veto_min_coverage &&
-        agree[i].inliers >= o.veto_min_inliers) {
-      gamma[i] = thr;
-      changed = true;
-    }
-  }
-  return changed;
-}
-
 // alpha_s as the dense solver defines it: the share of the labelled valid pixels of a level
 // (`labels` resampled to it) whose segment has gamma >= thr.
 double staticShare(const cv::Mat& labels, const cv::Mat& depth, const std::vector<double>& gamma,
@@ -591,12 +576,29 @@ FrameResult System::track(const FrameInput& in) {
         const map::RefinementResult rr = map::refineAgainstModel(ri, options_.map, options_.track);
         if (rr.applied) T = rr.T_prev_cur;
         r.map_refined = rr.applied;
-        if (options_.map.static_veto && rr.applied && options_.track.estimate_gamma &&
-            applyStaticVeto(map::segmentAgreement(model, L0, lab, nseg, T, options_.map.veto_sigmas,
-                                                  options_.track),
-                            options_.map, thr, gamma)) {
-          perPixel(weight, static_labels);
-          r.static_share = staticShare(lab, L0.depth, gamma, thr);
+        if ((options_.map.static_veto || options_.map.dynamic_kb > 0) && rr.applied &&
+            options_.track.estimate_gamma) {
+          std::vector<map::SegmentAgreement> agree;
+          if (options_.map.veto_confidence >= 0) {
+            const map::Prediction vp =
+                s.map->render(s.reference_pose, L0.K, options_.map.veto_confidence);
+            const track::PyramidLevel vm =
+                track::buildLevel(vp.grey, vp.depth, L0.K, options_.track);
+            agree = map::segmentAgreement(vm, L0, lab, nseg, T, options_.map.veto_sigmas,
+                                          options_.track);
+          } else {
+            agree = map::segmentAgreement(model, L0, lab, nseg, T, options_.map.veto_sigmas,
+                                          options_.track);
+          }
+          bool changed = false;
+          if (options_.map.dynamic_kb > 0)
+            changed = map::applyDynamicVeto(agree, options_.map, thr, gamma) || changed;
+          if (options_.map.static_veto)
+            changed = map::applyStaticVeto(agree, options_.map, thr, gamma) || changed;
+          if (changed) {
+            perPixel(weight, static_labels);
+            r.static_share = staticShare(lab, L0.depth, gamma, thr);
+          }
         }
       }
     }

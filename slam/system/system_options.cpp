@@ -167,6 +167,9 @@ const std::vector<Field<map::MapOptions>>& mapFields() {
       field("veto_min_coverage", &F::veto_min_coverage),
       field("veto_min_inliers", &F::veto_min_inliers),
       field("veto_sigmas", &F::veto_sigmas),
+      field("veto_confidence", &F::veto_confidence),
+      field("dynamic_kb", &F::dynamic_kb),
+      field("dynamic_min_sigmas", &F::dynamic_min_sigmas),
       field("max_splat_pixels", &F::max_splat_pixels)};
   return f;
 }

@@ -221,8 +221,61 @@ TEST(SurfelMap, SegmentsThatMovedSinceTheyWereFusedNoLongerAgreeWithTheMap) {
   EXPECT_GT(a[0].inliers, 0.9);
   EXPECT_GT(a[1].coverage, 0.3);
   EXPECT_LT(a[1].inliers, 0.05);
+  // In sigmas of the depth noise: the agreeing half within the noise, the moved half far off.
+  EXPECT_LT(a[0].mean_sigmas, 1.0);
+  EXPECT_GT(a[1].mean_sigmas, 5.0);
+  // The dynamic veto (kb 1.5 against the covered pixels' mean) takes the moved half out of a
+  // static labelling and leaves the other; the static veto gives the agreeing half back.
+  MapOptions mo;
+  mo.dynamic_kb = 1.5;
+  mo.veto_min_coverage = 0.3;  // the half that moved lands partly outside the prediction
+  std::vector<double> gamma = {0.9, 0.9, 0.9};
+  EXPECT_TRUE(applyDynamicVeto(a, mo, 0.5, gamma));
+  EXPECT_EQ(gamma, (std::vector<double>{0.9, 0.0, 0.9}));
+  gamma = {0.1, 0.1, 0.1};
+  EXPECT_TRUE(applyStaticVeto(a, mo, 0.5, gamma));
+  EXPECT_EQ(gamma, (std::vector<double>{0.5, 0.1, 0.1}));
   EXPECT_EQ(a[2].pixels, 0);
   EXPECT_EQ(a[2].coverage, 0.0);
+}
+
+TEST(SurfelMap, TheVetoesNeedCoverageAndTheDynamicOneAFloorAndAWeight) {
+  MapOptions o;
+  SegmentAgreement calm, off, uncovered;
+  calm.pixels = off.pixels = uncovered.pixels = 1000;
+  calm.coverage = off.coverage = 0.9;
+  uncovered.coverage = 0.5;  // below veto_min_coverage 0.7
+  calm.inliers = 0.95;
+  off.inliers = 0.1;
+  uncovered.inliers = 1.0;
+  calm.mean_sigmas = 0.5;
+  off.mean_sigmas = 1.8;
+  uncovered.mean_sigmas = 1.0;
+  const std::vector<SegmentAgreement> a = {calm, off, uncovered};
+  std::vector<double> gamma = {1.0, 1.0, 1.0};
+  EXPECT_FALSE(applyDynamicVeto(a, o, 0.5, gamma));  // dynamic_kb 0: off
+  o.dynamic_kb = 1.5;
+  // 1.8 sigma is above 1.5 x the mean over every covered pixel (1.5 x 2570 / 2300 = 1.68), the
+  // uncovered segment's included, but below the 2-sigma floor.
+  EXPECT_FALSE(applyDynamicVeto(a, o, 0.5, gamma));
+  o.dynamic_min_sigmas = 1.0;
+  EXPECT_TRUE(applyDynamicVeto(a, o, 0.5, gamma));
+  EXPECT_EQ(gamma, (std::vector<double>{1.0, 0.0, 1.0}));  // the uncovered one is not judged
+  gamma = {0.2, 0.2, 0.2};
+  EXPECT_TRUE(applyStaticVeto(a, o, 0.5, gamma));
+  EXPECT_EQ(gamma, (std::vector<double>{0.5, 0.2, 0.2}));
+}
+
+TEST(SurfelMap, AYoungMapRendersOnlyBelowTheStableConfidence) {
+  // One fused view: nothing is stable yet (default: ~9 observations), every surfel has the
+  // confidence of one observation (at most 1).
+  SurfelMap m{MapOptions{}};
+  const track::PyramidLevel& L = views().pyramids[0].level(0);
+  m.fuse(L, views().poses[0], ones(L), 0);
+  EXPECT_EQ(m.render(views().poses[0], L.K).valid, 0);
+  const Prediction young = m.render(views().poses[0], L.K, 0.0);
+  EXPECT_GT(young.valid, static_cast<int>(0.8 * L.valid));
+  EXPECT_EQ(m.render(views().poses[0], L.K, 1.5).valid, 0);
 }
 
 TEST(SurfelMap, ABoxThatLeavesIsRemovedByFreeSpace) {
