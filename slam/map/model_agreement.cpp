@@ -17,6 +17,7 @@ std::vector<SegmentAgreement> segmentAgreement(const track::PyramidLevel& model,
   track::Residuals r;
   track::computeResiduals(px, model, T_prev_cur, o, r);
   std::vector<int> covered(out.size(), 0), inlier(out.size(), 0);
+  std::vector<double> abs_sum(out.size(), 0.0);
   for (int k = 0; k < px.size(); ++k) {
     const int s = px.segment[static_cast<size_t>(k)];
     if (s < 0 || s >= segments) continue;
@@ -28,13 +29,13 @@ std::vector<SegmentAgreement> segmentAgreement(const track::PyramidLevel& model,
     // In units of the depth noise: the residual's weight without its temporal part.
     const double a = std::abs(g * px.evidence_D[static_cast<size_t>(k)]);
     if (a < gate_sigmas) ++inlier[i];
-    out[i].mean_sigmas += a;
+    abs_sum[i] += a;
   }
   for (size_t i = 0; i < out.size(); ++i) {
     if (out[i].pixels > 0) out[i].coverage = static_cast<double>(covered[i]) / out[i].pixels;
     if (covered[i] > 0) {
       out[i].inliers = static_cast<double>(inlier[i]) / covered[i];
-      out[i].mean_sigmas /= covered[i];
+      out[i].mean_sigmas = abs_sum[i] / covered[i];
     }
   }
   return out;
@@ -42,6 +43,7 @@ std::vector<SegmentAgreement> segmentAgreement(const track::PyramidLevel& model,
 
 bool applyStaticVeto(const std::vector<SegmentAgreement>& agree, const MapOptions& o, double thr,
                      std::vector<double>& gamma) {
+  if (!o.static_veto) return false;
   bool changed = false;
   for (std::size_t i = 0; i < gamma.size() && i < agree.size(); ++i) {
     if (gamma[i] < thr && agree[i].coverage >= o.veto_min_coverage &&

@@ -32,7 +32,8 @@ std::vector<SegmentAgreement> segmentAgreement(const track::PyramidLevel& model,
 
 /// MapOptions::static_veto: gamma := thr for the segments with gamma < thr of which at least
 /// veto_min_coverage land on the prediction and at least veto_min_inliers of those agree with
-/// it. True when a gamma changed. `agree` and `gamma` are indexed by segment.
+/// it. True when a gamma changed. `agree` and `gamma` are indexed by segment. Does nothing
+/// with static_veto off.
 bool applyStaticVeto(const std::vector<SegmentAgreement>& agree, const MapOptions& o, double thr,
                      std::vector<double>& gamma);
 

@@ -578,24 +578,20 @@ FrameResult System::track(const FrameInput& in) {
         r.map_refined = rr.applied;
         if ((options_.map.static_veto || options_.map.dynamic_kb > 0) && rr.applied &&
             options_.track.estimate_gamma) {
-          std::vector<map::SegmentAgreement> agree;
+          // The labels are judged against the refinement's prediction, or against their own
+          // young map (veto_confidence).
+          track::PyramidLevel young;
           if (options_.map.veto_confidence >= 0) {
             const map::Prediction vp =
                 s.map->render(s.reference_pose, L0.K, options_.map.veto_confidence);
-            const track::PyramidLevel vm =
-                track::buildLevel(vp.grey, vp.depth, L0.K, options_.track);
-            agree = map::segmentAgreement(vm, L0, lab, nseg, T, options_.map.veto_sigmas,
-                                          options_.track);
-          } else {
-            agree = map::segmentAgreement(model, L0, lab, nseg, T, options_.map.veto_sigmas,
-                                          options_.track);
+            young = track::buildLevel(vp.grey, vp.depth, L0.K, options_.track);
           }
-          bool changed = false;
-          if (options_.map.dynamic_kb > 0)
-            changed = map::applyDynamicVeto(agree, options_.map, thr, gamma) || changed;
-          if (options_.map.static_veto)
-            changed = map::applyStaticVeto(agree, options_.map, thr, gamma) || changed;
-          if (changed) {
+          const std::vector<map::SegmentAgreement> agree =
+              map::segmentAgreement(young.depth.empty() ? model : young, L0, lab, nseg, T,
+                                    options_.map.veto_sigmas, options_.track);
+          const bool to_dynamic = map::applyDynamicVeto(agree, options_.map, thr, gamma);
+          const bool to_static = map::applyStaticVeto(agree, options_.map, thr, gamma);
+          if (to_dynamic || to_static) {
             perPixel(weight, static_labels);
             r.static_share = staticShare(lab, L0.depth, gamma, thr);
           }

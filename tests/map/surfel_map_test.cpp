@@ -228,6 +228,7 @@ TEST(SurfelMap, SegmentsThatMovedSinceTheyWereFusedNoLongerAgreeWithTheMap) {
   // static labelling and leaves the other; the static veto gives the agreeing half back.
   MapOptions mo;
   mo.dynamic_kb = 1.5;
+  mo.static_veto = true;
   mo.veto_min_coverage = 0.3;  // the half that moved lands partly outside the prediction
   std::vector<double> gamma = {0.9, 0.9, 0.9};
   EXPECT_TRUE(applyDynamicVeto(a, mo, 0.5, gamma));
@@ -262,6 +263,8 @@ TEST(SurfelMap, TheVetoesNeedCoverageAndTheDynamicOneAFloorAndAWeight) {
   EXPECT_TRUE(applyDynamicVeto(a, o, 0.5, gamma));
   EXPECT_EQ(gamma, (std::vector<double>{1.0, 0.0, 1.0}));  // the uncovered one is not judged
   gamma = {0.2, 0.2, 0.2};
+  EXPECT_FALSE(applyStaticVeto(a, o, 0.5, gamma));  // static_veto off
+  o.static_veto = true;
   EXPECT_TRUE(applyStaticVeto(a, o, 0.5, gamma));
   EXPECT_EQ(gamma, (std::vector<double>{0.5, 0.2, 0.2}));
 }
