@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -40,6 +41,7 @@ struct SegmentArgs {
   bool no_overlay = false;
   bool no_motion = false;
   bool evaluate = false;
+  bool segments = false;
 };
 
 nlohmann::ordered_json vec(const core::Vec3& v) { return {v.x(), v.y(), v.z()}; }
@@ -184,6 +186,22 @@ void writePng(const std::string& path, const cv::Mat& image) {
   core::writeFileAtomically(path, std::string(buf.begin(), buf.end()));
 }
 
+// i(p) as a 16-bit PNG: METHOD.md's 1-based segment index (1..P planes, P+1..P+S super-pixels),
+// 0 = no valid depth. A frame with more than 65535 segments cannot be written losslessly.
+cv::Mat segmentIndexImage(const segment::FrameSegmentation& s, const std::string& path) {
+  if (s.numSegments() > 65535) {
+    throw core::InputError(path,
+                           fmt::format("{} segments do not fit a 16-bit PNG", s.numSegments()));
+  }
+  cv::Mat out(s.segment_labels.size(), CV_16UC1);
+  for (int v = 0; v < out.rows; ++v) {
+    const int* in = s.segment_labels.ptr<int>(v);
+    auto* o = out.ptr<std::uint16_t>(v);
+    for (int u = 0; u < out.cols; ++u) o[u] = static_cast<std::uint16_t>(in[u] + 1);
+  }
+  return out;
+}
+
 void runSegment(const SegmentArgs& a) {
   datasets::TumSequenceOptions so;
   so.depth_scale = a.depth_scale;
@@ -292,6 +310,7 @@ void runSegment(const SegmentArgs& a) {
       eval_frames.push_back(ej);
     }
     writeJson(stem + ".json", fj);
+    if (a.segments) writePng(stem + "-segments.png", segmentIndexImage(s, stem + "-segments.png"));
     if (!a.no_overlay) {
       writePng(stem + ".png", with_motion
                                   ? segment::renderSegmentationOverlay(
@@ -358,6 +377,9 @@ void registerSegmentCommand(CLI::App& app) {
   c->add_option("--depth-scale", args->depth_scale,
                 "raw depth units per metre (default: 1000 if camera-intrinsics.txt, else 5000)");
   c->add_flag("--no-overlay", args->no_overlay, "write the JSON files only");
+  c->add_flag("--segments", args->segments,
+              "also write NNNNNN-segments.png: i(p) as 16-bit, 1..P planes (largest first, the "
+              "JSON's order), P+1..P+S super-pixels, 0 no valid depth");
   c->add_flag("--no-motion", args->no_motion,
               "stage 1 only (no ORB, plane association, rigid bodies)");
   c->add_flag("--evaluate", args->evaluate,

@@ -15,6 +15,31 @@ constexpr float kNone = -1.0f;  // a candidate that failed a test
 
 }  // namespace
 
+int creaseWinner(const RegionPlane& a, const RegionPlane& b, const cv::Vec3f& centroid_a,
+                 const cv::Vec3f& centroid_b, const cv::Vec3f& x, float max_cos) {
+  const float cos_ab = a.nx * b.nx + a.ny * b.ny + a.nz * b.nz;
+  if (std::abs(cos_ab) > max_cos) return -1;  // nearly parallel: no crease to speak of
+  // Signed offset of each region's centroid from the other's plane (normals toward the camera):
+  // both on the camera's side = a concave crease (a desk's foot on the floor, a room corner),
+  // both behind = a convex one (two faces of a box). Mixed: an occlusion, not a crease.
+  auto side = [](const RegionPlane& pl, const cv::Vec3f& c) {
+    return pl.nx * c[0] + pl.ny * c[1] + pl.nz * c[2] + pl.d;
+  };
+  const float sa = side(b, centroid_a), sb = side(a, centroid_b);
+  const bool concave = sa > 0.0f && sb > 0.0f, convex = sa < 0.0f && sb < 0.0f;
+  if (!concave && !convex) return -1;
+  // Ray parameters of the two planes along the pixel's ray, in units of its measured point:
+  // t = -d / (n . x). Facing planes give t > 0; one seen edge-on or from behind is not a crease.
+  const float da = a.nx * x[0] + a.ny * x[1] + a.nz * x[2];
+  const float db = b.nx * x[0] + b.ny * x[1] + b.nz * x[2];
+  if (da >= 0.0f || db >= 0.0f) return -1;
+  const float ta = -a.d / da, tb = -b.d / db;
+  // Concave: the free space is the intersection of the two half-spaces, so the ray meets the
+  // nearer plane first; convex: the solid is, so the ray enters it through the farther one.
+  const bool a_first = concave ? ta <= tb : ta >= tb;
+  return a_first ? 0 : 1;
+}
+
 TangentStencil TangentStencil::from(const SegmentOptions& o, int width) {
   return {static_cast<float>(o.refineTangentPxPerMetreFor(width)),
           static_cast<float>(o.discontinuity_alpha), static_cast<float>(o.discontinuity_beta)};
@@ -79,12 +104,21 @@ void refinePlaneLabels(const OrganizedCloud& cloud, const BlockGrid& g,
   out.labels.create(h, w, CV_32SC1);
   out.planes.clear();
   out.planes.reserve(count);
+  // Each region's centroid with its plane: the signed offsets of the other regions' centroids
+  // decide whether two planes meet at a concave or a convex crease (see creaseWinner).
+  std::vector<cv::Vec3f> centroids;
+  centroids.reserve(count);
   for (const PlaneMoments& m : clustering.regions) {
     const PlaneFit f = fitPlane(m);
     out.planes.push_back({static_cast<float>(f.normal.x()), static_cast<float>(f.normal.y()),
                           static_cast<float>(f.normal.z()), static_cast<float>(f.d)});
+    centroids.emplace_back(static_cast<float>(f.centroid.x()), static_cast<float>(f.centroid.y()),
+                           static_cast<float>(f.centroid.z()));
   }
   const std::vector<RegionPlane>& planes = out.planes;
+  const float crease_cos =
+      static_cast<float>(std::cos(o.refine_crease_min_angle_deg * M_PI / 180.0));
+  const bool use_creases = o.refine_crease_min_angle_deg > 0.0;
   const float sin_refine = static_cast<float>(std::sin(o.refine_max_angle_deg * M_PI / 180.0));
   const float sin2_refine = sin_refine * sin_refine;
   const TangentStencil stencil = TangentStencil::from(o, w);
@@ -183,15 +217,45 @@ void refinePlaneLabels(const OrganizedCloud& cloud, const BlockGrid& g,
                 // of the plane. The tangents (computed once, on demand) guard the pixels of
                 // rejected blocks and of other planes' blocks, and an own plane that is only the
                 // second choice, where nothing vouches for them.
+                //
+                // Where the two nearest candidates meet at a crease, distance cannot decide
+                // within ~1 sigma of the edge (a point 1 cm up the foot of a desk is 1 cm from
+                // the floor); the visible one of the two surfaces along the pixel's ray can, so
+                // it is tried first. Nothing is trusted there: a block across a crease passes
+                // the MSE test at range without vouching for either side, and the tangents
+                // then leave the pixels whose stencil straddles the edge to the super-pixels.
+                // (Trusting the crease's choice in its own block: straddling planes on
+                // `sitting` 25 -> 11 instead of 13, but normal errors +0.01-0.06 deg.)
+                int crease_first = -1;
+                if (use_creases && ncl >= 2) {
+                  int a = -1, b = -1;
+                  for (int i = 0; i < nc; ++i) {
+                    if (dist[i] == kNone) continue;
+                    if (a < 0 || dist[i] < dist[a]) {
+                      b = a;
+                      a = i;
+                    } else if (b < 0 || dist[i] < dist[b]) {
+                      b = i;
+                    }
+                  }
+                  const int w_ab =
+                      creaseWinner(planes[cand[a]], planes[cand[b]], centroids[cand[a]],
+                                   centroids[cand[b]], p[u], crease_cos);
+                  if (w_ab >= 0) crease_first = w_ab == 0 ? a : b;
+                }
                 LocalTangents t;
                 bool have_tangents = false;
                 for (int round = 0; round < ncl; ++round) {
                   int best = -1;
-                  for (int i = 0; i < nc; ++i) {
-                    if (dist[i] != kNone && (best < 0 || dist[i] < dist[best])) best = i;
+                  if (round == 0 && crease_first >= 0) {
+                    best = crease_first;
+                  } else {
+                    for (int i = 0; i < nc; ++i) {
+                      if (dist[i] != kNone && (best < 0 || dist[i] < dist[best])) best = i;
+                    }
                   }
                   const RegionPlane& pl = planes[cand[best]];
-                  const bool trusted = round == 0 && cand[best] == k;
+                  const bool trusted = round == 0 && crease_first < 0 && cand[best] == k;
                   if (!trusted && !have_tangents) {
                     t.compute(cloud, u, v, stencil);
                     have_tangents = true;

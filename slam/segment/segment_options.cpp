@@ -93,6 +93,7 @@ const std::map<std::string, Field>& setters() {
       {"refine_sigma", field(&SegmentOptions::refine_sigma)},
       {"refine_eps", field(&SegmentOptions::refine_eps)},
       {"refine_max_angle_deg", field(&SegmentOptions::refine_max_angle_deg)},
+      {"refine_crease_min_angle_deg", field(&SegmentOptions::refine_crease_min_angle_deg)},
       {"plane_fragment_max_pixels", field(&SegmentOptions::plane_fragment_max_pixels)},
       {"refine_tangent_px_per_m", field(&SegmentOptions::refine_tangent_px_per_m)},
       {"superpixel_size", field(&SegmentOptions::superpixel_size)},
@@ -151,6 +152,11 @@ void SegmentOptions::validate() const {
   requireNonNegative(refine_sigma, "refine_sigma");
   requirePositive(refine_eps, "refine_eps");
   requireAngle(refine_max_angle_deg, "refine_max_angle_deg");
+  if (!std::isfinite(refine_crease_min_angle_deg) || refine_crease_min_angle_deg < 0.0 ||
+      refine_crease_min_angle_deg >= 90.0) {
+    throw core::ParameterError(
+        "SegmentOptions.refine_crease_min_angle_deg must be in [0, 90) degrees (0 = off)");
+  }
   if (plane_fragment_max_pixels < 0) {
     throw core::ParameterError("SegmentOptions.plane_fragment_max_pixels must be >= 0");
   }

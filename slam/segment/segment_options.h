@@ -131,6 +131,12 @@ struct SegmentOptions {
   /// ... and if the local pixel normal differs from the plane normal by less than this, degrees
   /// (PEAC's refinement threshold: cos > cos 30 deg). Keeps the foot of a box out of the floor.
   double refine_max_angle_deg = 30.0;
+  /// Two candidate planes whose normals differ by more than this meet at a crease: a pixel
+  /// within the distance test of both goes to the one its ray shows (creaseWinner), not to the
+  /// nearer (within ~1 sigma of the edge, noise decides that). 20 deg: the evaluation's "faces
+  /// that meet at an edge"; stacked faces twisted by a few degrees stay with the distance test.
+  /// 0 = off (PEAC: the nearest).
+  double refine_crease_min_angle_deg = 20.0;
   /// Valid non-plane specks of at most this many pixels at VGA (scaled by image area) that are
   /// enclosed by a single plane join it. 64 px is a quarter of a 16x16 super-pixel cell: smaller
   /// pieces are noise spikes or rims of dropouts, not objects worth a segment of their own.

@@ -127,6 +127,35 @@ TEST(CliSegment, WritesOverlayAndJsonPerFrame) {
   }
 }
 
+TEST(CliSegment, SegmentsImageMatchesTheJson) {
+  // --segments writes i(p) + 1 as a 16-bit PNG: as many pixels of value k + 1 as the JSON's
+  // plane k has, the super-pixels after the planes, 0 exactly where the depth is invalid.
+  const std::string seq = writeSyntheticSequence();
+  const std::string out = tessera::testing::makeTempDir("cli-segment-index");
+  const tessera::testing::CommandResult r =
+      run("segment " + seq + " --out " + out + " --frames 0:1 --no-overlay --no-motion --segments");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const cv::Mat index = cv::imread(out + "/000000-segments.png", cv::IMREAD_UNCHANGED);
+  ASSERT_FALSE(index.empty());
+  ASSERT_EQ(index.type(), CV_16UC1);
+  std::ifstream in(out + "/000000.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  const std::size_t planes = j.at("planes").size(), superpixels = j.at("superpixels").size();
+  ASSERT_GE(planes, 1u);
+  std::vector<int> count(planes + superpixels + 1, 0);
+  for (int v = 0; v < index.rows; ++v) {
+    for (int u = 0; u < index.cols; ++u) {
+      const int k = index.at<std::uint16_t>(v, u);
+      ASSERT_LE(k, static_cast<int>(planes + superpixels));
+      ++count[k];
+    }
+  }
+  for (std::size_t k = 0; k < planes; ++k) {
+    EXPECT_EQ(count[k + 1], j.at("planes")[k].at("pixels").get<int>()) << "plane " << k;
+  }
+  EXPECT_EQ(index.total() - count[0], j.at("valid_pixels").get<std::size_t>());
+}
+
 TEST(CliSegment, FrameRangeAndBadArguments) {
   const std::string seq = writeSyntheticSequence();
   const std::string out = tessera::testing::makeTempDir("cli-segment-range");

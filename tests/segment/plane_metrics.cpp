@@ -83,6 +83,7 @@ PlaneScores scorePlanes(const Rendering& gt, const std::vector<std::pair<int, in
       s.worst_crease_share =
           std::max(s.worst_crease_share,
                    static_cast<double>(std::min(inter[p][f], inter[p][g])) / plane_px[p]);
+      s.crease_pixels += std::min(inter[p][f], inter[p][g]);
       if (inter[p][f] < inter[p][g]) std::swap(f, g);  // f: the plane's face of the two
       int deep = 0;
       for (int v = 0; v < labels.rows; ++v) {

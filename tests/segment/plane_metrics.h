@@ -27,6 +27,9 @@ struct PlaneScores {
   /// Share of a plane's pixels on the second face of a crease (f, g), max over planes and
   /// creases: min(|P n f|, |P n g|) / |P|. Includes the pixels within noise of the edge.
   double worst_crease_share = 0;
+  /// Pixels of planes on the second face of a crease, summed over planes and creases:
+  /// sum of min(|P n f|, |P n g|).
+  int crease_pixels = 0;
   /// The same counting only the pixels on the second face more than `band` px away from the
   /// first (the plane's larger share): a plane that really straddles the edge reaches deep into
   /// the other face, boundary noise does not.

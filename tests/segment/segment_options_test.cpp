@@ -49,6 +49,10 @@ TEST(SegmentOptions, InvalidValuesAreRejectedByName) {
       {"init_depth_far", [](SegmentOptions& o) { o.init_depth_far = 0.1; }},
       {"superpixel_downsample", [](SegmentOptions& o) { o.superpixel_downsample = 20; }},
       {"refine_eps", [](SegmentOptions& o) { o.refine_eps = std::nan(""); }},
+      {"refine_crease_min_angle_deg",
+       [](SegmentOptions& o) { o.refine_crease_min_angle_deg = 90; }},
+      {"refine_crease_min_angle_deg",
+       [](SegmentOptions& o) { o.refine_crease_min_angle_deg = -1; }},
   };
   for (const auto& [field, breakIt] : cases) {
     SegmentOptions o;

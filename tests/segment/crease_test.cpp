@@ -1,0 +1,106 @@
+// The refinement's crease rule: a pixel within the distance test of two planes that meet at an
+// edge goes to the surface its ray shows (concave: the plane met first; convex: the one met
+// last), decided by geometry instead of by which plane the noisy depth happens to be nearer.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "slam/segment/plane_extractor.h"
+#include "slam/segment/plane_refinement.h"
+#include "tests/segment/plane_metrics.h"
+#include "tests/segment/synthetic_scene.h"
+
+namespace tessera::segment {
+namespace {
+
+constexpr float kCos20 = 0.9396926f;
+
+// Camera frame: x right, y down, z forward; normals toward the camera (the origin).
+RegionPlane floorAt(float height) { return {0.0f, -1.0f, 0.0f, height}; }  // y = height
+RegionPlane wallAt(float z) { return {0.0f, 0.0f, -1.0f, z}; }             // z = const
+
+TEST(CreaseWinner, ConcaveCreaseShowsThePlaneTheRayMeetsFirst) {
+  // A desk front (z = 2) standing on the floor (y = 1, i.e. 1 m below the camera).
+  const RegionPlane floor = floorAt(1.0f), desk = wallAt(2.0f);
+  const cv::Vec3f floor_c(0.0f, 1.0f, 1.5f), desk_c(0.0f, 0.7f, 2.0f);
+  // A point 3 mm up the desk's foot, measured 8 mm short (noise along the ray): it is nearer the
+  // floor plane (7 mm) than the desk (8 mm), but its ray meets the desk first.
+  const cv::Vec3f on_desk = cv::Vec3f(0.1f, 0.997f, 2.0f) * 0.996f;
+  ASSERT_LT(
+      std::abs(floor.nx * on_desk[0] + floor.ny * on_desk[1] + floor.nz * on_desk[2] + floor.d),
+      std::abs(desk.nx * on_desk[0] + desk.ny * on_desk[1] + desk.nz * on_desk[2] + desk.d));
+  EXPECT_EQ(creaseWinner(floor, desk, floor_c, desk_c, on_desk, kCos20), 1);
+  EXPECT_EQ(creaseWinner(desk, floor, desk_c, floor_c, on_desk, kCos20), 0) << "symmetric";
+  // A floor point 1 cm in front of the desk: the ray meets the floor first.
+  const cv::Vec3f on_floor(0.1f, 1.0f, 1.99f);
+  EXPECT_EQ(creaseWinner(floor, desk, floor_c, desk_c, on_floor, kCos20), 0);
+}
+
+TEST(CreaseWinner, ConvexCreaseShowsThePlaneTheRayMeetsLast) {
+  // A box to the camera's left, x in [-1, -0.3], z in [2, 3]: its front face (z = 2) and its
+  // right side (x = -0.3, seen from the camera at x = 0).
+  const RegionPlane front = wallAt(2.0f);
+  const RegionPlane side{1.0f, 0.0f, 0.0f, 0.3f};
+  const cv::Vec3f front_c(-0.65f, 0.0f, 2.0f), side_c(-0.3f, 0.0f, 2.5f);
+  // Each centroid is behind the other's plane.
+  const cv::Vec3f on_side(-0.3f, 0.0f, 2.01f), on_front(-0.31f, 0.0f, 2.0f);
+  EXPECT_EQ(creaseWinner(front, side, front_c, side_c, on_side, kCos20), 1);
+  EXPECT_EQ(creaseWinner(front, side, front_c, side_c, on_front, kCos20), 0);
+}
+
+TEST(CreaseWinner, UndecidedForParallelPlanesOcclusionsAndPlanesSeenFromBehind) {
+  const RegionPlane a = wallAt(2.0f), b = wallAt(2.01f);
+  const cv::Vec3f x(0.0f, 0.0f, 2.005f);
+  EXPECT_EQ(creaseWinner(a, b, {0, 0, 2.0f}, {0.5f, 0, 2.01f}, x, kCos20), -1) << "parallel";
+  // Twisted by 15 deg: still within the 20 deg of "no crease".
+  const float c = std::cos(0.2618f), s = std::sin(0.2618f);
+  const RegionPlane twisted{s, 0.0f, -c, 2.0f};
+  EXPECT_EQ(creaseWinner(a, twisted, {0, 0, 2.0f}, {0.5f, 0, 2.1f}, x, kCos20), -1);
+  // A wall and the floor where one centroid is in front of the other's plane and the other
+  // behind: an occlusion boundary, not a crease.
+  const RegionPlane floor = floorAt(1.0f), wall = wallAt(2.0f);
+  EXPECT_EQ(creaseWinner(floor, wall, {0, 1.0f, 3.0f}, {0, 0.5f, 2.0f}, {0, 0.99f, 2.0f}, kCos20),
+            -1);
+  // A plane facing away from the ray (n . x >= 0).
+  const RegionPlane away{0.0f, 0.0f, 1.0f, -2.0f};
+  EXPECT_EQ(creaseWinner(floor, away, {0, 1.0f, 1.5f}, {0, 0.5f, 2.0f}, {0, 0.99f, 2.0f}, kCos20),
+            -1);
+}
+
+// On the ray-cast scenes with Kinect-like noise the rule takes pixels off the wrong side of the
+// creases (a room corner, a box on the floor) without losing a face or a normal.
+TEST(CreaseRefinement, FewerPixelsOnTheWrongSideOfCreases) {
+  const core::Intrinsics K;  // VGA
+  int with = 0, without = 0;
+  for (testing::Scene (*make)() : {testing::roomCorner, testing::boxOnFloor}) {
+    for (std::uint32_t seed = 1; seed <= 4; ++seed) {
+      const testing::Scene scene = make();
+      testing::Rendering r = testing::render(scene, K);
+      testing::KinectNoise noise;
+      noise.seed = seed;
+      testing::degrade(r, noise);
+      SegmentOptions on, off;
+      off.refine_crease_min_angle_deg = 0.0;
+      const PlaneExtraction a = extractPlanes(r.depth, K, on);
+      const PlaneExtraction b = extractPlanes(r.depth, K, off);
+      const testing::PlaneScores sa =
+          testing::scorePlanes(r, scene.creases, a.labels, a.planes, 3000);
+      const testing::PlaneScores sb =
+          testing::scorePlanes(r, scene.creases, b.labels, b.planes, 3000);
+      SCOPED_TRACE(scene.name + " seed " + std::to_string(seed) + ": " + sa.describe());
+      EXPECT_GE(sa.recall, sb.recall);
+      EXPECT_GE(sa.precision, 0.95);
+      EXPECT_LT(sa.max_normal_error_deg, 1.5);
+      with += sa.crease_pixels;
+      without += sb.crease_pixels;
+    }
+  }
+  std::printf("pixels on the wrong side of a crease: %d with the rule, %d without\n", with,
+              without);
+  EXPECT_LT(with, 0.85 * without);
+}
+
+}  // namespace
+}  // namespace tessera::segment
