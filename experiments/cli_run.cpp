@@ -212,6 +212,10 @@ void runRun(const RunArgs& a) {
     if (options.map.enabled) {
       per_frame.back()["map_refined"] = r.map_refined;
       per_frame.back()["map_surfels"] = r.map_surfels;
+      per_frame.back()["map_coverage"] = r.map_coverage;
+      per_frame.back()["map_gain"] = r.map_gain;
+      per_frame.back()["map_correction_m"] = r.map_correction_m;
+      per_frame.back()["map_correction_deg"] = r.map_correction_deg;
     }
     if (r.tracked) {
       ++tracked;

@@ -52,6 +52,14 @@ struct MapOptions {
   int refine_iterations = 6;
   /// The refinement's photometric weight as a multiple of stage 5's alpha_I (1 = the same).
   double refine_photometric_scale = 1.0;
+  /// Weight of the frame-to-frame term in the refinement: stage 5's own residuals against the
+  /// previous frame (its gamma weights, at its motion) as a quadratic anchor, their Gauss-Newton
+  /// information times this. The refinement then solves frame-to-model and frame-to-frame
+  /// jointly: each direction of the motion goes to whichever constrains it better, so a model
+  /// that disagrees with the frame in a weakly observed direction (a table seen from above:
+  /// x-translation against yaw; Kinect v1's depth distortion differs between the views a surfel
+  /// was fused from) cannot slide the pose along it. 0 = frame-to-model alone.
+  double refine_frame_weight = 0.0;
   /// The refinement runs only when the prediction covers at least this share of the frame's
   /// static pixels: a young or partial map would pull the pose toward its own few surfels.
   double min_model_coverage = 0.5;

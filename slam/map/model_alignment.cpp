@@ -67,6 +67,29 @@ RefinementResult refineAgainstModel(const RefinementInput& in, const MapOptions&
     Mg.grey_dy = M.grey_dy * g;
     track::computeResiduals(px, Mg, in.initial, o, r);
   }
+  // The frame-to-frame anchor: stage 5's residuals against the previous frame at its motion,
+  // with its gamma, linearised once there (stage 5 converged, so its gradient is ~0 and its
+  // Gauss-Newton information is what each direction of the motion is worth to it).
+  core::Mat6 anchor = core::Mat6::Zero();
+  if (mo.refine_frame_weight > 0.0 && in.frame_reference) {
+    const track::LevelPixels pf =
+        track::collectPixels(*in.frame_reference, C, in.frame_labels, true, o);
+    track::Residuals rf;
+    track::computeResiduals(pf, *in.frame_reference, in.initial, o, rf);
+    double abs_sum = 0, n = 0;
+    for (size_t k = 0; k < rf.geometric.size(); ++k) {
+      for (float a : {rf.photometric[k], rf.geometric[k]}) {
+        if (std::isnan(a)) continue;
+        abs_sum += std::abs(a);
+        n += 1;
+      }
+    }
+    const double cf =
+        std::max(track::kMinCauchyScale, o.cauchy_c_factor * (n > 0 ? abs_sum / n : 0));
+    const track::NormalEquations nf =
+        track::normalEquations(pf, *in.frame_reference, in.initial, cf, in.frame_gamma, o);
+    if (nf.residual_pixels >= 6) anchor = mo.refine_frame_weight * nf.H;
+  }
   const std::vector<double> gamma = {1.0};
   core::SE3 T = in.initial;
   for (int it = 0; it < mo.refine_iterations; ++it) {
@@ -99,6 +122,10 @@ RefinementResult refineAgainstModel(const RefinementInput& in, const MapOptions&
       track::addScaledHuber(T, *in.odometry, o.prior_translation_scale,
                             o.prior_rotation_scale_deg * kDegToRad, o.prior_huber,
                             in.prior_weight * Fhat, H, g);
+    }
+    if (mo.refine_frame_weight > 0.0) {
+      H += anchor;
+      g += anchor * track::twistDifference(T, in.initial);
     }
     for (int i = 0; i < 6; ++i) H(i, i) += 1e-9 * H.trace() / 6.0 + 1e-15;
     const core::Vec6 delta = -Eigen::LDLT<core::Mat6>(H).solve(g);

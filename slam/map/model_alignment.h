@@ -7,6 +7,7 @@
 // good alignment is; only the reference differs (a fused model instead of the last frame).
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "slam/core/se3.h"
 #include "slam/map/map_options.h"
@@ -25,6 +26,11 @@ struct RefinementInput {
   /// (stage 5's TrackResult::prior_weight); nullopt = no H term.
   std::optional<core::SE3> odometry;
   double prior_weight = 0.0;
+  /// MapOptions::refine_frame_weight: the previous frame's finest level, the current frame's
+  /// segment labels at that level (CV_32SC1) and stage 5's gamma per segment; null = no anchor.
+  const track::PyramidLevel* frame_reference = nullptr;
+  cv::Mat frame_labels;
+  std::vector<double> frame_gamma;
 };
 
 struct RefinementResult {

@@ -573,8 +573,20 @@ FrameResult System::track(const FrameInput& in) {
         ri.initial = T;
         ri.odometry = prior_T;
         ri.prior_weight = last_prior_weight;
+        if (options_.map.refine_frame_weight > 0.0) {
+          ri.frame_reference = &s.pyramid_ref->level(0);
+          ri.frame_labels = lab;
+          ri.frame_gamma = gamma;
+        }
         const map::RefinementResult rr = map::refineAgainstModel(ri, options_.map, options_.track);
-        if (rr.applied) T = rr.T_prev_cur;
+        r.map_coverage = rr.coverage;
+        r.map_gain = rr.gain;
+        if (rr.applied) {
+          const core::SE3 d = T.inverse() * rr.T_prev_cur;
+          r.map_correction_m = d.translation().norm();
+          r.map_correction_deg = core::rotationAngle(d.rotation()) * 180.0 / M_PI;
+          T = rr.T_prev_cur;
+        }
         r.map_refined = rr.applied;
         if ((options_.map.static_veto || options_.map.dynamic_kb > 0) && rr.applied &&
             options_.track.estimate_gamma) {

@@ -91,6 +91,12 @@ struct FrameResult {
   /// the map after this frame's fusion.
   bool map_refined = false;
   int map_surfels = 0;
+  /// The refinement's change of stage 5's motion (translation m, rotation deg; 0 when not
+  /// applied), the share of static pixels the prediction covered, and the exposure gain.
+  double map_correction_m = 0.0;
+  double map_correction_deg = 0.0;
+  double map_coverage = 0.0;
+  double map_gain = 1.0;
   StageTimings timings;
 };
 

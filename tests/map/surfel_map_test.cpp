@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <iterator>
 #include <opencv2/core/utility.hpp>
@@ -132,6 +133,49 @@ TEST(SurfelMap, RefinementAgainstThePredictionRecoversTheTrueMotion) {
   EXPECT_NEAR(r.gain, 1.0, 0.01);
   EXPECT_LT(translationError(r.T_prev_cur, truth), 0.001);
   EXPECT_LT(rotationErrorDeg(r.T_prev_cur, truth), 0.05);
+}
+
+TEST(SurfelMap, TheFrameToFrameAnchorHoldsThePoseByItsWeight) {
+  // refine_frame_weight: stage 5's frame-to-frame information anchors the refinement at its
+  // motion. Started 1 cm / 0.5 deg off the truth (as if stage 5 had erred): without the anchor
+  // the map's optimum (the truth), with a huge weight stage 5's motion, with weight 1 (the
+  // previous frame about as informative as the map) in between.
+  const SurfelMap m = fusedMap();
+  const track::PyramidLevel& cur = views().pyramids[5].level(0);
+  const track::PyramidLevel& prev = views().pyramids[4].level(0);
+  const SE3 truth = views().poses[4].inverse() * views().poses[5];
+  const track::TrackOptions o;
+  const Prediction p = m.render(views().poses[4], cur.K);
+  const track::PyramidLevel model = track::buildLevel(p.grey, p.depth, cur.K, o);
+  RefinementInput in;
+  in.model = &model;
+  in.cur = &cur;
+  in.static_labels = cv::Mat(cur.depth.size(), CV_32SC1, cv::Scalar(0));
+  in.initial = SE3::exp((Vec6() << 0.008, -0.005, 0.003, 0.004, -0.006, 0.003).finished()) * truth;
+  in.frame_reference = &prev;
+  in.frame_labels = in.static_labels;
+  in.frame_gamma = {1.0};
+  const double start_error = translationError(in.initial, truth);
+  auto solve = [&](double weight) {
+    MapOptions mo = testOptions();
+    mo.refine_frame_weight = weight;
+    mo.refine_iterations = 20;
+    const RefinementResult r = refineAgainstModel(in, mo, o);
+    EXPECT_TRUE(r.applied) << r.message;
+    return r.T_prev_cur;
+  };
+  const SE3 free = solve(0.0), held = solve(1e6), shared = solve(1.0);
+  EXPECT_LT(translationError(free, truth), 0.001);
+  EXPECT_LT(translationError(held, in.initial), 0.0002);
+  const double e = translationError(shared, truth);
+  std::printf("anchor weight 1: %.2f mm from the truth, start %.2f mm\n", 1000 * e,
+              1000 * start_error);
+  EXPECT_GT(e, 0.2 * start_error);
+  EXPECT_LT(e, 0.9 * start_error);
+  // The option is checked.
+  MapOptions bad;
+  bad.refine_frame_weight = -1.0;
+  EXPECT_THROW(bad.validate(), core::ParameterError);
 }
 
 TEST(SurfelMap, RefinementTakesTheFramesExposureOut) {

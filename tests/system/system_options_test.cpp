@@ -41,7 +41,7 @@ TEST(SystemOptions, NestedSectionsOverrideTheirStages) {
                 "multimotion: {lambda_2: 25, plane: {lambda_h: 1000}, prior: {min_inliers: 8}}\n"
                 "track: {static_threshold: 0.6, pyramid_levels: 4}\n"
                 "opencv: {max_depth: 5.0}\n"
-                "map: {enabled: true, stable_confidence: 2.5}\n"));
+                "map: {enabled: true, stable_confidence: 2.5, refine_frame_weight: 0.5}\n"));
   EXPECT_EQ(o.variant, Variant::kSfLike);
   EXPECT_DOUBLE_EQ(o.min_valid_depth_fraction, 0.1);
   EXPECT_EQ(o.segment.min_plane_pixels, 2000);
@@ -58,6 +58,7 @@ TEST(SystemOptions, NestedSectionsOverrideTheirStages) {
   EXPECT_DOUBLE_EQ(o.opencv.max_depth, 5.0);
   EXPECT_TRUE(o.map.enabled);
   EXPECT_DOUBLE_EQ(o.map.stable_confidence, 2.5);
+  EXPECT_DOUBLE_EQ(o.map.refine_frame_weight, 0.5);
 }
 
 TEST(SystemOptions, ErrorsNameTheKey) {
@@ -73,6 +74,8 @@ TEST(SystemOptions, ErrorsNameTheKey) {
   EXPECT_NE(errorOf("matching: {ratio: abc}\n").find("matching.ratio"), std::string::npos);
   EXPECT_NE(errorOf("map: {enable: true}\n").find("map.enable"), std::string::npos);
   EXPECT_NE(errorOf("map: {refine_iterations: -1}\n").find("MapOptions.refine_iterations"),
+            std::string::npos);
+  EXPECT_NE(errorOf("map: {refine_frame_weight: -1}\n").find("refine_frame_weight"),
             std::string::npos);
   EXPECT_NE(errorOf("min_valid_depth_fraction: 1.5\n").find("min_valid_depth_fraction"),
             std::string::npos);
