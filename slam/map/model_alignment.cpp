@@ -76,16 +76,7 @@ RefinementResult refineAgainstModel(const RefinementInput& in, const MapOptions&
         track::collectPixels(*in.frame_reference, C, in.frame_labels, true, o);
     track::Residuals rf;
     track::computeResiduals(pf, *in.frame_reference, in.initial, o, rf);
-    double abs_sum = 0, n = 0;
-    for (size_t k = 0; k < rf.geometric.size(); ++k) {
-      for (float a : {rf.photometric[k], rf.geometric[k]}) {
-        if (std::isnan(a)) continue;
-        abs_sum += std::abs(a);
-        n += 1;
-      }
-    }
-    const double cf =
-        std::max(track::kMinCauchyScale, o.cauchy_c_factor * (n > 0 ? abs_sum / n : 0));
+    const double cf = track::cauchyScaleOf(rf, o);
     const track::NormalEquations nf =
         track::normalEquations(pf, *in.frame_reference, in.initial, cf, in.frame_gamma, o);
     if (nf.residual_pixels >= 6) anchor = mo.refine_frame_weight * nf.H;
@@ -96,16 +87,7 @@ RefinementResult refineAgainstModel(const RefinementInput& in, const MapOptions&
     // (The first step's residuals at `initial` exist already, from the coverage and gain.)
     if (it > 0) track::computeResiduals(px, Mg, T, o, r);
     // Cauchy scale and the robust mean F^ (H's unit) from the residuals at T, as stage 5.
-    double abs_sum = 0, n = 0;
-    for (size_t k = 0; k < r.geometric.size(); ++k) {
-      for (float a : {r.photometric[k], r.geometric[k]}) {
-        if (std::isnan(a)) continue;
-        abs_sum += std::abs(a);
-        n += 1;
-      }
-    }
-    const double c =
-        std::max(track::kMinCauchyScale, o.cauchy_c_factor * (n > 0 ? abs_sum / n : 0));
+    const double c = track::cauchyScaleOf(r, o);
     double F_sum = 0, F_n = 0;
     for (size_t k = 0; k < r.geometric.size(); ++k) {
       if (std::isnan(r.photometric[k]) && std::isnan(r.geometric[k])) continue;

@@ -244,6 +244,15 @@ std::vector<std::optional<Warp>> segmentWarps(
 
 }  // namespace
 
+double cauchyScaleOf(const Residuals& r, const TrackOptions& o) {
+  double abs_sum = 0, n = 0;
+  for (size_t k = 0; k < r.photometric.size(); ++k) {
+    if (!std::isnan(r.photometric[k])) abs_sum += std::abs(r.photometric[k]), n += 1;
+    if (!std::isnan(r.geometric[k])) abs_sum += std::abs(r.geometric[k]), n += 1;
+  }
+  return std::max(kMinCauchyScale, o.cauchy_c_factor * (n > 0 ? abs_sum / n : 0));
+}
+
 void computeResiduals(const LevelPixels& px, const PyramidLevel& prev, const core::SE3& T,
                       const TrackOptions& o, Residuals& out) {
   const Warp W(T, prev.K, prev.depth.cols, prev.depth.rows);

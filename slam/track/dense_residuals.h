@@ -104,6 +104,10 @@ void forEachStripe(int n, Body body) {
 /// would otherwise give c = 0.
 constexpr double kMinCauchyScale = 1e-3;
 
+/// The Cauchy scale of a set of residuals, StaticFusion's rule: cauchy_c_factor times the mean
+/// |r| over every photometric and geometric residual that exists, at least kMinCauchyScale.
+double cauchyScaleOf(const Residuals& r, const TrackOptions& o);
+
 /// Cauchy F(r) = c^2/2 log(1 + (r/c)^2).
 inline double cauchy(double r, double c) {
   const double q = r / c;

@@ -165,12 +165,7 @@ std::optional<core::SE3> selectInitialMotion(const TrackInput& in,
   if (cand.size() == 1) return std::nullopt;
   Residuals r;
   computeResiduals(px, in.prev->level(l), in.initial, o, r);
-  double abs_sum = 0, n = 0;
-  for (size_t k = 0; k < r.photometric.size(); ++k) {
-    if (!std::isnan(r.photometric[k])) abs_sum += std::abs(r.photometric[k]), n += 1;
-    if (!std::isnan(r.geometric[k])) abs_sum += std::abs(r.geometric[k]), n += 1;
-  }
-  const double c = std::max(kMinCauchyScale, o.cauchy_c_factor * (n > 0 ? abs_sum / n : 0));
+  const double c = cauchyScaleOf(r, o);
   // A residual missing under a candidate (warped out of view, across an occlusion) costs what a
   // residual of 3 c costs, so that losing pixels is not rewarded.
   const double missing = cauchy(3.0 * c, c);

@@ -77,6 +77,17 @@ SurfelMap fusedMap(int frames = 5, const MapOptions& o = testOptions()) {
   return m;
 }
 
+// Every static pixel of `cur` aligned to `model`, from `initial`.
+RefinementInput refinementInput(const track::PyramidLevel& model, const track::PyramidLevel& cur,
+                                const SE3& initial) {
+  RefinementInput in;
+  in.model = &model;
+  in.cur = &cur;
+  in.static_labels = cv::Mat(cur.depth.size(), CV_32SC1, cv::Scalar(0));
+  in.initial = initial;
+  return in;
+}
+
 TEST(SurfelMap, APredictionReproducesTheFramesItWasFusedFrom) {
   const SurfelMap m = fusedMap();
   ASSERT_GT(m.stableCount(), 10000);
@@ -121,12 +132,10 @@ TEST(SurfelMap, RefinementAgainstThePredictionRecoversTheTrueMotion) {
   const Prediction p = m.render(ref_pose, cur.K);
   const track::TrackOptions o;
   const track::PyramidLevel model = track::buildLevel(p.grey, p.depth, cur.K, o);
-  RefinementInput in;
-  in.model = &model;
-  in.cur = &cur;
-  in.static_labels = cv::Mat(cur.depth.size(), CV_32SC1, cv::Scalar(0));
   // Start 1 cm and 0.5 deg off the truth.
-  in.initial = SE3::exp((Vec6() << 0.008, -0.005, 0.003, 0.004, -0.006, 0.003).finished()) * truth;
+  const RefinementInput in = refinementInput(
+      model, cur,
+      SE3::exp((Vec6() << 0.008, -0.005, 0.003, 0.004, -0.006, 0.003).finished()) * truth);
   const RefinementResult r = refineAgainstModel(in, testOptions(), o);
   ASSERT_TRUE(r.applied) << r.message;
   EXPECT_GT(r.coverage, 0.5);
@@ -147,11 +156,9 @@ TEST(SurfelMap, TheFrameToFrameAnchorHoldsThePoseByItsWeight) {
   const track::TrackOptions o;
   const Prediction p = m.render(views().poses[4], cur.K);
   const track::PyramidLevel model = track::buildLevel(p.grey, p.depth, cur.K, o);
-  RefinementInput in;
-  in.model = &model;
-  in.cur = &cur;
-  in.static_labels = cv::Mat(cur.depth.size(), CV_32SC1, cv::Scalar(0));
-  in.initial = SE3::exp((Vec6() << 0.008, -0.005, 0.003, 0.004, -0.006, 0.003).finished()) * truth;
+  RefinementInput in = refinementInput(
+      model, cur,
+      SE3::exp((Vec6() << 0.008, -0.005, 0.003, 0.004, -0.006, 0.003).finished()) * truth);
   in.frame_reference = &prev;
   in.frame_labels = in.static_labels;
   in.frame_gamma = {1.0};
@@ -188,11 +195,9 @@ TEST(SurfelMap, RefinementTakesTheFramesExposureOut) {
   const SE3 truth = views().poses[4].inverse() * views().poses[5];
   const Prediction p = m.render(views().poses[4], L.K);
   const track::PyramidLevel model = track::buildLevel(p.grey, p.depth, L.K, o);
-  RefinementInput in;
-  in.model = &model;
-  in.cur = &cur;
-  in.static_labels = cv::Mat(L.depth.size(), CV_32SC1, cv::Scalar(0));
-  in.initial = SE3::exp((Vec6() << 0.006, 0.004, -0.003, -0.003, 0.004, 0.002).finished()) * truth;
+  const RefinementInput in = refinementInput(
+      model, cur,
+      SE3::exp((Vec6() << 0.006, 0.004, -0.003, -0.003, 0.004, 0.002).finished()) * truth);
   const RefinementResult r = refineAgainstModel(in, testOptions(), o);
   ASSERT_TRUE(r.applied) << r.message;
   EXPECT_NEAR(r.gain, 1.06, 0.01);
