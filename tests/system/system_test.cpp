@@ -169,6 +169,24 @@ TEST(System, TheMapRefinesOnceItCoversTheFrameAndIsTheSameForAnyThreadCount) {
     EXPECT_EQ(one[i].map_surfels, two[i].map_surfels) << i;
   }
   EXPECT_TRUE(std::filesystem::exists(dir + "/map.ply"));
+  // The refinement's corrections are recorded where it applied; the frame-to-frame anchor
+  // (refine_frame_weight) holds the pose nearer stage 5's motion.
+  map::MapOptions anchored = mo;
+  anchored.refine_frame_weight = 1.0;
+  const std::vector<FrameResult> held = runVariant(Variant::kOursPrior, s, 14, {}, &anchored);
+  double free_sum = 0, held_sum = 0;
+  int both = 0;
+  for (std::size_t i = 0; i < one.size(); ++i) {
+    EXPECT_EQ(one[i].map_refined, one[i].map_correction_m > 0.0) << i;
+    EXPECT_TRUE(held[i].pose.matrix().allFinite()) << i;
+    if (one[i].map_refined && held[i].map_refined) {
+      free_sum += one[i].map_correction_m;
+      held_sum += held[i].map_correction_m;
+      ++both;
+    }
+  }
+  ASSERT_GT(both, 0);
+  EXPECT_LT(held_sum, free_sum);
   // Without the map nothing is written and nothing is refined.
   const std::vector<FrameResult> off =
       runVariant(Variant::kOursPrior, s, 3, {}, nullptr, dir + "/none.ply");
