@@ -11,14 +11,15 @@ namespace tessera::segment {
 
 namespace {
 
-constexpr float kNone = -1.0f;  // a candidate that failed a test
+constexpr float kNone = -1.0f;     // a candidate that failed a test
+constexpr int kMaxCandidates = 9;  // the regions of a 3x3 block neighbourhood
 
 }  // namespace
 
-int creaseWinner(const RegionPlane& a, const RegionPlane& b, const cv::Vec3f& centroid_a,
-                 const cv::Vec3f& centroid_b, const cv::Vec3f& x, float max_cos) {
+Crease creaseBetween(const RegionPlane& a, const RegionPlane& b, const cv::Vec3f& centroid_a,
+                     const cv::Vec3f& centroid_b, float max_cos) {
   const float cos_ab = a.nx * b.nx + a.ny * b.ny + a.nz * b.nz;
-  if (std::abs(cos_ab) > max_cos) return -1;  // nearly parallel: no crease to speak of
+  if (std::abs(cos_ab) > max_cos) return Crease::kNone;  // nearly parallel: no crease
   // Signed offset of each region's centroid from the other's plane (normals toward the camera):
   // both on the camera's side = a concave crease (a desk's foot on the floor, a room corner),
   // both behind = a convex one (two faces of a box). Mixed: an occlusion, not a crease.
@@ -26,8 +27,13 @@ int creaseWinner(const RegionPlane& a, const RegionPlane& b, const cv::Vec3f& ce
     return pl.nx * c[0] + pl.ny * c[1] + pl.nz * c[2] + pl.d;
   };
   const float sa = side(b, centroid_a), sb = side(a, centroid_b);
-  const bool concave = sa > 0.0f && sb > 0.0f, convex = sa < 0.0f && sb < 0.0f;
-  if (!concave && !convex) return -1;
+  if (sa > 0.0f && sb > 0.0f) return Crease::kConcave;
+  if (sa < 0.0f && sb < 0.0f) return Crease::kConvex;
+  return Crease::kNone;
+}
+
+int visibleAtCrease(const RegionPlane& a, const RegionPlane& b, Crease kind, const cv::Vec3f& x) {
+  if (kind == Crease::kNone) return -1;
   // Ray parameters of the two planes along the pixel's ray, in units of its measured point:
   // t = -d / (n . x). Facing planes give t > 0; one seen edge-on or from behind is not a crease.
   const float da = a.nx * x[0] + a.ny * x[1] + a.nz * x[2];
@@ -36,7 +42,7 @@ int creaseWinner(const RegionPlane& a, const RegionPlane& b, const cv::Vec3f& ce
   const float ta = -a.d / da, tb = -b.d / db;
   // Concave: the free space is the intersection of the two half-spaces, so the ray meets the
   // nearer plane first; convex: the solid is, so the ray enters it through the farther one.
-  const bool a_first = concave ? ta <= tb : ta >= tb;
+  const bool a_first = kind == Crease::kConcave ? ta <= tb : ta >= tb;
   return a_first ? 0 : 1;
 }
 
@@ -105,7 +111,7 @@ void refinePlaneLabels(const OrganizedCloud& cloud, const BlockGrid& g,
   out.planes.clear();
   out.planes.reserve(count);
   // Each region's centroid with its plane: the signed offsets of the other regions' centroids
-  // decide whether two planes meet at a concave or a convex crease (see creaseWinner).
+  // decide whether two planes meet at a concave or a convex crease (see creaseBetween).
   std::vector<cv::Vec3f> centroids;
   centroids.reserve(count);
   for (const PlaneMoments& m : clustering.regions) {
@@ -159,7 +165,7 @@ void refinePlaneLabels(const OrganizedCloud& cloud, const BlockGrid& g,
             }
             for (int v = v0; v < v1; ++v) std::fill_n(out.labels.ptr<int>(v) + u0, u1 - u0, -1);
             // Candidate planes: those of the 3x3 block neighbourhood, in ascending order.
-            std::array<int, 9> cand;
+            std::array<int, kMaxCandidates> cand;
             int nc = 0;
             for (int dy = -1; dy <= 1; ++dy) {
               for (int dx = -1; dx <= 1; ++dx) {
@@ -174,6 +180,19 @@ void refinePlaneLabels(const OrganizedCloud& cloud, const BlockGrid& g,
             std::sort(cand.begin(), cand.begin() + nc);
             const float sigma = static_cast<float>(o.refine_sigma);
             const float eps = static_cast<float>(o.refine_eps);
+            // Which candidate pairs meet at a crease: a property of the pair, so once per block.
+            std::array<Crease, kMaxCandidates * kMaxCandidates> crease;
+            if (use_creases && nc >= 2) {
+              for (int i = 0; i < nc; ++i) {
+                for (int j = i + 1; j < nc; ++j) {
+                  const Crease c =
+                      creaseBetween(planes[cand[i]], planes[cand[j]], centroids[cand[i]],
+                                    centroids[cand[j]], crease_cos);
+                  crease[static_cast<size_t>(i * kMaxCandidates + j)] =
+                      crease[static_cast<size_t>(j * kMaxCandidates + i)] = c;
+                }
+              }
+            }
             if (nc == 1 && cand[0] == k) {
               // Fast path, the common boundary block: its own plane is the only candidate, so
               // the distance test decides alone (see the trusted case below).
@@ -199,7 +218,7 @@ void refinePlaneLabels(const OrganizedCloud& cloud, const BlockGrid& g,
                 if (z <= 0.0f) continue;
                 const float tol = sigma * z * z + eps;
                 // Distances to the candidates; those beyond the tolerance are out.
-                float dist[9];
+                float dist[kMaxCandidates];
                 int ncl = 0;
                 for (int i = 0; i < nc; ++i) {
                   const RegionPlane& pl = planes[cand[i]];
@@ -239,8 +258,8 @@ void refinePlaneLabels(const OrganizedCloud& cloud, const BlockGrid& g,
                     }
                   }
                   const int w_ab =
-                      creaseWinner(planes[cand[a]], planes[cand[b]], centroids[cand[a]],
-                                   centroids[cand[b]], p[u], crease_cos);
+                      visibleAtCrease(planes[cand[a]], planes[cand[b]],
+                                      crease[static_cast<size_t>(a * kMaxCandidates + b)], p[u]);
                   if (w_ab >= 0) crease_first = w_ab == 0 ? a : b;
                 }
                 LocalTangents t;

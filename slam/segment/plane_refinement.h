@@ -53,18 +53,24 @@ std::vector<Plane> finalizePlanes(RefinedLabels& refined, int min_pixels, bool p
 /// labels (CV_32SC1) >= 0 become remap[label] (-1 drops the pixel from the planes); row-parallel.
 void remapPlaneLabels(cv::Mat& labels, const std::vector<int>& remap, bool parallel);
 
+/// How two candidate planes meet (SegmentOptions::refine_crease_min_angle_deg): kNone when
+/// their normals are within acos(max_cos) of each other or the centroids (each region's, m) say
+/// occlusion; concave when each centroid is on the camera's side of the other's plane, convex
+/// when both are behind.
+enum class Crease : std::uint8_t { kNone, kConcave, kConvex };
+Crease creaseBetween(const RegionPlane& a, const RegionPlane& b, const cv::Vec3f& centroid_a,
+                     const cv::Vec3f& centroid_b, float max_cos);
+
+/// Which of the two planes of a crease the pixel with measured point x shows: 0 = a, 1 = b,
+/// -1 = undecided (no crease, or a plane not facing the ray). Decided by the ray, not by the
+/// noisy depth: a concave crease shows the plane the ray meets first, a convex one the plane it
+/// meets last.
+int visibleAtCrease(const RegionPlane& a, const RegionPlane& b, Crease kind, const cv::Vec3f& x);
+
 /// The surface tangents at a pixel along its image row and column: central differences r px
 /// apart, r = px_per_metre * z clamped to [1, 16]. A pixel is consistent with a plane when each
 /// available tangent is within the refinement angle of the plane: no square root, no normalised
 /// cross product, and a tangent across a depth jump or an invalid pixel is simply not used.
-/// Which of two candidate planes a pixel near their crease shows: 0 = a, 1 = b, -1 = undecided
-/// (normals within acos(max_cos) of each other, or the centroids say occlusion rather than a
-/// crease, or a plane not facing the ray). Decided by the ray, not by the noisy depth: along the
-/// ray through the measured point x, a concave crease shows the plane the ray meets first, a
-/// convex one the plane it meets last. The centroids (each region's, m) tell the two apart.
-int creaseWinner(const RegionPlane& a, const RegionPlane& b, const cv::Vec3f& centroid_a,
-                 const cv::Vec3f& centroid_b, const cv::Vec3f& x, float max_cos);
-
 /// Parameters of LocalTangents, converted once per frame.
 struct TangentStencil {
   float px_per_metre;  ///< stencil half-width per metre of depth, px

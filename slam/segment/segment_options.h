@@ -132,7 +132,7 @@ struct SegmentOptions {
   /// (PEAC's refinement threshold: cos > cos 30 deg). Keeps the foot of a box out of the floor.
   double refine_max_angle_deg = 30.0;
   /// Two candidate planes whose normals differ by more than this meet at a crease: a pixel
-  /// within the distance test of both goes to the one its ray shows (creaseWinner), not to the
+  /// within the distance test of both goes to the one its ray shows (visibleAtCrease), not to the
   /// nearer (within ~1 sigma of the edge, noise decides that). 20 deg: the evaluation's "faces
   /// that meet at an edge"; stacked faces twisted by a few degrees stay with the distance test.
   /// 0 = off (PEAC: the nearest).

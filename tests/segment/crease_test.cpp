@@ -21,10 +21,17 @@ constexpr float kCos20 = 0.9396926f;
 RegionPlane floorAt(float height) { return {0.0f, -1.0f, 0.0f, height}; }  // y = height
 RegionPlane wallAt(float z) { return {0.0f, 0.0f, -1.0f, z}; }             // z = const
 
+// The refinement's two steps: the pair's kind (once per block), then the pixel's ray.
+int creaseWinner(const RegionPlane& a, const RegionPlane& b, const cv::Vec3f& centroid_a,
+                 const cv::Vec3f& centroid_b, const cv::Vec3f& x, float max_cos) {
+  return visibleAtCrease(a, b, creaseBetween(a, b, centroid_a, centroid_b, max_cos), x);
+}
+
 TEST(CreaseWinner, ConcaveCreaseShowsThePlaneTheRayMeetsFirst) {
   // A desk front (z = 2) standing on the floor (y = 1, i.e. 1 m below the camera).
   const RegionPlane floor = floorAt(1.0f), desk = wallAt(2.0f);
   const cv::Vec3f floor_c(0.0f, 1.0f, 1.5f), desk_c(0.0f, 0.7f, 2.0f);
+  EXPECT_EQ(creaseBetween(floor, desk, floor_c, desk_c, kCos20), Crease::kConcave);
   // A point 3 mm up the desk's foot, measured 8 mm short (noise along the ray): it is nearer the
   // floor plane (7 mm) than the desk (8 mm), but its ray meets the desk first.
   const cv::Vec3f on_desk = cv::Vec3f(0.1f, 0.997f, 2.0f) * 0.996f;
@@ -44,6 +51,7 @@ TEST(CreaseWinner, ConvexCreaseShowsThePlaneTheRayMeetsLast) {
   const RegionPlane front = wallAt(2.0f);
   const RegionPlane side{1.0f, 0.0f, 0.0f, 0.3f};
   const cv::Vec3f front_c(-0.65f, 0.0f, 2.0f), side_c(-0.3f, 0.0f, 2.5f);
+  EXPECT_EQ(creaseBetween(front, side, front_c, side_c, kCos20), Crease::kConvex);
   // Each centroid is behind the other's plane.
   const cv::Vec3f on_side(-0.3f, 0.0f, 2.01f), on_front(-0.31f, 0.0f, 2.0f);
   EXPECT_EQ(creaseWinner(front, side, front_c, side_c, on_side, kCos20), 1);
@@ -54,6 +62,7 @@ TEST(CreaseWinner, UndecidedForParallelPlanesOcclusionsAndPlanesSeenFromBehind) 
   const RegionPlane a = wallAt(2.0f), b = wallAt(2.01f);
   const cv::Vec3f x(0.0f, 0.0f, 2.005f);
   EXPECT_EQ(creaseWinner(a, b, {0, 0, 2.0f}, {0.5f, 0, 2.01f}, x, kCos20), -1) << "parallel";
+  EXPECT_EQ(creaseBetween(a, b, {0, 0, 2.0f}, {0.5f, 0, 2.01f}, kCos20), Crease::kNone);
   // Twisted by 15 deg: still within the 20 deg of "no crease".
   const float c = std::cos(0.2618f), s = std::sin(0.2618f);
   const RegionPlane twisted{s, 0.0f, -c, 2.0f};
@@ -63,6 +72,7 @@ TEST(CreaseWinner, UndecidedForParallelPlanesOcclusionsAndPlanesSeenFromBehind) 
   const RegionPlane floor = floorAt(1.0f), wall = wallAt(2.0f);
   EXPECT_EQ(creaseWinner(floor, wall, {0, 1.0f, 3.0f}, {0, 0.5f, 2.0f}, {0, 0.99f, 2.0f}, kCos20),
             -1);
+  EXPECT_EQ(creaseBetween(floor, wall, {0, 1.0f, 3.0f}, {0, 0.5f, 2.0f}, kCos20), Crease::kNone);
   // A plane facing away from the ray (n . x >= 0).
   const RegionPlane away{0.0f, 0.0f, 1.0f, -2.0f};
   EXPECT_EQ(creaseWinner(floor, away, {0, 1.0f, 1.5f}, {0, 0.5f, 2.0f}, {0, 0.99f, 2.0f}, kCos20),
