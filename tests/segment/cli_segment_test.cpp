@@ -153,6 +153,10 @@ TEST(CliSegment, SegmentsImageMatchesTheJson) {
   for (std::size_t k = 0; k < planes; ++k) {
     EXPECT_EQ(count[k + 1], j.at("planes")[k].at("pixels").get<int>()) << "plane " << k;
   }
+  for (std::size_t i = 0; i < superpixels; ++i) {
+    EXPECT_EQ(count[planes + i + 1], j.at("superpixels")[i].at("pixels").get<int>())
+        << "super-pixel " << i;
+  }
   EXPECT_EQ(index.total() - count[0], j.at("valid_pixels").get<std::size_t>());
 }
 
