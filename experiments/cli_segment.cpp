@@ -261,6 +261,7 @@ void runSegment(const SegmentArgs& a) {
   std::unique_ptr<track::FramePyramid> pyramid_prev;
   core::SE3 velocity;
   std::vector<std::optional<core::SE3>> dense_prev;  // the previous pair's dense motions
+  motion::RelativeMotionHistory history_prev;        // stage 4's pairwise history (history_decay)
   for (std::size_t i = first; i < last; ++i) {
     const datasets::TumFrame f = seq.loadFrame(i);
     try {
@@ -285,7 +286,8 @@ void runSegment(const SegmentArgs& a) {
         const system::DenseEvidence dense{pyramid_prev.get(), pyramid.get(), velocity,
                                           &track_options, &dense_prev};
         mm = system::segmentMultimotionWithDense(s_prev, s, f_prev, f_cur, matches, *assoc,
-                                                 mm_options, std::nullopt, &dense);
+                                                 mm_options, std::nullopt, &dense, &history_prev);
+        history_prev = mm->history;
         velocity = mm->bodies.empty() ? core::SE3() : mm->bodies[0].prior.T;
         if (mm_options.plane.dense_previous_start) dense_prev = system::denseMotions(*mm);
       }

@@ -31,6 +31,20 @@ struct FeatureOptions {
   /// static share unchanged (0.49 -> 0.50 on kitchen). Replacing the depth by the plane's
   /// (instead of dropping) gave kitchen 4.85 but overtake 7.09. Off until a wider sweep decides.
   double plane_depth_gate = 0.0;
+  /// Depth of a keypoint on a plane from two measurements: its depth sample and the plane's
+  /// depth along its (sub-pixel) ray, the latter with standard deviation plane_depth_sigma x z
+  /// (a plane fitted to thousands of pixels is far more precise than one sample at 2-4 m, but
+  /// real planes are not flat to the sensor and their fits change with their extent: 1.7 mm
+  /// median across frames on 7-Scenes for stable extents, docs/motion.md). Fused by inverse
+  /// variance, and the point's covariance follows (pixel noise then moves the point along the
+  /// plane, not along the ray). A sample farther than 3 combined sigmas from the plane is kept
+  /// as it is (a corner off the plane). 0 = off (the sample alone). Measured in session 14
+  /// with 0.002 (docs/motion.md): stage 4's bodies get about twice as accurate (static body
+  /// median 3.6 -> 1.9 mm on long-loop, 4.2 -> 3.8 mm on 7-Scenes kitchen; moving bodies on
+  /// transfer 94 -> 34 mm), but `tessera run` loses (ATE geometric mean 1.10 synthetic, 1.08
+  /// real-based; static 1.37 -> 2.42 cm): stage 5 weighs the bodies by their covariance, and
+  /// tighter bodies pull the camera harder toward their remaining, frame-correlated errors.
+  double plane_depth_sigma = 0.0;
 
   /// Throws core::ParameterError naming the invalid field.
   void validate() const;

@@ -19,9 +19,29 @@ namespace {
 // MultimotionOptions::merge_disconnected: greedy, lowest group f first, until no pair of bodies
 // with measured planes passes the group test. Bodies are then re-ordered by their smallest
 // plane index (the grouping's convention). Deterministic (ties: lower body indices).
+// The history's say on two groups of measured planes: the statistic of their anchors, the plane
+// of each group whose own motion fixes translation best (largest trace of the translation block
+// of its information; ties: lower index). One pair per test, so a union of two large groups is
+// not refused by the largest of many chi-square draws; 0 without a history.
+double groupHistory(const std::vector<int>& a, const std::vector<int>& b,
+                    const std::vector<PlaneMotion>& motions, const RelativeMotionHistory* h) {
+  if (!h || h->planes() == 0 || a.empty() || b.empty()) return 0.0;
+  auto anchor = [&](const std::vector<int>& planes) {
+    int best = planes.front();
+    for (int i : planes) {
+      if (motions[i].own_information.topLeftCorner<3, 3>().trace() >
+          motions[best].own_information.topLeftCorner<3, 3>().trace()) {
+        best = i;
+      }
+    }
+    return best;
+  };
+  return h->statistic(anchor(a), anchor(b));
+}
+
 void mergeDisconnectedBodies(PlaneGrouping& g, const std::vector<PlaneObservation>& obs,
-                             const std::vector<PlaneMotion>& motions,
-                             const MultimotionOptions& opt) {
+                             const std::vector<PlaneMotion>& motions, const MultimotionOptions& opt,
+                             const RelativeMotionHistory* history) {
   auto measuredOf = [&](const std::vector<int>& planes) {
     std::vector<int> m;
     for (int i : planes) {
@@ -60,7 +80,9 @@ void mergeDisconnectedBodies(PlaneGrouping& g, const std::vector<PlaneObservatio
       if (measured[a].empty()) continue;
       for (int b = a + 1; b < M; ++b) {
         if (measured[b].empty()) continue;
-        const double f = groupDiscrepancy(measured[a], measured[b], obs, motions, opt.plane);
+        const double f =
+            std::max(groupDiscrepancy(measured[a], measured[b], obs, motions, opt.plane),
+                     groupHistory(measured[a], measured[b], motions, history));
         if (f < best_f) best_f = f, best_a = a, best_b = b;
       }
     }
@@ -105,7 +127,8 @@ struct Incidence {
 MultimotionResult segmentMultimotion(const std::vector<PlaneObservation>& obs,
                                      const segment::RegionGraph& graph,
                                      const MultimotionOptions& opt,
-                                     const std::optional<core::SE3>& motion_prior) {
+                                     const std::optional<core::SE3>& motion_prior,
+                                     const RelativeMotionHistory* previous_history) {
   opt.validate();
   Stopwatch total, watch;
   const int P = static_cast<int>(obs.size());
@@ -130,6 +153,13 @@ MultimotionResult segmentMultimotion(const std::vector<PlaneObservation>& obs,
   // First T-step: b = 0, every plane alone from T = I.
   out.planes = estimatePlaneMotions(obs, opt.plane, motion_prior, opt.parallel);
   out.t_steps = 1;
+  const RelativeMotionHistory* history = nullptr;
+  if (opt.history_decay > 0.0) {
+    out.history = RelativeMotionHistory::update(
+        previous_history, obs, out.planes, opt.history_decay,
+        motion_prior ? motion_prior->rotation() : core::Mat3::Identity(), opt.plane);
+    history = &out.history;
+  }
   out.timings.plane_motion_ms = watch.lap();
 
   out.edges.resize(E);
@@ -145,6 +175,7 @@ MultimotionResult segmentMultimotion(const std::vector<PlaneObservation>& obs,
     double max_change = 0.0;
     for (PlaneEdgeScore& s : out.edges) {
       s.f = motionDiscrepancy(obs[s.a], out.planes[s.a], obs[s.b], out.planes[s.b], opt.plane).f;
+      if (history) s.f = std::max(s.f, history->statistic(s.a, s.b));
       s.score = mergeScore(s.f, opt);
     }
     for (int e = 0; e < E; ++e)
@@ -179,13 +210,14 @@ MultimotionResult segmentMultimotion(const std::vector<PlaneObservation>& obs,
   MergeCheck check;
   if (opt.check_unions) {
     check = [&](const std::vector<int>& a, const std::vector<int>& b) {
-      return mergeScore(groupDiscrepancy(a, b, obs, out.planes, opt.plane), opt) >
-             opt.merge_threshold;
+      const double f = std::max(groupDiscrepancy(a, b, obs, out.planes, opt.plane),
+                                groupHistory(a, b, out.planes, history));
+      return mergeScore(f, opt) > opt.merge_threshold;
     };
   }
   PlaneGrouping grouping =
       groupPlanes(P, out.edges, measured, opt.merge_threshold, opt.weak_plane_margin, check);
-  if (opt.merge_disconnected) mergeDisconnectedBodies(grouping, obs, out.planes, opt);
+  if (opt.merge_disconnected) mergeDisconnectedBodies(grouping, obs, out.planes, opt, history);
   out.body_of_plane = std::move(grouping.body_of_plane);
   const int M = static_cast<int>(grouping.bodies.size());
   out.bodies.resize(M);
@@ -213,14 +245,14 @@ MultimotionResult segmentMultimotion(
     const FrameFeatures& prev_features, const FrameFeatures& cur_features,
     const std::vector<KeypointMatch>& matches, const PlaneAssociation& association,
     const MultimotionOptions& opt, const std::optional<core::SE3>& motion_prior,
-    const ObservationHook& add_evidence) {
+    const ObservationHook& add_evidence, const RelativeMotionHistory* history) {
   Stopwatch watch;
   const core::Mat3 R = motion_prior ? motion_prior->rotation() : core::Mat3::Identity();
   std::vector<PlaneObservation> obs = buildPlaneObservations(prev, cur, prev_features, cur_features,
                                                              matches, association, opt.plane, R);
   if (add_evidence) add_evidence(obs);
   const double build_ms = watch.lap();
-  MultimotionResult r = segmentMultimotion(obs, cur.plane_graph, opt, motion_prior);
+  MultimotionResult r = segmentMultimotion(obs, cur.plane_graph, opt, motion_prior, history);
   r.timings.observations_ms = build_ms;
   r.timings.total_ms += build_ms;
   return r;

@@ -24,6 +24,7 @@
 #include "slam/motion/multimotion_options.h"
 #include "slam/motion/plane_motion.h"
 #include "slam/motion/plane_observations.h"
+#include "slam/motion/relative_motion_history.h"
 #include "slam/motion/rigid_bodies.h"
 #include "slam/motion/rigid_body_prior.h"
 #include "slam/segment/frame_segmentation.h"
@@ -55,6 +56,9 @@ struct MultimotionResult {
   std::vector<RigidBody> bodies;
   /// Body index of every plane.
   std::vector<int> body_of_plane;
+  /// The pairwise relative-motion history of this frame's planes (empty with
+  /// MultimotionOptions::history_decay 0): pass it to the next frame's call.
+  RelativeMotionHistory history;
   int t_steps = 0;               ///< T-steps run (<= options.max_iterations)
   double merge_threshold = 0.9;  ///< the options' b^, for the summary
   MultimotionTimings timings;
@@ -67,12 +71,15 @@ struct MultimotionResult {
 /// Runs the alternation, the grouping and the priors on prepared observations (one per current
 /// plane) over `plane_graph` (E_p of the current frame). `motion_prior`: the camera motion prior
 /// T_{C_t-1 C_t} if the caller has one (odometry); it is the mean of the weak prior of planes
-/// whose motion is not measured. Throws core::ParameterError for invalid options or a graph
-/// that does not match the observations. Deterministic for any thread count.
+/// whose motion is not measured. `history`: the previous frame's MultimotionResult::history
+/// (its planes are this frame's PlaneObservation::prev_plane), or null for a fresh start; used
+/// only with MultimotionOptions::history_decay > 0. Throws core::ParameterError for invalid
+/// options or a graph that does not match the observations. Deterministic for any thread count.
 MultimotionResult segmentMultimotion(const std::vector<PlaneObservation>& observations,
                                      const segment::RegionGraph& plane_graph,
                                      const MultimotionOptions& options = {},
-                                     const std::optional<core::SE3>& motion_prior = {});
+                                     const std::optional<core::SE3>& motion_prior = {},
+                                     const RelativeMotionHistory* history = nullptr);
 
 /// Extra evidence a caller adds to the observations before the solve (e.g. each plane's own
 /// dense motion, system/dense_plane_terms.h, which the motion library cannot compute itself).
@@ -86,6 +93,6 @@ MultimotionResult segmentMultimotion(
     const FrameFeatures& prev_features, const FrameFeatures& cur_features,
     const std::vector<KeypointMatch>& matches, const PlaneAssociation& association,
     const MultimotionOptions& options = {}, const std::optional<core::SE3>& motion_prior = {},
-    const ObservationHook& add_evidence = {});
+    const ObservationHook& add_evidence = {}, const RelativeMotionHistory* history = nullptr);
 
 }  // namespace tessera::motion

@@ -64,6 +64,8 @@ void MultimotionOptions::validate() const {
   require(nonNegative(weak_plane_margin), "weak_plane_margin", "must be non-negative");
   require(nonNegative(merge_disconnected_max_sigma), "merge_disconnected_max_sigma",
           "must be non-negative");
+  require(std::isfinite(history_decay) && history_decay >= 0.0 && history_decay < 1.0,
+          "history_decay", "must be in [0, 1) (0 = off)");
   require(nonNegative(min_coupling), "min_coupling", "must be non-negative");
 }
 

@@ -167,6 +167,18 @@ struct MultimotionOptions {
   /// A bare floor patch between boxes that slide on the floor fits every box's motion equally
   /// (f = 0 to all): it stays a body of its own (unreliable) instead of joining one at random.
   double weak_plane_margin = 4.39;
+  /// Decay a of the pairwise relative-motion history (relative_motion_history.h): each pair of
+  /// measured planes also gets the chi-square statistic of its relative motion summed along
+  /// the plane tracks, D_t = a D_t-1 + delta_t (effective window 1 / (1 - a) frames), and an
+  /// edge's f, a union's and a disconnected merge's group f are raised to it where it is
+  /// larger. A slow mover (2 mm per frame against a floor with 60 keypoints) is inside one
+  /// frame pair's noise but not inside ten. 0 = off (the paper's per-frame eq. 3). 0.9 (a
+  /// window of ~10 frames, 1/3 s at 30 Hz), measured in session 14 (docs/motion.md) against
+  /// 0.8 and 0.95: `tessera run` ATE geometric mean 0.896 of the per-frame test's on the 17
+  /// synthetic sequences (0.905 / 0.887), 1.01 on ten real-based ones (0.975 / 1.00, within
+  /// the spread of single real runs); purity overtake 0.774 -> 0.822 (0.783 / 0.884); the
+  /// kitchen's static-body share 0.538 -> 0.506 (0.518 / 0.500).
+  double history_decay = 0.9;
   /// T-steps of the alternation (the first with b = 0 is the per-plane solve of eq. 2). It stops
   /// earlier when no b changes by more than `b_tolerance`. 4: b settles in 2-3 in the tests.
   int max_iterations = 4;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <opencv2/imgproc.hpp>
+#include <optional>
 
 #include "slam/core/error.h"
 #include "slam/core/stopwatch.h"
@@ -11,6 +12,45 @@
 namespace tessera::motion {
 
 namespace {
+
+// FeatureOptions::plane_depth_sigma: the keypoint's depth sample z_s (sigma_a, the axial noise)
+// and the plane's depth along the keypoint's ray z_p = -d / (n . r), r = (x, y, 1) the ray at
+// unit depth (sigma_p = plane_depth_sigma z_p), fused by inverse variance: z = w z_p + (1 - w)
+// z_s, w = sigma_a^2 / (sigma_a^2 + sigma_p^2). Pixel noise (u, v) then moves the point both
+// across the ray and, through z_p, along it: P = r(u, v) z(u, v), so dP/du = z dr/du + r w
+// dz_p/du with dz_p/du = -z_p (n_x / f_x) / (n . r); the depth's own variance is that of the
+// fused estimate. nullopt when the ray grazes the plane or the sample is off it (> 3 combined
+// sigmas: a corner in front of or behind the plane keeps its own depth).
+struct FusedPoint {
+  core::Vec3 point;
+  core::Mat3 covariance;
+};
+
+std::optional<FusedPoint> fuseWithPlane(const segment::Plane& pl, const core::Intrinsics& K,
+                                        double u, double v, double z_s, double pixel_scale,
+                                        const FeatureOptions& opt) {
+  const core::Vec3 r = K.backProject(u, v, 1.0);
+  const double nr = pl.normal.dot(r);
+  if (!(nr < -1e-6)) return std::nullopt;
+  const double z_p = -pl.d / nr;
+  if (!(z_p > 0.0) || !std::isfinite(z_p)) return std::nullopt;
+  const double sa = opt.noise.axialSigma(z_s);
+  const double sp = opt.plane_depth_sigma * z_p;
+  const double va = sa * sa, vp = sp * sp;
+  if (std::abs(z_p - z_s) > 3.0 * std::sqrt(va + vp)) return std::nullopt;
+  const double w = va / (va + vp);
+  const double z = w * z_p + (1.0 - w) * z_s;
+  const double vz = va * vp / (va + vp);
+  core::Mat3 J;  // columns: d/du, d/dv, d/dz
+  const double dzp_du = -z_p * (pl.normal.x() / K.fx) / nr;
+  const double dzp_dv = -z_p * (pl.normal.y() / K.fy) / nr;
+  J.col(0) = core::Vec3(z / K.fx, 0.0, 0.0) + r * (w * dzp_du);
+  J.col(1) = core::Vec3(0.0, z / K.fy, 0.0) + r * (w * dzp_dv);
+  J.col(2) = r;
+  const double su = opt.noise.sigma_px * pixel_scale;
+  const core::Vec3 var(su * su, su * su, vz);
+  return FusedPoint{r * z, J * var.asDiagonal() * J.transpose()};
+}
 
 bool strongerFirst(const cv::KeyPoint& a, const cv::KeyPoint& b) {
   if (a.response != b.response) return a.response > b.response;
@@ -181,8 +221,18 @@ FrameFeatures FeatureExtractor::attach(const OrbFeatures& orb, const cv::Mat& de
     const double scale = std::pow(opt_.scale_factor, kp.octave);
     const int idx = static_cast<int>(f.keypoints.size());
     f.keypoints.push_back(kp);
-    f.points.push_back(K.backProject(kp.pt.x, kp.pt.y, z));
-    f.covariances.push_back(opt_.noise.pointCovariance(K, kp.pt.x, kp.pt.y, z, scale));
+    std::optional<FusedPoint> fused;
+    if (opt_.plane_depth_sigma > 0 && seg.isPlane(s)) {
+      fused = fuseWithPlane(seg.planes[static_cast<std::size_t>(s)], K, kp.pt.x, kp.pt.y, z, scale,
+                            opt_);
+    }
+    if (fused) {
+      f.points.push_back(fused->point);
+      f.covariances.push_back(fused->covariance);
+    } else {
+      f.points.push_back(K.backProject(kp.pt.x, kp.pt.y, z));
+      f.covariances.push_back(opt_.noise.pointCovariance(K, kp.pt.x, kp.pt.y, z, scale));
+    }
     f.segment.push_back(s);
     if (seg.isPlane(s)) f.per_plane[s].push_back(idx);
     keep.push_back(static_cast<int>(i));

@@ -172,6 +172,8 @@ struct System::State {
   std::unique_ptr<OpenCvOdometry> peer;
   // Per plane of seg_ref: its dense motion against the reference's own reference.
   std::vector<std::optional<core::SE3>> dense_ref;
+  // Stage 4's pairwise relative-motion history over seg_ref's planes (multimotion.history_decay).
+  motion::RelativeMotionHistory motion_history_ref;
   std::unique_ptr<map::SurfelMap> map;  // stage 6 (map.enabled)
 };
 
@@ -364,6 +366,7 @@ FrameResult System::track(const FrameInput& in) {
   std::vector<int> body_of_plane(seg.planes.size(), -1);
   // This pair's dense plane motions, kept for the next pair's starts (dense_previous_start).
   std::vector<std::optional<core::SE3>> dense_cur;
+  motion::RelativeMotionHistory motion_history_cur;  // this pair's, for the next pair
   std::vector<motion::KeypointMatch> matches;
   std::optional<motion::PlaneAssociation> assoc;
   std::unique_ptr<track::FramePyramid> pyramid;
@@ -427,9 +430,10 @@ FrameResult System::track(const FrameInput& in) {
       t0 = Clock::now();
       const DenseEvidence dense{s.pyramid_ref.get(), pyramid.get(), prior_T.value_or(velocity_T),
                                 &options_.track, &s.dense_ref};
-      const motion::MultimotionResult mm =
+      motion::MultimotionResult mm =
           segmentMultimotionWithDense(s.seg_ref, seg, s.feat_ref, feat_cur, matches, *assoc,
-                                      options_.multimotion, prior_T, &dense);
+                                      options_.multimotion, prior_T, &dense, &s.motion_history_ref);
+      motion_history_cur = std::move(mm.history);
       if (options_.multimotion.plane.dense_previous_start) dense_cur = denseMotions(mm);
       r.timings.multimotion = msSince(t0);
       body_of_plane = mm.body_of_plane;
@@ -650,6 +654,7 @@ FrameResult System::track(const FrameInput& in) {
   s.depth_ref = depth.clone();
   s.pyramid_ref = std::move(pyramid);
   s.dense_ref = std::move(dense_cur);
+  s.motion_history_ref = std::move(motion_history_cur);
   s.reference_has_data = true;
   return finish(T, true, measured);
 }

@@ -222,6 +222,59 @@ TEST_F(MotionFixture, PlaneDepthGateDropsKeypointsOffTheirPlane) {
   EXPECT_THROW(FeatureExtractor{o}, core::ParameterError);
 }
 
+TEST_F(MotionFixture, PlaneDepthFusionPullsKeypointsOntoTheirPlane) {
+  build(cameraMotion(0.05, 2.0));
+  // The depth-noise model's axial noise on the rendered depth, and the left half pushed 0.2 m
+  // back (off its planes, as a corner in front of a plane would be).
+  cv::Mat depth = pair_.prev.depth.clone();
+  const core::DepthNoiseModel noise;
+  cv::RNG rng(42);
+  for (int v = 0; v < depth.rows; ++v) {
+    for (int u = 0; u < depth.cols; ++u) {
+      float& z = depth.at<float>(v, u);
+      if (z > 0.f) z += static_cast<float>(rng.gaussian(noise.axialSigma(z)));
+      if (z > 0.f && u < depth.cols / 2) z += 0.2f;
+    }
+  }
+  FeatureOptions o;
+  o.plane_depth_sigma = 0.002;
+  const FrameFeatures plain = extractor_.extract(pair_.prev.bgr, depth, pair_.K, seg_prev_);
+  const FrameFeatures fused =
+      FeatureExtractor(o).extract(pair_.prev.bgr, depth, pair_.K, seg_prev_);
+  ASSERT_EQ(plain.size(), fused.size());  // fusion moves keypoints, it drops none
+  double dist_plain = 0, dist_fused = 0, var_plain = 0, var_fused = 0;
+  int right = 0, left_same = 0, left = 0;
+  for (std::size_t k = 0; k < plain.size(); ++k) {
+    ASSERT_EQ(plain.keypoints[k].pt, fused.keypoints[k].pt);
+    const int s = plain.segment[k];
+    if (!seg_prev_.isPlane(s)) {
+      EXPECT_EQ(plain.points[k], fused.points[k]);  // super-pixel keypoints are untouched
+      continue;
+    }
+    const segment::Plane& pl = seg_prev_.planes[static_cast<std::size_t>(s)];
+    if (plain.keypoints[k].pt.x < depth.cols / 2 - 1) {
+      ++left;
+      left_same += plain.points[k] == fused.points[k];  // 0.2 m off: keeps its own depth
+      continue;
+    }
+    if (plain.keypoints[k].pt.x <= depth.cols / 2 + 1) continue;
+    ++right;
+    dist_plain += std::abs(pl.normal.dot(plain.points[k]) + pl.d);
+    dist_fused += std::abs(pl.normal.dot(fused.points[k]) + pl.d);
+    var_plain += pl.normal.dot(plain.covariances[k] * pl.normal);
+    var_fused += pl.normal.dot(fused.covariances[k] * pl.normal);
+    const Eigen::SelfAdjointEigenSolver<core::Mat3> es(fused.covariances[k]);
+    EXPECT_GT(es.eigenvalues().minCoeff(), 0.0);
+  }
+  ASSERT_GT(right, 100);
+  ASSERT_GT(left, 50);
+  EXPECT_EQ(left_same, left);
+  EXPECT_LT(dist_fused, 0.5 * dist_plain) << dist_fused / right << " vs " << dist_plain / right;
+  EXPECT_LT(var_fused, 0.5 * var_plain);
+  o.plane_depth_sigma = -1.0;
+  EXPECT_THROW(FeatureExtractor{o}, core::ParameterError);
+}
+
 TEST_F(MotionFixture, PlaneAssociationFollowsSurfaces) {
   for (const bool with_prior : {false, true}) {
     // 30 Hz at 0.6 m/s and 30 deg/s: a brisk robot.
