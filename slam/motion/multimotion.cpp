@@ -157,7 +157,7 @@ MultimotionResult segmentMultimotion(const std::vector<PlaneObservation>& obs,
   if (opt.history_decay > 0.0) {
     out.history = RelativeMotionHistory::update(
         previous_history, obs, out.planes, opt.history_decay,
-        motion_prior ? motion_prior->rotation() : core::Mat3::Identity(), opt.plane);
+        motion_prior ? motion_prior->rotation() : core::Mat3::Identity(), opt.plane, opt.parallel);
     history = &out.history;
   }
   out.timings.plane_motion_ms = watch.lap();

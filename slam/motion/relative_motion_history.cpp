@@ -80,7 +80,8 @@ RelativeMotionHistory RelativeMotionHistory::update(const RelativeMotionHistory*
                                                     const std::vector<PlaneObservation>& obs,
                                                     const std::vector<PlaneMotion>& motions,
                                                     double decay, const core::Mat3& step_rotation,
-                                                    const PlaneMotionOptions& options) {
+                                                    const PlaneMotionOptions& options,
+                                                    bool parallel) {
   if (obs.size() != motions.size()) {
     throw core::ParameterError("RelativeMotionHistory::update: observations and motions differ");
   }
@@ -100,7 +101,7 @@ RelativeMotionHistory RelativeMotionHistory::update(const RelativeMotionHistory*
   // One small Ceres solve per plane with a dense term: spread over OpenCV's threads, each plane
   // writing only its own slot (single-threaded solves), so the result is the same for any
   // thread count.
-  cv::parallel_for_(cv::Range(0, static_cast<int>(obs.size())), [&](const cv::Range& r) {
+  const auto evidence = [&](const cv::Range& r) {
     for (int k = r.start; k < r.end; ++k) {
       const std::size_t i = static_cast<std::size_t>(k);
       if (!obs[i].measured()) continue;
@@ -108,7 +109,13 @@ RelativeMotionHistory RelativeMotionHistory::update(const RelativeMotionHistory*
       T[i] = e.T;
       cov[i] = covarianceOf(e.information);
     }
-  });
+  };
+  const cv::Range all(0, static_cast<int>(obs.size()));
+  if (parallel) {
+    cv::parallel_for_(all, evidence);
+  } else {
+    evidence(all);
+  }
   // The previous sums are in the previous step's camera coordinates; this step's twists in the
   // current previous-frame coordinates, one camera step later.
   const core::Mat6 A = previous ? blockRotation(previous->step_rotation_) : core::Mat6::Identity();

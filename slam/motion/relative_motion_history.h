@@ -53,12 +53,13 @@ class RelativeMotionHistory {
   /// motion plus the previous history of their associated previous planes (decayed by `decay`
   /// and rotated by `step_rotation`, the rotation of the camera motion T_{C_t-1 C_t} of this
   /// step, which the next update uses to carry the sums into its frame). `previous` may be null
-  /// (a fresh start). decay in [0, 1); 0 keeps only the current frame.
+  /// (a fresh start). decay in [0, 1); 0 keeps only the current frame. With `parallel` the
+  /// planes' keypoint-only solves run over cv::parallel_for_ (the same result either way).
   static RelativeMotionHistory update(const RelativeMotionHistory* previous,
                                       const std::vector<PlaneObservation>& observations,
                                       const std::vector<PlaneMotion>& motions, double decay,
                                       const core::Mat3& step_rotation,
-                                      const PlaneMotionOptions& options);
+                                      const PlaneMotionOptions& options, bool parallel = true);
 
   /// Planes of the frame the history was built for.
   int planes() const { return planes_; }
