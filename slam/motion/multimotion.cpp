@@ -16,9 +16,6 @@ namespace tessera::motion {
 
 namespace {
 
-// MultimotionOptions::merge_disconnected: greedy, lowest group f first, until no pair of bodies
-// with measured planes passes the group test. Bodies are then re-ordered by their smallest
-// plane index (the grouping's convention). Deterministic (ties: lower body indices).
 // The history's say on two groups of measured planes: the statistic of their anchors, the plane
 // of each group whose own motion fixes translation best (largest trace of the translation block
 // of its information; ties: lower index). One pair per test, so a union of two large groups is
@@ -39,6 +36,9 @@ double groupHistory(const std::vector<int>& a, const std::vector<int>& b,
   return h->statistic(anchor(a), anchor(b));
 }
 
+// MultimotionOptions::merge_disconnected: greedy, lowest group f first, until no pair of bodies
+// with measured planes passes the group test. Bodies are then re-ordered by their smallest
+// plane index (the grouping's convention). Deterministic (ties: lower body indices).
 void mergeDisconnectedBodies(PlaneGrouping& g, const std::vector<PlaneObservation>& obs,
                              const std::vector<PlaneMotion>& motions, const MultimotionOptions& opt,
                              const RelativeMotionHistory* history) {

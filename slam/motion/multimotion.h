@@ -9,7 +9,10 @@
 //   T-step: every T_i alone minimises e_i(T) + lambda_1 sum_j b_ij e_j(T) (Ceres, eq. 2 terms);
 //   b-step: b_ij = sigmoid((lambda_2 - lambda_1 f_ij) / tau) in closed form;
 // then planes with b_ij > 0.9 are merged into bodies (rigid_bodies.h) and every body's motion
-// prior is fitted by RANSAC (rigid_body_prior.h).
+// prior is fitted by RANSAC (rigid_body_prior.h). With MultimotionOptions::history_decay > 0,
+// every f (edges, unions, disconnected merges) is at least the chi-square of the pair's
+// relative motion summed along the plane tracks (relative_motion_history.h): pass each result's
+// `history` to the next frame's call.
 //
 //   const auto obs = motion::buildPlaneObservations(seg0, seg1, f0, f1, matches, assoc, opt.plane);
 //   const motion::MultimotionResult r = motion::segmentMultimotion(obs, seg1.plane_graph, opt);
@@ -35,7 +38,7 @@ namespace tessera::motion {
 /// Wall-clock milliseconds per step.
 struct MultimotionTimings {
   double observations_ms = 0;  ///< building PlaneObservations (the overload from stage 2 only)
-  double plane_motion_ms = 0;  ///< first T-step: every plane alone (eq. 2)
+  double plane_motion_ms = 0;  ///< first T-step: every plane alone (eq. 2), and the pairs' history
   double joint_ms = 0;         ///< the b-steps and the further, coupled T-steps (eq. 3)
   double grouping_ms = 0;      ///< connected components
   double priors_ms = 0;        ///< RANSAC, refinement and covariance of every body
