@@ -16,13 +16,16 @@ namespace tessera::motion {
 
 namespace {
 
-// The history's say on two groups of measured planes: the statistic of their anchors, the plane
-// of each group whose own motion fixes translation best (largest trace of the translation block
-// of its information; ties: lower index). One pair per test, so a union of two large groups is
-// not refused by the largest of many chi-square draws; 0 without a history.
-double groupHistory(const std::vector<int>& a, const std::vector<int>& b,
-                    const std::vector<PlaneMotion>& motions, const RelativeMotionHistory* h) {
-  if (!h || h->planes() == 0 || a.empty() || b.empty()) return 0.0;
+// The f of two groups of measured planes (a union of components, two disconnected bodies):
+// groupDiscrepancy, raised to the history's statistic of the groups' anchors where that is
+// larger. An anchor is the plane of its group whose own motion fixes translation best (largest
+// trace of the translation block of its information; ties: lower index): one pair per test, so
+// a union of two large groups is not refused by the largest of many chi-square draws.
+double groupF(const std::vector<int>& a, const std::vector<int>& b,
+              const std::vector<PlaneObservation>& obs, const std::vector<PlaneMotion>& motions,
+              const PlaneMotionOptions& opt, const RelativeMotionHistory* h) {
+  const double f = groupDiscrepancy(a, b, obs, motions, opt);
+  if (!h || h->planes() == 0 || a.empty() || b.empty()) return f;
   auto anchor = [&](const std::vector<int>& planes) {
     int best = planes.front();
     for (int i : planes) {
@@ -33,7 +36,7 @@ double groupHistory(const std::vector<int>& a, const std::vector<int>& b,
     }
     return best;
   };
-  return h->statistic(anchor(a), anchor(b));
+  return std::max(f, h->statistic(anchor(a), anchor(b)));
 }
 
 // MultimotionOptions::merge_disconnected: greedy, lowest group f first, until no pair of bodies
@@ -80,9 +83,7 @@ void mergeDisconnectedBodies(PlaneGrouping& g, const std::vector<PlaneObservatio
       if (measured[a].empty()) continue;
       for (int b = a + 1; b < M; ++b) {
         if (measured[b].empty()) continue;
-        const double f =
-            std::max(groupDiscrepancy(measured[a], measured[b], obs, motions, opt.plane),
-                     groupHistory(measured[a], measured[b], motions, history));
+        const double f = groupF(measured[a], measured[b], obs, motions, opt.plane, history);
         if (f < best_f) best_f = f, best_a = a, best_b = b;
       }
     }
@@ -168,14 +169,21 @@ MultimotionResult segmentMultimotion(const std::vector<PlaneObservation>& obs,
     out.edges[e].b = graph.edges[e].b;
     out.edges[e].border = graph.edges[e].border;
   }
+  // The history's statistic of every edge: fixed for the frame (own motions), so once, not in
+  // every b-step.
+  std::vector<double> history_f(E, 0.0);
+  if (history) {
+    for (int e = 0; e < E; ++e) history_f[e] = history->statistic(out.edges[e].a, out.edges[e].b);
+  }
   const MotionPrior prior = weakMotionPrior(opt.plane, motion_prior.value_or(core::SE3()));
   std::vector<double> b_used(E, 0.0);  // the b of the last T-step
   for (;;) {
     // b-step.
     double max_change = 0.0;
-    for (PlaneEdgeScore& s : out.edges) {
+    for (int e = 0; e < E; ++e) {
+      PlaneEdgeScore& s = out.edges[e];
       s.f = motionDiscrepancy(obs[s.a], out.planes[s.a], obs[s.b], out.planes[s.b], opt.plane).f;
-      if (history) s.f = std::max(s.f, history->statistic(s.a, s.b));
+      if (history) s.f = std::max(s.f, history_f[e]);
       s.score = mergeScore(s.f, opt);
     }
     for (int e = 0; e < E; ++e)
@@ -210,9 +218,8 @@ MultimotionResult segmentMultimotion(const std::vector<PlaneObservation>& obs,
   MergeCheck check;
   if (opt.check_unions) {
     check = [&](const std::vector<int>& a, const std::vector<int>& b) {
-      const double f = std::max(groupDiscrepancy(a, b, obs, out.planes, opt.plane),
-                                groupHistory(a, b, out.planes, history));
-      return mergeScore(f, opt) > opt.merge_threshold;
+      return mergeScore(groupF(a, b, obs, out.planes, opt.plane, history), opt) >
+             opt.merge_threshold;
     };
   }
   PlaneGrouping grouping =

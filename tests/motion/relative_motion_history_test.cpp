@@ -92,32 +92,47 @@ TEST(RelativeMotionHistory, StaysChiSquareForPlanesThatMoveTogether) {
 
 TEST(RelativeMotionHistory, SeparatesASlowMoverThatOneFramePairCannot) {
   // The box slides 2 mm per frame: about 1.5 of its own motion's standard deviations, so the
-  // per-frame f of eq. 3 stays near its no-motion level and the box merges with the floor.
+  // per-frame f of eq. 3 stays near its no-motion level and the box merges with the floor:
+  // through their E_p edge when they touch, through the disconnected-body merge when they do
+  // not. The history must keep them apart on both paths.
   MultimotionOptions with, without;
   with.history_decay = 0.9;
   without.history_decay = 0.0;
   with.parallel = without.parallel = false;
-  const segment::RegionGraph graph = testing::graphOf(2, {{0, 1}});
-  int apart_with = 0, apart_without = 0, frames = 0;
+  // The 40-keypoint box fixes its translation to only about 2 cm (rotation and translation of a
+  // small face trade off): at the default 2 cm it takes part in the disconnected merge in about
+  // half the frames (29 of 60 stayed apart without the history); 5 cm lets it in every frame,
+  // which is the path under test.
+  with.merge_disconnected_max_sigma = without.merge_disconnected_max_sigma = 0.05;
+  const segment::RegionGraph touching = testing::graphOf(2, {{0, 1}});
+  const segment::RegionGraph apart = testing::graphOf(2, {});
+  int apart_with[2] = {0, 0}, apart_without[2] = {0, 0}, frames = 0;
   for (int run = 0; run < 4; ++run) {
     std::mt19937 rng(7 + run);
     RelativeMotionHistory h;
     for (int t = 0; t < 30; ++t) {
       const SE3 Tc = randomCamera(rng);
       const std::vector<PlaneObservation> obs = framePair(Tc, slidingBox(Tc, 0.002), rng);
-      const MultimotionResult a = segmentMultimotion(obs, graph, with, Tc, t ? &h : nullptr);
-      const MultimotionResult b = segmentMultimotion(obs, graph, without, Tc);
-      EXPECT_EQ(b.history.planes(), 0);  // off: nothing kept
-      h = a.history;
+      const RelativeMotionHistory* previous = t ? &h : nullptr;
+      const MultimotionResult a[2] = {segmentMultimotion(obs, touching, with, Tc, previous),
+                                      segmentMultimotion(obs, apart, with, Tc, previous)};
+      const MultimotionResult b[2] = {segmentMultimotion(obs, touching, without, Tc),
+                                      segmentMultimotion(obs, apart, without, Tc)};
+      EXPECT_EQ(b[0].history.planes(), 0);  // off: nothing kept
+      h = a[0].history;
       if (t < 15) continue;  // the window fills over ~1 / (1 - decay) frames
       ++frames;
-      apart_with += a.body_of_plane[0] != a.body_of_plane[1];
-      apart_without += b.body_of_plane[0] != b.body_of_plane[1];
+      for (int g = 0; g < 2; ++g) {
+        apart_with[g] += a[g].body_of_plane[0] != a[g].body_of_plane[1];
+        apart_without[g] += b[g].body_of_plane[0] != b[g].body_of_plane[1];
+      }
     }
   }
-  // Measured: 53 of 60 frames apart with the history, 0 without.
-  EXPECT_GE(apart_with, frames * 4 / 5) << apart_with << " of " << frames;
-  EXPECT_LE(apart_without, frames / 5) << apart_without << " of " << frames;
+  for (int g = 0; g < 2; ++g) {
+    // Measured: 53 of 60 frames apart with the history, 0 without, on either path.
+    EXPECT_GE(apart_with[g], frames * 4 / 5) << (g ? "apart " : "touching ") << apart_with[g];
+    EXPECT_LE(apart_without[g], frames / 5) << (g ? "apart " : "touching ") << apart_without[g];
+  }
 }
 
 TEST(RelativeMotionHistory, FollowsTheAssociationInEitherOrder) {
