@@ -209,6 +209,7 @@ void runRun(const RunArgs& a) {
                          {"bodies", r.bodies},
                          {"dynamic_tracks", r.dynamic_tracks},
                          {"total_ms", r.timings.total}});
+    if (options.track.estimate_exposure_gain) per_frame.back()["exposure_gain"] = r.exposure_gain;
     if (options.map.enabled) {
       per_frame.back()["map_refined"] = r.map_refined;
       per_frame.back()["map_surfels"] = r.map_surfels;

@@ -28,6 +28,7 @@
 #include "slam/segment/segmentation_overlay.h"
 #include "slam/system/dense_plane_terms.h"
 #include "slam/system/system_options.h"
+#include "slam/track/exposure_gain.h"
 #include "slam/track/frame_pyramid.h"
 #include "slam/track/track_options.h"
 
@@ -281,6 +282,11 @@ void runSegment(const SegmentArgs& a) {
             track::FramePyramid::build(f.rgb, f.depth, seq.intrinsics().K, track_options));
       }
       if (i > first) {
+        // The same exposure compensation as `tessera run` (slam/system), from the warm start.
+        if (pyramid && pyramid_prev && track_options.estimate_exposure_gain) {
+          pyramid->setExposureGain(
+              track::estimateExposureGain(*pyramid_prev, *pyramid, velocity, track_options).gain);
+        }
         const auto matches = motion::matchFeatures(f_prev, f_cur, sys.matching);
         assoc = motion::associatePlanes(s_prev, s, seq.intrinsics().K, sys.association);
         const system::DenseEvidence dense{pyramid_prev.get(), pyramid.get(), velocity,

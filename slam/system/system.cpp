@@ -26,6 +26,7 @@
 #include "slam/system/opencv_odometry.h"
 #include "slam/system/plane_motion_history.h"
 #include "slam/track/dense_residuals.h"
+#include "slam/track/exposure_gain.h"
 #include "slam/track/joint_tracker.h"
 
 namespace tessera::system {
@@ -406,6 +407,12 @@ FrameResult System::track(const FrameInput& in) {
     t = Clock::now();
     pyramid = std::make_unique<track::FramePyramid>(
         track::FramePyramid::build(grey, depth, K_, options_.track));
+    if (options_.track.estimate_exposure_gain && can_estimate && s.pyramid_ref) {
+      const track::ExposureGain g = track::estimateExposureGain(
+          *s.pyramid_ref, *pyramid, prior_T.value_or(velocity_T), options_.track);
+      pyramid->setExposureGain(g.gain);
+      r.exposure_gain = g.gain;
+    }
     r.timings.pyramid = msSince(t);
   };
   if (s.extractor && parallel) {

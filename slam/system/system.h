@@ -97,6 +97,9 @@ struct FrameResult {
   double map_correction_deg = 0.0;
   double map_coverage = 0.0;
   double map_gain = 1.0;
+  /// Exposure gain of this frame against the reference (track::estimateExposureGain; 1 when
+  /// not estimated).
+  double exposure_gain = 1.0;
   StageTimings timings;
 };
 

@@ -165,6 +165,7 @@ LevelPixels collectPixels(const PyramidLevel& prev, const PyramidLevel& cur, con
   px.segment.resize(total);
   const core::Intrinsics& K = cur.K;
   const double s2I = o.intensity_sigma * o.intensity_sigma;
+  const float gain = prev.grey_needs_depth ? 1.0f : cur.exposure_gain;
   forEachStripe(h, [&](int s, int v0, int v1) {
     size_t k = first[static_cast<size_t>(s)];
     for (int v = v0; v < v1; ++v) {
@@ -182,7 +183,7 @@ LevelPixels collectPixels(const PyramidLevel& prev, const PyramidLevel& cur, con
         const double d = z[u];
         const double sz =
             o.depth_noise_a + o.depth_noise_b * (d - o.depth_noise_z0) * (d - o.depth_noise_z0);
-        const double dI = static_cast<double>(I[u]) - Ip[u];
+        const double dI = static_cast<double>(gain * I[u]) - Ip[u];
         const double noiseI = s2I + o.intensity_grad_weight * (gx[u] * gx[u] + gy[u] * gy[u]);
         const double varI = noiseI + o.intensity_temporal_weight * dI * dI;
         const double noiseD = sz * sz + o.depth_grad_weight * (zx[u] * zx[u] + zy[u] * zy[u]);
@@ -196,7 +197,7 @@ LevelPixels collectPixels(const PyramidLevel& prev, const PyramidLevel& cur, con
         px.x[k] = static_cast<float>((u - K.cx) * d / K.fx);
         px.y[k] = static_cast<float>((v - K.cy) * d / K.fy);
         px.z[k] = static_cast<float>(d);
-        px.intensity[k] = I[u];
+        px.intensity[k] = gain * I[u];
         px.w_I[k] = static_cast<float>(1.0 / std::sqrt(varI));
         px.w_D[k] = static_cast<float>(1.0 / std::sqrt(varD));
         px.segment[k] = lab ? lab[u] : -1;

@@ -51,6 +51,16 @@ void halve(const cv::Mat& grey, const cv::Mat& depth, const TrackOptions& o, cv:
   }
 }
 
+// The finest level's grey image low-passed by TrackOptions::grey_blur_sigma (a copy; the input
+// itself when the blur is off).
+cv::Mat blurred(const cv::Mat& grey, const TrackOptions& o) {
+  if (!(o.grey_blur_sigma > 0.0)) return grey;
+  cv::Mat out;
+  cv::GaussianBlur(grey, out, cv::Size(0, 0), o.grey_blur_sigma, o.grey_blur_sigma,
+                   cv::BORDER_REPLICATE);
+  return out;
+}
+
 void gradients(PyramidLevel& L, const TrackOptions& o) {
   const int w = L.grey.cols, h = L.grey.rows;
   L.grey_dx.create(h, w, CV_32FC1);
@@ -131,7 +141,7 @@ PyramidLevel buildLevel(const cv::Mat& grey, const cv::Mat& depth, const core::I
                                " must agree");
   }
   PyramidLevel L;
-  L.grey = grey;
+  L.grey = blurred(grey, o);
   L.depth = depth;
   L.K = K;
   L.grey_needs_depth = true;  // before gradients(): they then skip holes
@@ -213,6 +223,7 @@ FramePyramid FramePyramid::build(const cv::Mat& bgr, const cv::Mat& depth,
     Kl.width = grey.cols;
     Kl.height = grey.rows;
   }
+  grey = blurred(grey, o);
   p.levels_.resize(static_cast<size_t>(o.pyramid_levels));
   for (int l = 0; l < o.pyramid_levels; ++l) {
     PyramidLevel& L = p.levels_[static_cast<size_t>(l)];

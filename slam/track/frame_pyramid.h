@@ -21,6 +21,10 @@ struct PyramidLevel {
   /// The intensity exists only where the depth does (a rendered model view, buildLevel): the
   /// photometric residual then needs the same four valid depth samples as the geometric one.
   bool grey_needs_depth = false;
+  /// Multiplies this frame's intensities in every photometric residual against the previous
+  /// frame (exposure_gain.h; 1 = none). A rendered model (grey_needs_depth) as the reference
+  /// ignores it: its colours average many frames' exposures.
+  float exposure_gain = 1.0f;
 };
 
 /// One level from its grey (CV_32FC1 in [0, 1]) and depth (CV_32FC1 metres, 0 = invalid) images
@@ -47,6 +51,10 @@ class FramePyramid {
   cv::Size inputSize() const { return input_size_; }
   const core::Intrinsics& inputIntrinsics() const { return input_K_; }
   bool empty() const { return levels_.empty(); }
+  /// Sets PyramidLevel::exposure_gain on every level.
+  void setExposureGain(double gain) {
+    for (PyramidLevel& L : levels_) L.exposure_gain = static_cast<float>(gain);
+  }
 
  private:
   std::vector<PyramidLevel> levels_;

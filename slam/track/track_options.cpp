@@ -16,6 +16,10 @@ namespace tessera::track {
 #define TESSERA_TRACK_OPTION_FIELDS(X)        \
   X(int, pyramid_levels)                      \
   X(int, finest_width)                        \
+  X(double, grey_blur_sigma)                  \
+  X(bool, estimate_exposure_gain)             \
+  X(int, exposure_gain_level)                 \
+  X(double, exposure_gain_max_gradient)       \
   X(double, depth_merge_abs)                  \
   X(double, depth_merge_rel)                  \
   X(double, min_depth)                        \
@@ -112,6 +116,9 @@ const std::map<std::string, JsonSetter>& jsonSetters() {
 void TrackOptions::validate() const {
   require(pyramid_levels >= 1 && pyramid_levels <= 8, "pyramid_levels", "must be in [1, 8]");
   require(finest_width >= 16, "finest_width", "must be >= 16 px");
+  require(nonNegative(grey_blur_sigma), "grey_blur_sigma", "must be non-negative");
+  require(exposure_gain_level >= 0, "exposure_gain_level", "must be >= 0");
+  require(exposure_gain_max_gradient > 0.0, "exposure_gain_max_gradient", "must be positive");
   require(nonNegative(depth_merge_abs), "depth_merge_abs", "must be non-negative");
   require(nonNegative(depth_merge_rel), "depth_merge_rel", "must be non-negative");
   require(nonNegative(min_depth), "min_depth", "must be non-negative");
