@@ -141,7 +141,7 @@ PyramidLevel buildLevel(const cv::Mat& grey, const cv::Mat& depth, const core::I
                                " must agree");
   }
   PyramidLevel L;
-  L.grey = blurred(grey, o);
+  L.grey = grey;
   L.depth = depth;
   L.K = K;
   L.grey_needs_depth = true;  // before gradients(): they then skip holes

@@ -16,16 +16,17 @@ struct TrackOptions {
   /// Width of the finest level, px: the input is halved by 2x2 blocks while it is wider than
   /// this (VGA -> QVGA), as the paper runs the dense solver at 320x240.
   int finest_width = 320;
-  /// Gaussian blur of the finest level's grey image (and of a rendered model's, buildLevel),
-  /// sigma in finest-level px; 0 = none. Why: the photometric residual compares the current
-  /// image at pixel centres with the previous one interpolated bilinearly, which low-passes it;
-  /// on sharp or aliased texture the cost is then lowest where the warp lands on pixel centres,
-  /// which pulls sub-pixel flow toward zero ("pixel locking"). On the rendered `static` preset
-  /// without sensor noise, dense-static found ~50 % of a forward motion (ATE 6.1 cm over 4 s);
-  /// with 0.5 / 0.8 / 1.2 / 2.0 px 3.6 / 1.7 / 1.0 / 0.8 cm, and with the exposure walk removed
-  /// 4.7 -> 0.84 / 0.38 / 0.41 cm for 0.8 / 1.2 / 2.0 (docs/track.md, "Session 15"). 1.2 is the
-  /// smallest blur at which the bias is gone; real Kinect frames are blurred enough already
-  /// (7-Scenes kitchen dense-static 3.86 -> 3.87 cm).
+  /// Gaussian blur of the finest level's grey image, sigma in finest-level px; 0 = none. (Not
+  /// of a rendered model's, buildLevel: the map fuses the blurred frames, so blurring its view
+  /// again made the frame-to-model refinement worse: `static` with the map 0.30 -> 1.85 cm.) Why:
+  /// the photometric residual compares the current image at pixel centres with the previous one
+  /// interpolated bilinearly, which low-passes it; on sharp or aliased texture the cost is then
+  /// lowest where the warp lands on pixel centres, which pulls sub-pixel flow toward zero ("pixel
+  /// locking"). On the rendered `static` preset without sensor noise, dense-static found ~50 % of a
+  /// forward motion (ATE 6.1 cm over 4 s); with 0.5 / 0.8 / 1.2 / 2.0 px 3.6 / 1.7 / 1.0 / 0.8 cm,
+  /// and with the exposure walk removed 4.7 -> 0.84 / 0.38 / 0.41 cm for 0.8 / 1.2 / 2.0
+  /// (docs/track.md, "Session 15"). 1.2 is the smallest blur at which the bias is gone; real Kinect
+  /// frames are blurred enough already (7-Scenes kitchen dense-static 3.86 -> 3.87 cm).
   double grey_blur_sigma = 1.2;
   /// Estimate the exposure gain of every frame against the previous one and apply it to the
   /// photometric residuals (exposure_gain.h). The synthetic sensor's exposure walk (0.4 % per
