@@ -54,10 +54,11 @@ void halve(const cv::Mat& grey, const cv::Mat& depth, const TrackOptions& o, cv:
 // The finest level's grey image low-passed by TrackOptions::grey_blur_sigma (a copy; the input
 // itself when the blur is off).
 cv::Mat blurred(const cv::Mat& grey, const TrackOptions& o) {
-  if (!(o.grey_blur_sigma > 0.0)) return grey;
+  const double sigma =
+      o.grey_blur_sigma >= 0.0 ? o.grey_blur_sigma : (o.estimate_gamma ? 0.0 : kAutoGreyBlurSigma);
+  if (!(sigma > 0.0)) return grey;
   cv::Mat out;
-  cv::GaussianBlur(grey, out, cv::Size(0, 0), o.grey_blur_sigma, o.grey_blur_sigma,
-                   cv::BORDER_REPLICATE);
+  cv::GaussianBlur(grey, out, cv::Size(0, 0), sigma, sigma, cv::BORDER_REPLICATE);
   return out;
 }
 

@@ -116,7 +116,7 @@ const std::map<std::string, JsonSetter>& jsonSetters() {
 void TrackOptions::validate() const {
   require(pyramid_levels >= 1 && pyramid_levels <= 8, "pyramid_levels", "must be in [1, 8]");
   require(finest_width >= 16, "finest_width", "must be >= 16 px");
-  require(nonNegative(grey_blur_sigma), "grey_blur_sigma", "must be non-negative");
+  require(std::isfinite(grey_blur_sigma), "grey_blur_sigma", "must be finite (< 0: automatic)");
   require(exposure_gain_level >= 0, "exposure_gain_level", "must be >= 0");
   require(exposure_gain_max_gradient > 0.0, "exposure_gain_max_gradient", "must be positive");
   require(nonNegative(depth_merge_abs), "depth_merge_abs", "must be non-negative");

@@ -8,6 +8,9 @@
 
 namespace tessera::track {
 
+/// grey_blur_sigma's automatic value for a solve without gamma (px at the finest level).
+constexpr double kAutoGreyBlurSigma = 1.2;
+
 struct TrackOptions {
   // --- pyramid -------------------------------------------------------------------------------
   /// Pyramid levels (StaticFusion: 5 at QVGA, 320x240 -> 20x15). The coarsest level must keep
@@ -16,22 +19,26 @@ struct TrackOptions {
   /// Width of the finest level, px: the input is halved by 2x2 blocks while it is wider than
   /// this (VGA -> QVGA), as the paper runs the dense solver at 320x240.
   int finest_width = 320;
-  /// Gaussian blur of the finest level's grey image, sigma in finest-level px; 0 = none. (Not
-  /// of a rendered model's, buildLevel: the map fuses the blurred frames, so blurring its view
-  /// again made the frame-to-model refinement worse: `static` with the map 0.30 -> 1.85 cm.) Why:
-  /// the photometric residual compares the current image at pixel centres with the previous one
-  /// interpolated bilinearly, which low-passes it; on sharp or aliased texture the cost is then
-  /// lowest where the warp lands on pixel centres, which pulls sub-pixel flow toward zero ("pixel
-  /// locking"). On the rendered `static` preset without sensor noise, dense-static found ~50 % of a
-  /// forward motion (ATE 6.1 cm over 4 s); with 0.5 / 0.8 / 1.2 / 2.0 px 3.6 / 1.7 / 1.0 / 0.8 cm,
-  /// and with the exposure walk removed 4.7 -> 0.84 / 0.38 / 0.41 cm for 0.8 / 1.2 / 2.0
-  /// (docs/track.md, "Session 15"). 1.2 is the smallest blur at which the bias is gone; real Kinect
-  /// frames are blurred enough already (7-Scenes kitchen dense-static 3.86 -> 3.87 cm).
-  double grey_blur_sigma = 1.2;
+  /// Gaussian blur of the finest level's grey image, sigma in finest-level px; 0 = none, < 0 =
+  /// automatic: kAutoGreyBlurSigma when gamma is not estimated (dense-static), else none.
+  /// Why: the photometric residual compares the current image at pixel centres with the previous
+  /// one interpolated bilinearly, which low-passes it; on sharp or aliased texture the cost is
+  /// then lowest where the warp lands on pixel centres, which pulls sub-pixel flow toward zero
+  /// ("pixel locking"). On the rendered `static` preset without sensor noise, dense-static found
+  /// ~50 % of a forward motion (ATE 6.1 cm over 4 s); with 0.5 / 0.8 / 1.2 / 2.0 px 3.6 / 1.7 /
+  /// 1.0 / 0.8 cm, and with the exposure walk removed 4.7 -> 0.84 / 0.38 / 0.41 cm for 0.8 / 1.2
+  /// / 2.0 (docs/track.md, "Session 15"): 1.2 is the smallest blur at which the bias is gone.
+  /// But the gamma step judges the same residuals, and blurred they hide slow movers: ours-prior
+  /// long-loop pooled IoU 0.52 -> 0.22 (0.8 px: 0.26), robot-turn seed 2 0.92 -> 0.77, while its
+  /// camera does not gain (G_p's keypoint priors set it); hence no blur where gamma is estimated.
+  /// Not applied to a rendered model (buildLevel): the map fuses the (blurred) frames, and
+  /// blurring its view again made the refinement worse (`static` with the map 0.30 -> 1.85 cm).
+  double grey_blur_sigma = -1.0;
   /// Estimate the exposure gain of every frame against the previous one and apply it to the
   /// photometric residuals (exposure_gain.h). The synthetic sensor's exposure walk (0.4 % per
   /// frame) alone made dense-static drift 4.7 cm on the rendered `static` preset (0.29 cm with
-  /// the gain and the blur above); Kinect-class cameras auto-expose the same way.
+  /// dense-static's automatic blur above); Kinect-class cameras auto-expose the same way. It
+  /// leaves the labels as they were (ours-prior IoU within 0.01 on the presets).
   bool estimate_exposure_gain = true;
   /// Level of the estimate (2 = 80x60 at QVGA: thousands of samples, and a warm start a few
   /// millimetres off is a fraction of a pixel there) and the largest intensity gradient (per

@@ -75,24 +75,21 @@ TEST(SegmentMotions, EveryPlaneFindsItsOwnBodysMotion) {
 
 TEST(SegmentMotions, MoreStepsConvergeAndStopEarly) {
   // With steps to spare the box face gets to its 4 cm motion (the defaults leave 8 mm), and
-  // the levels end once no plane moves: 100 allowed steps per level end where 130 do (within a
-  // micrometre: the grey blur of the pyramid flattens the cost, so a weak plane needs more than
-  // the 60 steps that sufficed without it, and the last steps wander at float precision).
+  // the levels end once no plane moves: 60 allowed steps per level give the same bits as 80.
   const testing::TrackCase& c = bigBox();
   const int P = static_cast<int>(c.seg.planes.size());
   const std::vector<SE3> start(static_cast<size_t>(P), c.pair.cameraMotion());
   SegmentMotionOptions so;
-  so.coarsest_iterations = so.iterations = 100;
+  so.coarsest_iterations = so.iterations = 60;
   const std::vector<SegmentMotion> a =
       estimateSegmentMotions(c.prev, c.cur, c.seg.segment_labels, P, start, TrackOptions{}, so);
-  so.coarsest_iterations = so.iterations = 130;
+  so.coarsest_iterations = so.iterations = 80;
   const std::vector<SegmentMotion> b =
       estimateSegmentMotions(c.prev, c.cur, c.seg.segment_labels, P, start, TrackOptions{}, so);
   ASSERT_EQ(a.size(), b.size());
   int box = 0;
   for (size_t i = 0; i < a.size(); ++i) {
-    EXPECT_LT(translationError(a[i].T, b[i].T), 1e-6) << i;
-    EXPECT_LT(rotationErrorDeg(a[i].T, b[i].T), 1e-5) << i;
+    EXPECT_TRUE(a[i].T.matrix() == b[i].T.matrix()) << i;
     if (c.gt_body[i] == 1 && c.seg.planes[i].pixels >= 50000) {
       EXPECT_LT(translationError(a[i].T, c.pair.egocentricMotion(0)), 0.002) << "plane " << i;
       ++box;
@@ -149,8 +146,7 @@ TEST(SegmentMotions, SameBitsForAnyThreadCount) {
   ASSERT_EQ(a.size(), b.size());
   for (size_t i = 0; i < a.size(); ++i) {
     EXPECT_EQ(a[i].valid, b[i].valid);
-    EXPECT_LT(translationError(a[i].T, b[i].T), 1e-6) << i;
-    EXPECT_LT(rotationErrorDeg(a[i].T, b[i].T), 1e-5) << i;
+    EXPECT_TRUE(a[i].T.matrix() == b[i].T.matrix()) << i;
     EXPECT_TRUE(a[i].information == b[i].information) << i;
   }
 }
