@@ -16,9 +16,9 @@ ExposureGain estimateExposureGain(const FramePyramid& prev, const FramePyramid& 
   const core::Intrinsics& K = C.K;
   const core::Mat3 R = T_prev_cur.rotation();
   const core::Vec3 t = T_prev_cur.translation();
-  // Flat intensity: a misalignment of a tenth of a level pixel changes the intensity by less
-  // than a tenth of this (0.02 = ~5 grey levels per pixel), far below the gain's effect on a
-  // mid-grey pixel when summed over thousands of samples.
+  // Flat intensity only: there a warm start a tenth of a level pixel off changes a sample by at
+  // most a tenth of the gradient bound (0.02 = ~5 grey levels per pixel), and such errors of
+  // either sign leave the median in place, while a 0.4 % gain moves every mid-grey sample.
   const float max_grad = static_cast<float>(o.exposure_gain_max_gradient);
   std::vector<double> logs;
   logs.reserve(static_cast<size_t>(C.valid));

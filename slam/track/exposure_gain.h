@@ -4,8 +4,9 @@
 // common factor. The photometric residual r_I = I_prev(W(x)) - I_cur(x) of eq. 7 then has a
 // component that no motion explains; because the image's brightness varies smoothly (light
 // fall-off on a floor, vignetting), Gauss-Newton absorbs part of it as motion. Measured on the
-// rendered `static` preset (docs/track.md, "Session 15"): dense-static drifts 4.7 cm in 4 s
-// with the exposure walk and 0.4 cm without.
+// rendered `static` preset (docs/track.md, "Session 15"): dense-static (with its grey blur)
+// drifts 5.8 cm in 4 s with the sensor's exposure walk, 0.29 cm with the walk compensated here,
+// 0.38 cm when the preset is rendered without the walk.
 //
 // The gain g is estimated once per frame pair before stage 3 from the warm-start motion, as the
 // median of log(I_prev(W(x)) / I_cur(x)) over pixels that the warm start aligns in depth and

@@ -118,7 +118,7 @@ void TrackOptions::validate() const {
   require(finest_width >= 16, "finest_width", "must be >= 16 px");
   require(std::isfinite(grey_blur_sigma), "grey_blur_sigma", "must be finite (< 0: automatic)");
   require(exposure_gain_level >= 0, "exposure_gain_level", "must be >= 0");
-  require(exposure_gain_max_gradient > 0.0, "exposure_gain_max_gradient", "must be positive");
+  require(positive(exposure_gain_max_gradient), "exposure_gain_max_gradient", "must be positive");
   require(nonNegative(depth_merge_abs), "depth_merge_abs", "must be non-negative");
   require(nonNegative(depth_merge_rel), "depth_merge_rel", "must be non-negative");
   require(nonNegative(min_depth), "min_depth", "must be non-negative");

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 
 #include "slam/core/error.h"
@@ -30,6 +31,8 @@ TEST(TrackOptions, DefaultsAreValidAndDocumentedValues) {
   EXPECT_DOUBLE_EQ(o.kb, 1.05);
   EXPECT_TRUE(o.estimate_gamma);
   EXPECT_DOUBLE_EQ(o.static_threshold, 0.5);
+  EXPECT_TRUE(o.estimate_exposure_gain);
+  EXPECT_LT(o.grey_blur_sigma, 0.0);  // automatic: dense-static's blur only
 }
 
 TEST(TrackOptions, JsonDumpReadsBackAsYaml) {
@@ -95,6 +98,21 @@ TEST(TrackOptions, ValidateNamesTheField) {
   o = TrackOptions();
   o.max_depth = o.min_depth;
   EXPECT_THROW(o.validate(), core::ParameterError);
+  for (auto bad : {+[](TrackOptions& t) { t.grey_blur_sigma = std::nan(""); },
+                   +[](TrackOptions& t) { t.exposure_gain_max_gradient = 0.0; },
+                   +[](TrackOptions& t) { t.exposure_gain_level = -1; }}) {
+    o = TrackOptions();
+    bad(o);
+    try {
+      o.validate();
+      FAIL() << "no error";
+    } catch (const core::ParameterError& e) {
+      const std::string w = e.what();
+      EXPECT_TRUE(w.find("grey_blur_sigma") != std::string::npos ||
+                  w.find("exposure_gain") != std::string::npos)
+          << w;
+    }
+  }
 }
 
 }  // namespace
