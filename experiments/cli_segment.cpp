@@ -283,10 +283,8 @@ void runSegment(const SegmentArgs& a) {
       }
       if (i > first) {
         // The same exposure compensation as `tessera run` (slam/system), from the warm start.
-        if (pyramid && pyramid_prev && track_options.estimate_exposure_gain) {
-          pyramid->setExposureGain(
-              track::estimateExposureGain(*pyramid_prev, *pyramid, velocity, track_options).gain);
-        }
+        if (pyramid)
+          track::compensateExposure(pyramid_prev.get(), *pyramid, velocity, track_options);
         const auto matches = motion::matchFeatures(f_prev, f_cur, sys.matching);
         assoc = motion::associatePlanes(s_prev, s, seq.intrinsics().K, sys.association);
         const system::DenseEvidence dense{pyramid_prev.get(), pyramid.get(), velocity,

@@ -68,7 +68,8 @@ const PairMotionSum* RelativeMotionHistory::pair(int i, int j) const {
   if (i == j || i < 0 || j < 0 || i >= planes_ || j >= planes_) return nullptr;
   if (j < i) std::swap(i, j);
   const int k = index(i, j);
-  return present_[static_cast<std::size_t>(k)] ? &pairs_[static_cast<std::size_t>(k)] : nullptr;
+  const PairMotionSum& p = pairs_[static_cast<std::size_t>(k)];
+  return p.frames > 0 ? &p : nullptr;
 }
 
 double RelativeMotionHistory::statistic(int i, int j) const {
@@ -93,8 +94,7 @@ RelativeMotionHistory RelativeMotionHistory::update(const RelativeMotionHistory*
   h.step_rotation_ = step_rotation;
   const std::size_t pairs = static_cast<std::size_t>(h.planes_) *
                             static_cast<std::size_t>(std::max(h.planes_ - 1, 0)) / 2;
-  h.pairs_.assign(pairs, PairMotionSum{});
-  h.present_.assign(pairs, 0);
+  h.pairs_.assign(pairs, PairMotionSum{});  // frames 0: no pair
 
   std::vector<core::Mat6> cov(obs.size());
   std::vector<core::SE3> T(obs.size());
@@ -142,7 +142,6 @@ RelativeMotionHistory RelativeMotionHistory::update(const RelativeMotionHistory*
           s.frames += old->frames;
         }
       }
-      h.present_[k] = 1;
     }
   }
   return h;

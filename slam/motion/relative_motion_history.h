@@ -42,7 +42,7 @@ namespace tessera::motion {
 struct PairMotionSum {
   core::Vec6 sum = core::Vec6::Zero();         ///< D, twist [v; w] of plane j relative to i
   core::Mat6 covariance = core::Mat6::Zero();  ///< C
-  int frames = 0;                              ///< frame pairs summed (before decay)
+  int frames = 0;  ///< frame pairs summed (before decay); 0 = the pair was not measured
 };
 
 class RelativeMotionHistory {
@@ -74,8 +74,7 @@ class RelativeMotionHistory {
 
   int planes_ = 0;
   core::Mat3 step_rotation_ = core::Mat3::Identity();
-  std::vector<PairMotionSum> pairs_;  // upper triangle, row-major
-  std::vector<char> present_;
+  std::vector<PairMotionSum> pairs_;  // upper triangle, row-major; frames 0 = no pair
 };
 
 /// A plane's motion from its keypoints and plane term alone (its dense term left out), solved

@@ -194,12 +194,7 @@ System::System(const SystemOptions& options, const core::Intrinsics& K, const co
   if (variantUsesDenseSolver(v))
     state_->tracker = std::make_unique<track::JointTracker>(options_.track);
   if (variantUsesDenseSolver(v) && options_.map.enabled) {
-    const track::TrackOptions& t = options_.track;
-    core::DepthNoiseModel noise;
-    noise.axial_a = t.depth_noise_a;
-    noise.axial_b = t.depth_noise_b;
-    noise.axial_z0 = t.depth_noise_z0;
-    state_->map = std::make_unique<map::SurfelMap>(options_.map, noise);
+    state_->map = std::make_unique<map::SurfelMap>(options_.map, options_.track.depthNoise());
   }
   if (v == Variant::kOpenCvRgbd || v == Variant::kOpenCvRgbdIcp) {
     state_->peer =
@@ -407,11 +402,9 @@ FrameResult System::track(const FrameInput& in) {
     t = Clock::now();
     pyramid = std::make_unique<track::FramePyramid>(
         track::FramePyramid::build(grey, depth, K_, options_.track));
-    if (options_.track.estimate_exposure_gain && can_estimate && s.pyramid_ref) {
-      const track::ExposureGain g = track::estimateExposureGain(
-          *s.pyramid_ref, *pyramid, prior_T.value_or(velocity_T), options_.track);
-      pyramid->setExposureGain(g.gain);
-      r.exposure_gain = g.gain;
+    if (can_estimate) {
+      r.exposure_gain = track::compensateExposure(s.pyramid_ref.get(), *pyramid,
+                                                  prior_T.value_or(velocity_T), options_.track);
     }
     r.timings.pyramid = msSince(t);
   };

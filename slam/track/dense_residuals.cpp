@@ -38,12 +38,6 @@ struct PixelEval {
   alignas(32) float J_I[8] = {}, J_D[8] = {};
 };
 
-inline float bilinear(const cv::Mat& m, int u0, int v0, float a, float b) {
-  const float* p0 = m.ptr<float>(v0) + u0;
-  const float* p1 = m.ptr<float>(v0 + 1) + u0;
-  return (1 - b) * ((1 - a) * p0[0] + a * p0[1]) + b * ((1 - a) * p1[0] + a * p1[1]);
-}
-
 inline void jacobian(const float q[3], const float g[3], float J[6], float scale) {
   J[0] = scale * g[0];
   J[1] = scale * g[1];
@@ -78,13 +72,13 @@ inline void evalPixel(const LevelPixels& px, int k, const Warp& W, const Pyramid
   // A rendered model has no intensity where it has no surface.
   if (prev.grey_needs_depth && !depth4) return;
 
-  const float I = bilinear(prev.grey, u0, v0, a, b);
+  const float I = sampleBilinear(prev.grey, u0, v0, a, b);
   const float wI = alpha * px.w_I[k];
   e.rho_I = wI * (I - px.intensity[k]);
   e.has_I = true;
   if (jac) {
-    const float gx = bilinear(prev.grey_dx, u0, v0, a, b);
-    const float gy = bilinear(prev.grey_dy, u0, v0, a, b);
+    const float gx = sampleBilinear(prev.grey_dx, u0, v0, a, b);
+    const float gy = sampleBilinear(prev.grey_dy, u0, v0, a, b);
     const float g[3] = {gx * W.fx * iz, gy * W.fy * iz,
                         -(gx * W.fx * q[0] + gy * W.fy * q[1]) * iz * iz};
     jacobian(q, g, e.J_I, wI);
@@ -99,8 +93,8 @@ inline void evalPixel(const LevelPixels& px, int k, const Warp& W, const Pyramid
   e.rho_D = wD * (D - q[2]);
   e.has_D = true;
   if (jac) {
-    const float dx = bilinear(prev.depth_dx, u0, v0, a, b);
-    const float dy = bilinear(prev.depth_dy, u0, v0, a, b);
+    const float dx = sampleBilinear(prev.depth_dx, u0, v0, a, b);
+    const float dy = sampleBilinear(prev.depth_dy, u0, v0, a, b);
     const float g[3] = {dx * W.fx * iz, dy * W.fy * iz,
                         -(dx * W.fx * q[0] + dy * W.fy * q[1]) * iz * iz - 1.0f};
     jacobian(q, g, e.J_D, wD);
@@ -166,6 +160,7 @@ LevelPixels collectPixels(const PyramidLevel& prev, const PyramidLevel& cur, con
   const core::Intrinsics& K = cur.K;
   const double s2I = o.intensity_sigma * o.intensity_sigma;
   const float gain = prev.grey_needs_depth ? 1.0f : cur.exposure_gain;
+  const core::DepthNoiseModel noise = o.depthNoise();
   forEachStripe(h, [&](int s, int v0, int v1) {
     size_t k = first[static_cast<size_t>(s)];
     for (int v = v0; v < v1; ++v) {
@@ -181,8 +176,7 @@ LevelPixels collectPixels(const PyramidLevel& prev, const PyramidLevel& cur, con
       for (int u = 0; u < w; ++u) {
         if (!kept(z[u], lab, u)) continue;
         const double d = z[u];
-        const double sz =
-            o.depth_noise_a + o.depth_noise_b * (d - o.depth_noise_z0) * (d - o.depth_noise_z0);
+        const double sz = noise.axialSigma(d);
         const double dI = static_cast<double>(gain * I[u]) - Ip[u];
         const double noiseI = s2I + o.intensity_grad_weight * (gx[u] * gx[u] + gy[u] * gy[u]);
         const double varI = noiseI + o.intensity_temporal_weight * dI * dI;

@@ -20,6 +20,7 @@ ExposureGain estimateExposureGain(const FramePyramid& prev, const FramePyramid& 
   // most a tenth of the gradient bound (0.02 = ~5 grey levels per pixel), and such errors of
   // either sign leave the median in place, while a 0.4 % gain moves every mid-grey sample.
   const float max_grad = static_cast<float>(o.exposure_gain_max_gradient);
+  const core::DepthNoiseModel noise = o.depthNoise();
   std::vector<double> logs;
   logs.reserve(static_cast<size_t>(C.valid));
   for (int v = 0; v < C.depth.rows; ++v) {
@@ -34,19 +35,13 @@ ExposureGain estimateExposureGain(const FramePyramid& prev, const FramePyramid& 
       if (!(x >= 0.0 && y >= 0.0 && x < P.depth.cols - 1 && y < P.depth.rows - 1)) continue;
       const int u0 = static_cast<int>(x), v0 = static_cast<int>(y);
       const float a = static_cast<float>(x - u0), b = static_cast<float>(y - v0);
-      auto at = [&](const cv::Mat& m) {
-        const float* r0 = m.ptr<float>(v0) + u0;
-        const float* r1 = m.ptr<float>(v0 + 1) + u0;
-        return (1 - b) * ((1 - a) * r0[0] + a * r0[1]) + b * ((1 - a) * r1[0] + a * r1[1]);
-      };
+      auto at = [&](const cv::Mat& m) { return sampleBilinear(m, u0, v0, a, b); };
       const float* d0 = P.depth.ptr<float>(v0) + u0;
       const float* d1 = P.depth.ptr<float>(v0 + 1) + u0;
       if (!(d0[0] > 0.0f && d0[1] > 0.0f && d1[0] > 0.0f && d1[1] > 0.0f)) continue;
       // The same surface in both frames (not an occlusion, not a mover the warm start misses).
       const double zq = q.z();
-      const double sigma =
-          o.depth_noise_a + o.depth_noise_b * (zq - o.depth_noise_z0) * (zq - o.depth_noise_z0);
-      if (std::abs(at(P.depth) - zq) > 2.0 * sigma + o.depth_merge_abs) continue;
+      if (std::abs(at(P.depth) - zq) > 2.0 * noise.axialSigma(zq) + o.depth_merge_abs) continue;
       const float gx = at(P.grey_dx), gy = at(P.grey_dy);
       if (gx * gx + gy * gy > max_grad * max_grad) continue;
       const float Ip = at(P.grey);
@@ -60,6 +55,14 @@ ExposureGain estimateExposureGain(const FramePyramid& prev, const FramePyramid& 
   out.gain = std::clamp(std::exp(logs[mid]), 0.5, 2.0);
   out.samples = static_cast<int>(logs.size());
   return out;
+}
+
+double compensateExposure(const FramePyramid* prev, FramePyramid& cur, const core::SE3& T_prev_cur,
+                          const TrackOptions& o) {
+  if (!o.estimate_exposure_gain || !prev) return 1.0;
+  const double g = estimateExposureGain(*prev, cur, T_prev_cur, o).gain;
+  cur.setExposureGain(g);
+  return g;
 }
 
 }  // namespace tessera::track

@@ -30,4 +30,9 @@ struct ExposureGain {
 ExposureGain estimateExposureGain(const FramePyramid& prev, const FramePyramid& cur,
                                   const core::SE3& T_prev_cur, const TrackOptions& o);
 
+/// With o.estimate_exposure_gain and a previous pyramid: estimates cur's gain against it and
+/// stores it on cur's levels (FramePyramid::setExposureGain). Returns the gain (1 otherwise).
+double compensateExposure(const FramePyramid* prev, FramePyramid& cur, const core::SE3& T_prev_cur,
+                          const TrackOptions& o);
+
 }  // namespace tessera::track

@@ -27,6 +27,14 @@ struct PyramidLevel {
   float exposure_gain = 1.0f;
 };
 
+/// Bilinear sample of a CV_32FC1 level image at (u0 + a, v0 + b), 0 <= a, b < 1; (u0 + 1, v0 + 1)
+/// must be inside the image.
+inline float sampleBilinear(const cv::Mat& m, int u0, int v0, float a, float b) {
+  const float* p0 = m.ptr<float>(v0) + u0;
+  const float* p1 = m.ptr<float>(v0 + 1) + u0;
+  return (1 - b) * ((1 - a) * p0[0] + a * p0[1]) + b * ((1 - a) * p1[0] + a * p1[1]);
+}
+
 /// One level from its grey (CV_32FC1 in [0, 1]) and depth (CV_32FC1 metres, 0 = invalid) images
 /// with the gradients of FramePyramid's levels: a rendered model view (slam/map) becomes a
 /// reference the dense residuals can warp into (grey_needs_depth set). Throws core::ParameterError

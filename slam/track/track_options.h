@@ -6,6 +6,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "slam/core/depth_noise.h"
+
 namespace tessera::track {
 
 /// grey_blur_sigma's automatic value for a solve without gamma (px at the finest level).
@@ -103,6 +105,14 @@ struct TrackOptions {
   double depth_noise_a = 0.0012;
   double depth_noise_b = 0.0019;
   double depth_noise_z0 = 0.4;
+  /// The law above as core::DepthNoiseModel (its axialSigma).
+  core::DepthNoiseModel depthNoise() const {
+    core::DepthNoiseModel m;
+    m.axial_a = depth_noise_a;
+    m.axial_b = depth_noise_b;
+    m.axial_z0 = depth_noise_z0;
+    return m;
+  }
 
   // --- gamma step (G_np, G_r and the well-posedness term) -------------------------------------
   /// false: every gamma = 1, no G term (the `dense-static` variant: StaticFusion-free dense

@@ -77,11 +77,6 @@ const std::vector<Pair>& realPairs(const std::string& folder) {
   return out;
 }
 
-render::Renderer& renderer() {
-  static render::Renderer r;
-  return r;
-}
-
 const std::vector<Pair>& renderedPairs(bool big_box) {
   static std::map<bool, std::vector<Pair>> cache;
   auto it = cache.find(big_box);
@@ -93,7 +88,7 @@ const std::vector<Pair>& renderedPairs(bool big_box) {
         scene.camera_prev *
         core::SE3::exp((core::Vec6() << 0.015, -0.008, 0.012, 0.006, 0.012, -0.004).finished());
   }
-  const testing::TrackCase c = testing::makeTrackCase(renderer(), scene);
+  const testing::TrackCase c = testing::makeTrackCase(testing::sharedRenderer(), scene);
   Pair p;
   p.prev = c.prev;
   p.cur = c.cur;

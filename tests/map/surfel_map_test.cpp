@@ -25,11 +25,6 @@ using core::Vec6;
 using testing::rotationErrorDeg;
 using testing::translationError;
 
-render::Renderer& sharedRenderer() {
-  static render::Renderer r;
-  return r;
-}
-
 // A scene seen from a camera path: frame k at camera_prev exp(k step).
 struct Views {
   std::vector<track::FramePyramid> pyramids;
@@ -43,7 +38,7 @@ Views renderViews(testing::MultibodyScene s, int frames) {
   track::TrackOptions o;
   for (int k = 0; k < frames; ++k) {
     s.camera_prev = s.camera_cur = start * SE3::exp(step * k);
-    const testing::MultibodyPair p = testing::renderMultibody(sharedRenderer(), s);
+    const testing::MultibodyPair p = testing::renderMultibody(testing::sharedRenderer(), s);
     out.pyramids.push_back(track::FramePyramid::build(p.prev.bgr, p.prev.depth, p.K, o));
     out.poses.push_back(p.prev.T_world_camera);
   }

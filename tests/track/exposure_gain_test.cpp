@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+
 #include "slam/segment/frame_segmentation.h"
 #include "slam/track/dense_residuals.h"
 #include "slam/track/joint_tracker.h"
@@ -14,19 +17,9 @@ using core::SE3;
 using core::Vec6;
 using testing::translationError;
 
-render::Renderer& sharedRenderer() {
-  static render::Renderer r;
-  return r;
-}
-
-// The two-box scene at rest, the camera moving 2 cm and 1 deg.
 const testing::MultibodyPair& staticPair() {
-  static const testing::MultibodyPair p = [] {
-    testing::MultibodyScene s = testing::twoBoxScene();
-    s.camera_cur =
-        s.camera_prev * SE3::exp((Vec6() << 0.015, -0.008, 0.012, 0.006, 0.012, -0.004).finished());
-    return testing::renderMultibody(sharedRenderer(), s);
-  }();
+  static const testing::MultibodyPair p =
+      testing::renderMultibody(testing::sharedRenderer(), testing::staticScene());
   return p;
 }
 
@@ -89,36 +82,70 @@ TEST(ExposureGain, AppliedGainScalesTheCurrentIntensitiesExceptAgainstAModel) {
   }
 }
 
-// With the gain applied the solve does not see an exposure step: it ends where the same pair
-// without the step ends. (This pair's geometry fixes the motion on its own; the drift an
-// uncompensated exposure walk causes where the photometric term carries the motion is measured
-// on the rendered `static` preset, docs/track.md "Session 15".)
-TEST(ExposureGain, CompensatedSolveIgnoresAnExposureStep) {
-  const testing::MultibodyPair& p = staticPair();
+// A wall 2 m ahead whose brightness ramps along x (light fall-off), the camera sliding 5 mm
+// along it: the depth fixes only the wall's distance and tilt, the intensities the slide. A 2 %
+// exposure step then reads as a slide (the ramp's brightness change of a few millimetres); with
+// the gain compensated the slide is found.
+struct RampWallPair {
+  core::Intrinsics K = core::Intrinsics::preset("tum-ros-default");
+  cv::Mat prev_grey, cur_grey, depth;
+  SE3 T_prev_cur;
+};
+
+RampWallPair rampWallPair(double exposure) {
+  RampWallPair p;
+  const double z = 2.0, slide = 0.005;
+  p.T_prev_cur = SE3::exp((Vec6() << slide, 0, 0, 0, 0, 0).finished());
+  p.depth = cv::Mat(480, 640, CV_32FC1, cv::Scalar(static_cast<float>(z)));
+  p.prev_grey.create(480, 640, CV_8UC1);
+  p.cur_grey.create(480, 640, CV_8UC1);
+  auto wall = [](double X, double Y) {
+    return 0.2 + 0.2 * (X + 1.2) + 0.08 * std::sin(15 * X) * std::sin(15 * Y);
+  };
+  for (int v = 0; v < 480; ++v) {
+    for (int u = 0; u < 640; ++u) {
+      const double x = (u - p.K.cx) * z / p.K.fx, y = (v - p.K.cy) * z / p.K.fy;
+      p.prev_grey.at<uint8_t>(v, u) = cv::saturate_cast<uint8_t>(255 * wall(x, y));
+      p.cur_grey.at<uint8_t>(v, u) =
+          cv::saturate_cast<uint8_t>(255 * exposure * wall(x + slide, y));
+    }
+  }
+  return p;
+}
+
+TEST(ExposureGain, CompensationRemovesTheSlideAnExposureStepFakes) {
   TrackOptions o;
   o.estimate_gamma = false;
-  const FramePyramid prev = FramePyramid::build(p.prev.bgr, p.prev.depth, p.K, o);
-  const segment::FrameSegmentation seg = segment::segmentFrame(p.cur.bgr, p.cur.depth, p.K);
-  auto solve = [&](const FramePyramid& cur) {
+  auto slideError = [&](double exposure, bool compensate) {
+    const RampWallPair p = rampWallPair(exposure);
+    const FramePyramid prev = FramePyramid::build(p.prev_grey, p.depth, p.K, o);
+    FramePyramid cur = FramePyramid::build(p.cur_grey, p.depth, p.K, o);
+    if (compensate) {
+      // From a warm start 1 mm off (a constant-velocity model or an odometry prior): measured
+      // 0.12 mm off after the solve against 10.1 mm uncompensated. (From identity, 5 mm off,
+      // the gain is 0.1 % further off and the slide 0.7 mm: the estimate needs a warm start.)
+      const SE3 start = SE3::exp((Vec6() << -0.001, 0, 0, 0, 0, 0).finished()) * p.T_prev_cur;
+      const ExposureGain g = estimateExposureGain(prev, cur, start, o);
+      EXPECT_NEAR(g.gain, 1.0 / exposure, 0.002) << exposure;
+      cur.setExposureGain(g.gain);
+    }
+    cv::Mat bgr;
+    cv::cvtColor(p.cur_grey, bgr, cv::COLOR_GRAY2BGR);
+    const segment::FrameSegmentation seg = segment::segmentFrame(bgr, p.depth, p.K);
     TrackInput in;
     in.prev = &prev;
     in.cur = &cur;
     in.segmentation = &seg;
-    JointTracker tracker(o);
-    const TrackResult r = tracker.track(in);
+    const TrackResult r = JointTracker(o).track(in);
     EXPECT_TRUE(r.valid) << r.message;
-    return r.T_prev_cur;
+    return translationError(r.T_prev_cur, p.T_prev_cur);
   };
-  const SE3 start = SE3::exp((Vec6() << 0.003, 0, 0, 0, 0.0017, 0).finished()) * p.cameraMotion();
-  FramePyramid same = FramePyramid::build(p.cur.bgr, p.cur.depth, p.K, o);
-  same.setExposureGain(estimateExposureGain(prev, same, start, o).gain);
-  const SE3 reference = solve(same);
-  EXPECT_LT(translationError(reference, p.cameraMotion()), 0.001);
-  for (double exposure : {0.97, 1.02, 1.05}) {
-    FramePyramid cur = FramePyramid::build(exposed(p.cur.bgr, exposure), p.cur.depth, p.K, o);
-    cur.setExposureGain(estimateExposureGain(prev, cur, start, o).gain);
-    EXPECT_LT(translationError(solve(cur), reference), 5e-5) << exposure;
-  }
+  const double same = slideError(1.0, false);
+  const double stepped = slideError(1.02, false);
+  const double compensated = slideError(1.02, true);
+  EXPECT_LT(same, 0.0005);
+  EXPECT_GT(stepped, same + 0.001) << "the step should read as a slide";
+  EXPECT_LT(compensated, same + 0.0003) << stepped;
 }
 
 }  // namespace

@@ -22,27 +22,15 @@ using testing::translationError;
 
 TrackOptions tuned() { return TrackOptions(); }
 
-render::Renderer& sharedRenderer() {
-  static render::Renderer r;
-  return r;
-}
-
-// The two-box scene at rest, the camera moving 2 cm and 1 deg.
-testing::MultibodyScene staticScene() {
-  testing::MultibodyScene s = testing::twoBoxScene();
-  s.camera_cur =
-      s.camera_prev * SE3::exp((Vec6() << 0.015, -0.008, 0.012, 0.006, 0.012, -0.004).finished());
-  return s;
-}
-
 const testing::TrackCase& staticCase() {
-  static const testing::TrackCase c = testing::makeTrackCase(sharedRenderer(), staticScene());
+  static const testing::TrackCase c =
+      testing::makeTrackCase(testing::sharedRenderer(), testing::staticScene());
   return c;
 }
 
 const testing::TrackCase& bigBoxCase() {
   static const testing::TrackCase c =
-      testing::makeTrackCase(sharedRenderer(), testing::bigBoxScene());
+      testing::makeTrackCase(testing::sharedRenderer(), testing::bigBoxScene());
   return c;
 }
 

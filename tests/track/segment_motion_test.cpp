@@ -18,14 +18,9 @@ using core::SE3;
 using testing::rotationErrorDeg;
 using testing::translationError;
 
-render::Renderer& sharedRenderer() {
-  static render::Renderer r;
-  return r;
-}
-
 const testing::TrackCase& bigBox() {
   static const testing::TrackCase c =
-      testing::makeTrackCase(sharedRenderer(), testing::bigBoxScene());
+      testing::makeTrackCase(testing::sharedRenderer(), testing::bigBoxScene());
   return c;
 }
 

@@ -6,6 +6,19 @@
 
 namespace tessera::testing {
 
+MultibodyScene staticScene() {
+  MultibodyScene s = twoBoxScene();
+  s.camera_cur =
+      s.camera_prev *
+      core::SE3::exp((core::Vec6() << 0.015, -0.008, 0.012, 0.006, 0.012, -0.004).finished());
+  return s;
+}
+
+render::Renderer& sharedRenderer() {
+  static render::Renderer r;
+  return r;
+}
+
 TrackCase makeTrackCase(render::Renderer& renderer, const MultibodyScene& scene,
                         const track::TrackOptions& o) {
   TrackCase c;

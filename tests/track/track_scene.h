@@ -28,8 +28,14 @@ struct TrackCase {
   double meanGamma(const track::TrackResult& r, int body) const;
 };
 
+/// One OSMesa renderer for every test and benchmark of the binary (a context per process).
+render::Renderer& sharedRenderer();
+
 TrackCase makeTrackCase(render::Renderer& renderer, const MultibodyScene& scene,
                         const track::TrackOptions& o = {});
+
+/// The two-box scene at rest (twoBoxScene), the camera moving 2 cm and 1 deg.
+MultibodyScene staticScene();
 
 /// The room and one large box 1.6 m ahead of the camera covering most of the view; the camera
 /// and the box both move (different motions) between the two instants.
