@@ -158,7 +158,8 @@ LevelPixels collectPixels(const PyramidLevel& prev, const PyramidLevel& cur, con
   }
   px.segment.resize(total);
   const core::Intrinsics& K = cur.K;
-  const double s2I = o.intensity_sigma * o.intensity_sigma;
+  const double sI = o.intensity_sigma * cur.noise_scale;
+  const double s2I = sI * sI;
   const float gain = prev.grey_needs_depth ? 1.0f : cur.exposure_gain;
   const core::DepthNoiseModel noise = o.depthNoise();
   forEachStripe(h, [&](int s, int v0, int v1) {
@@ -176,7 +177,7 @@ LevelPixels collectPixels(const PyramidLevel& prev, const PyramidLevel& cur, con
       for (int u = 0; u < w; ++u) {
         if (!kept(z[u], lab, u)) continue;
         const double d = z[u];
-        const double sz = noise.axialSigma(d);
+        const double sz = cur.noise_scale * noise.axialSigma(d);
         const double dI = static_cast<double>(gain * I[u]) - Ip[u];
         const double noiseI = s2I + o.intensity_grad_weight * (gx[u] * gx[u] + gy[u] * gy[u]);
         const double varI = noiseI + o.intensity_temporal_weight * dI * dI;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 #include <string>
+#include <vector>
 
 #include "slam/core/error.h"
 
@@ -11,28 +12,35 @@ namespace tessera::track {
 
 namespace {
 
-// Grey values: mean of the 2x2 block. Depth: mean of the block's valid samples that lie within
-// the merge tolerance of the nearest one (no averaging across occlusion edges).
-void halve(const cv::Mat& grey, const cv::Mat& depth, const TrackOptions& o, cv::Mat& grey_out,
-           cv::Mat& depth_out) {
-  const int w = grey.cols / 2, h = grey.rows / 2;
+// Reduction by k x k blocks (the remainder rows and columns are dropped). Grey values: mean of
+// the block. Depth: mean of the block's valid samples that lie within the merge tolerance of the
+// nearest one (no averaging across occlusion edges). Samples are visited row by row, so k = 2
+// sums in the same order as the 2x2 halving it generalises.
+void reduceBlocks(const cv::Mat& grey, const cv::Mat& depth, int k, const TrackOptions& o,
+                  cv::Mat& grey_out, cv::Mat& depth_out) {
+  const int w = grey.cols / k, h = grey.rows / k;
   grey_out.create(h, w, CV_32FC1);
   depth_out.create(h, w, CV_32FC1);
+  const float inv_area = 1.0f / static_cast<float>(k * k);
+  std::vector<const float*> g(static_cast<size_t>(k)), d(static_cast<size_t>(k));
   for (int v = 0; v < h; ++v) {
-    const float* g0 = grey.ptr<float>(2 * v);
-    const float* g1 = grey.ptr<float>(2 * v + 1);
-    const float* d0 = depth.ptr<float>(2 * v);
-    const float* d1 = depth.ptr<float>(2 * v + 1);
+    for (int r = 0; r < k; ++r) {
+      g[static_cast<size_t>(r)] = grey.ptr<float>(k * v + r);
+      d[static_cast<size_t>(r)] = depth.ptr<float>(k * v + r);
+    }
     float* go = grey_out.ptr<float>(v);
     float* dout = depth_out.ptr<float>(v);
     for (int u = 0; u < w; ++u) {
-      const int a = 2 * u, b = 2 * u + 1;
-      go[u] = 0.25f * (g0[a] + g0[b] + g1[a] + g1[b]);
-      const float s[4] = {d0[a], d0[b], d1[a], d1[b]};
-      float zmin = 0.0f;
-      for (float z : s) {
-        if (z > 0.0f && (zmin == 0.0f || z < zmin)) zmin = z;
+      const int a = k * u;
+      float gsum = 0.0f, zmin = 0.0f;
+      for (int r = 0; r < k; ++r) {
+        for (int c = 0; c < k; ++c) {
+          gsum += g[static_cast<size_t>(r)][a + c];
+          const float z = d[static_cast<size_t>(r)][a + c];
+          if (z > 0.0f && (zmin == 0.0f || z < zmin)) zmin = z;
+        }
       }
+      go[u] = inv_area * gsum;
       if (zmin == 0.0f) {
         dout[u] = 0.0f;
         continue;
@@ -40,10 +48,13 @@ void halve(const cv::Mat& grey, const cv::Mat& depth, const TrackOptions& o, cv:
       const float tol = static_cast<float>(o.depth_merge_abs + o.depth_merge_rel * zmin);
       float sum = 0.0f;
       int n = 0;
-      for (float z : s) {
-        if (z > 0.0f && z - zmin <= tol) {
-          sum += z;
-          ++n;
+      for (int r = 0; r < k; ++r) {
+        for (int c = 0; c < k; ++c) {
+          const float z = d[static_cast<size_t>(r)][a + c];
+          if (z > 0.0f && z - zmin <= tol) {
+            sum += z;
+            ++n;
+          }
         }
       }
       dout[u] = sum / static_cast<float>(n);
@@ -150,6 +161,12 @@ PyramidLevel buildLevel(const cv::Mat& grey, const cv::Mat& depth, const core::I
   return L;
 }
 
+int finestReduction(int width, int height, int finest_width) {
+  int k = std::max(1, width / std::max(1, finest_width));
+  while (k > 1 && (width / k < 8 || height / k < 6)) --k;
+  return k;
+}
+
 FramePyramid FramePyramid::build(const cv::Mat& bgr, const cv::Mat& depth,
                                  const core::Intrinsics& K, const TrackOptions& o) {
   o.validate();
@@ -175,13 +192,10 @@ FramePyramid FramePyramid::build(const cv::Mat& bgr, const cv::Mat& depth,
                                ", the images are " + std::to_string(bgr.cols) + "x" +
                                std::to_string(bgr.rows));
   }
-  // Halvings to the finest level, then the pyramid; check the coarsest size first.
-  int pre = 0, w = bgr.cols, h = bgr.rows;
-  while (w > o.finest_width && w / 2 >= 8 && h / 2 >= 6) {
-    w /= 2;
-    h /= 2;
-    ++pre;
-  }
+  // One reduction by k x k blocks to the finest level, then the pyramid; check the coarsest
+  // size first.
+  const int k = finestReduction(bgr.cols, bgr.rows, o.finest_width);
+  const int w = bgr.cols / k, h = bgr.rows / k;
   int wc = w, hc = h;
   for (int l = 1; l < o.pyramid_levels; ++l) {
     wc /= 2;
@@ -215,15 +229,16 @@ FramePyramid FramePyramid::build(const cv::Mat& bgr, const cv::Mat& depth,
   p.input_size_ = bgr.size();
   p.input_K_ = K;
   core::Intrinsics Kl = K;
-  for (int i = 0; i < pre; ++i) {
+  if (k > 1) {
     cv::Mat g2, z2;
-    halve(grey, z, o, g2, z2);
+    reduceBlocks(grey, z, k, o, g2, z2);
     grey = g2;
     z = z2;
-    Kl = Kl.scaled(0.5);
+    Kl = Kl.scaled(1.0 / k);
     Kl.width = grey.cols;
     Kl.height = grey.rows;
   }
+  p.input_scale_ = k;
   grey = blurred(grey, o);
   p.levels_.resize(static_cast<size_t>(o.pyramid_levels));
   for (int l = 0; l < o.pyramid_levels; ++l) {
@@ -234,11 +249,13 @@ FramePyramid FramePyramid::build(const cv::Mat& bgr, const cv::Mat& depth,
       L.K = Kl;
     } else {
       const PyramidLevel& up = p.levels_[static_cast<size_t>(l - 1)];
-      halve(up.grey, up.depth, o, L.grey, L.depth);
+      reduceBlocks(up.grey, up.depth, 2, o, L.grey, L.depth);
       L.K = up.K.scaled(0.5);
       L.K.width = L.grey.cols;
       L.K.height = L.grey.rows;
     }
+    L.noise_scale =
+        static_cast<float>(std::min(1.0, static_cast<double>(o.noise_reference_block) / k));
     gradients(L, o);
   }
   return p;

@@ -25,6 +25,10 @@ struct PyramidLevel {
   /// frame (exposure_gain.h; 1 = none). A rendered model (grey_needs_depth) as the reference
   /// ignores it: its colours average many frames' exposures.
   float exposure_gain = 1.0f;
+  /// Multiplies the options' intensity and depth sigmas in the pre-weights of this level's
+  /// pixels (min(1, TrackOptions::noise_reference_block / k) for a frame reduced by k x k
+  /// blocks; 1 for a rendered model view, buildLevel).
+  float noise_scale = 1.0f;
 };
 
 /// Bilinear sample of a CV_32FC1 level image at (u0 + a, v0 + b), 0 <= a, b < 1; (u0 + 1, v0 + 1)
@@ -42,11 +46,20 @@ inline float sampleBilinear(const cv::Mat& m, int u0, int v0, float a, float b) 
 PyramidLevel buildLevel(const cv::Mat& grey, const cv::Mat& depth, const core::Intrinsics& K,
                         const TrackOptions& o);
 
+/// The block size k of the one reduction from the input to the finest level: the largest k with
+/// width / k >= finest_width (1 when the input is narrower), so that the finest level is between
+/// finest_width and twice it, and never below 8x6 pixels. Why not halvings while wider than
+/// finest_width: they put the finest level anywhere in (finest_width / 2, finest_width] (960 ->
+/// 240, 848 -> 212 wide), and the solver's per-pixel terms, tuned at 320x240, lose there
+/// (docs/track.md, "Session 16": overtake rendered at 960x720, ATE 1.10 -> 3.06 cm at 240 px).
+int finestReduction(int width, int height, int finest_width);
+
 class FramePyramid {
  public:
   /// `bgr` CV_8UC3 (OpenCV BGR order) or CV_8UC1 grey; `depth` CV_32FC1 metres (0/NaN/inf
-  /// invalid), same size as `bgr` and K. The input is halved by 2x2 blocks while wider than
-  /// o.finest_width; level 0 is the finest, then o.pyramid_levels - 1 further halvings. Throws
+  /// invalid), same size as `bgr` and K. The input is reduced once by k x k blocks,
+  /// k = finestReduction(width, height, o.finest_width); level 0 is the finest, then
+  /// o.pyramid_levels - 1 further halvings. Throws
   /// core::ParameterError on wrong types, sizes that disagree, or a pyramid that would end below
   /// 8x6 pixels.
   static FramePyramid build(const cv::Mat& bgr, const cv::Mat& depth, const core::Intrinsics& K,
@@ -58,6 +71,8 @@ class FramePyramid {
   /// Size and intrinsics of the input the pyramid was built from (the segmentation's size).
   cv::Size inputSize() const { return input_size_; }
   const core::Intrinsics& inputIntrinsics() const { return input_K_; }
+  /// Input pixels per pixel of level l along each axis (k 2^l).
+  int inputScale(int l = 0) const { return input_scale_ << l; }
   bool empty() const { return levels_.empty(); }
   /// Sets PyramidLevel::exposure_gain on every level.
   void setExposureGain(double gain) {
@@ -68,6 +83,7 @@ class FramePyramid {
   std::vector<PyramidLevel> levels_;
   cv::Size input_size_;
   core::Intrinsics input_K_;
+  int input_scale_ = 1;
 };
 
 }  // namespace tessera::track

@@ -41,6 +41,7 @@ namespace tessera::track {
   X(double, depth_noise_a)                    \
   X(double, depth_noise_b)                    \
   X(double, depth_noise_z0)                   \
+  X(int, noise_reference_block)               \
   X(bool, estimate_gamma)                     \
   X(double, static_threshold)                 \
   X(double, kb)                               \
@@ -142,6 +143,7 @@ void TrackOptions::validate() const {
   require(positive(depth_noise_a), "depth_noise_a", "must be positive");
   require(nonNegative(depth_noise_b), "depth_noise_b", "must be non-negative");
   require(std::isfinite(depth_noise_z0), "depth_noise_z0", "must be finite");
+  require(noise_reference_block >= 1, "noise_reference_block", "must be >= 1");
   require(std::isfinite(static_threshold) && static_threshold > 0.0 && static_threshold < 1.0,
           "static_threshold", "must be in (0, 1)");
   require(positive(kb), "kb", "must be positive");

@@ -18,8 +18,9 @@ struct TrackOptions {
   /// Pyramid levels (StaticFusion: 5 at QVGA, 320x240 -> 20x15). The coarsest level must keep
   /// at least 8x6 pixels.
   int pyramid_levels = 5;
-  /// Width of the finest level, px: the input is halved by 2x2 blocks while it is wider than
-  /// this (VGA -> QVGA), as the paper runs the dense solver at 320x240.
+  /// Width of the finest level, px: the input is reduced by the largest k x k block that keeps
+  /// it at least this wide (finestReduction: VGA -> QVGA, 960x720 -> 320x240, 848x480 ->
+  /// 424x240), as the paper runs the dense solver at 320x240.
   int finest_width = 320;
   /// Gaussian blur of the finest level's grey image, sigma in finest-level px; 0 = none, < 0 =
   /// automatic: kAutoGreyBlurSigma when gamma is not estimated (dense-static), else none.
@@ -105,6 +106,18 @@ struct TrackOptions {
   double depth_noise_a = 0.0012;
   double depth_noise_b = 0.0019;
   double depth_noise_z0 = 0.4;
+  /// The block size of the input reduction (finestReduction) at which intensity_sigma and the
+  /// depth law above describe the finest level's pixels: 2, the VGA -> QVGA reduction at which
+  /// every default of this struct was measured. A finest pixel that averages k x k input
+  /// samples (k > 2) has its sigmas scaled by noise_reference_block / k
+  /// (PyramidLevel::noise_scale; independent per-pixel noise averages as 1 / sqrt(samples)).
+  /// Why: without it the residuals of a 960x720 input (3 x 3 blocks) sit below the noise floor
+  /// (noise_floor_sigmas) everywhere and nothing is labelled dynamic: ours-prior on pass-behind
+  /// rendered at 960x720, pooled IoU 0.00 (VGA 0.97); with the scaling 0.97 (docs/track.md,
+  /// "Session 16"). Never scaled up (k = 1, a QVGA input): the model is pessimistic already
+  /// (noise_floor_sigmas), and doubling it lost the movers at 320x240 (overtake, pass-behind,
+  /// stop-restart pooled IoU 0.62 / 0.83 / 0.72 -> 0.44 / 0.30 / 0.46).
+  int noise_reference_block = 2;
   /// The law above as core::DepthNoiseModel (its axialSigma).
   core::DepthNoiseModel depthNoise() const {
     core::DepthNoiseModel m;

@@ -89,5 +89,55 @@ TEST(FramePyramid, SmallerInputIsNotHalvedFirst) {
   EXPECT_EQ(p.level(0).K, vga().scaled(0.5));
 }
 
+TEST(FramePyramid, FinestReductionKeepsAtLeastTheFinestWidth) {
+  EXPECT_EQ(finestReduction(640, 480, 320), 2);
+  EXPECT_EQ(finestReduction(320, 240, 320), 1);
+  EXPECT_EQ(finestReduction(160, 120, 320), 1);   // narrower: never enlarged
+  EXPECT_EQ(finestReduction(960, 720, 320), 3);   // halvings gave 240 px
+  EXPECT_EQ(finestReduction(848, 480, 320), 2);   // 424 px (halvings: 212)
+  EXPECT_EQ(finestReduction(1280, 720, 320), 4);  // 320x180
+  EXPECT_EQ(finestReduction(1920, 1080, 320), 6);
+  EXPECT_EQ(finestReduction(4000, 20, 320), 3);  // 1333x6: never below 8x6
+  EXPECT_EQ(finestReduction(639, 479, 320), 1);
+}
+
+// A 960x720 input: one 3x3 reduction to 320x240, block means of grey, depth merged within a
+// block but never across an occlusion edge, intrinsics in the pixel-centre convention, and the
+// pre-weight noise scaled by 2/3 (a QVGA or VGA input keeps 1).
+TEST(FramePyramid, BlockReductionOfA960x720Input) {
+  cv::Mat grey(720, 960, CV_8UC1), depth(720, 960, CV_32FC1);
+  for (int v = 0; v < 720; ++v) {
+    for (int u = 0; u < 960; ++u) {
+      grey.at<uchar>(v, u) = static_cast<uchar>((u % 3) * 30 + (v % 3) * 3);
+      // A foreground edge inside the block of columns 300-302: column 302 is 1 m behind.
+      depth.at<float>(v, u) = u < 302 ? 1.0f + 0.001f * (v % 3) : 2.0f;
+    }
+  }
+  const core::Intrinsics K = vga().scaled(1.5);
+  ASSERT_EQ(K.width, 960);
+  const FramePyramid p = FramePyramid::build(grey, depth, K, TrackOptions());
+  const PyramidLevel& L = p.level(0);
+  ASSERT_EQ(L.grey.cols, 320);
+  ASSERT_EQ(L.grey.rows, 240);
+  EXPECT_EQ(p.inputScale(0), 3);
+  EXPECT_EQ(p.inputScale(2), 12);
+  EXPECT_EQ(p.level(4).grey.cols, 20);
+  // Block mean of (u % 3) * 30 + (v % 3) * 3 over 3x3: 30 + 3 = 33 grey levels.
+  EXPECT_NEAR(L.grey.at<float>(10, 10), 33.0 / 255.0, 1e-6);
+  EXPECT_NEAR(L.depth.at<float>(5, 5), 1.001f, 1e-6);
+  // The block of columns 300-302 holds six samples at ~1 m and three at 2 m: only the near ones.
+  EXPECT_NEAR(L.depth.at<float>(5, 100), 1.001f, 1e-6);
+  EXPECT_NEAR(L.depth.at<float>(5, 101), 2.0f, 1e-6);
+  EXPECT_NEAR(L.K.fx, K.fx / 3.0, 1e-12);
+  EXPECT_NEAR(L.K.cx, (K.cx + 0.5) / 3.0 - 0.5, 1e-12);
+  EXPECT_NEAR(L.noise_scale, 2.0f / 3.0f, 1e-7);
+  EXPECT_NEAR(p.level(3).noise_scale, 2.0f / 3.0f, 1e-7);
+  const cv::Mat g(480, 640, CV_8UC1, cv::Scalar(9)), z(480, 640, CV_32FC1, cv::Scalar(1.0f));
+  EXPECT_EQ(FramePyramid::build(g, z, vga(), TrackOptions()).level(0).noise_scale, 1.0f);
+  const cv::Mat gq(240, 320, CV_8UC1, cv::Scalar(9)), zq(240, 320, CV_32FC1, cv::Scalar(1.0f));
+  EXPECT_EQ(FramePyramid::build(gq, zq, vga().scaled(0.5), TrackOptions()).level(0).noise_scale,
+            1.0f);
+}
+
 }  // namespace
 }  // namespace tessera::track

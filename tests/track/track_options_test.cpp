@@ -32,7 +32,8 @@ TEST(TrackOptions, DefaultsAreValidAndDocumentedValues) {
   EXPECT_TRUE(o.estimate_gamma);
   EXPECT_DOUBLE_EQ(o.static_threshold, 0.5);
   EXPECT_TRUE(o.estimate_exposure_gain);
-  EXPECT_LT(o.grey_blur_sigma, 0.0);  // automatic: dense-static's blur only
+  EXPECT_LT(o.grey_blur_sigma, 0.0);      // automatic: dense-static's blur only
+  EXPECT_EQ(o.noise_reference_block, 2);  // the VGA -> QVGA reduction of every default
 }
 
 TEST(TrackOptions, JsonDumpReadsBackAsYaml) {
@@ -100,7 +101,8 @@ TEST(TrackOptions, ValidateNamesTheField) {
   EXPECT_THROW(o.validate(), core::ParameterError);
   for (auto bad : {+[](TrackOptions& t) { t.grey_blur_sigma = std::nan(""); },
                    +[](TrackOptions& t) { t.exposure_gain_max_gradient = 0.0; },
-                   +[](TrackOptions& t) { t.exposure_gain_level = -1; }}) {
+                   +[](TrackOptions& t) { t.exposure_gain_level = -1; },
+                   +[](TrackOptions& t) { t.noise_reference_block = 0; }}) {
     o = TrackOptions();
     bad(o);
     try {
@@ -109,7 +111,8 @@ TEST(TrackOptions, ValidateNamesTheField) {
     } catch (const core::ParameterError& e) {
       const std::string w = e.what();
       EXPECT_TRUE(w.find("grey_blur_sigma") != std::string::npos ||
-                  w.find("exposure_gain") != std::string::npos)
+                  w.find("exposure_gain") != std::string::npos ||
+                  w.find("noise_reference_block") != std::string::npos)
           << w;
     }
   }
