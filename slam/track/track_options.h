@@ -99,7 +99,15 @@ struct TrackOptions {
   double depth_grad_weight = 1.0;
   /// Temporal terms, unitless multipliers of (cur - prev)^2 at the same pixel (1: a change as
   /// large as the residual itself halves the weight; it marks moving things and occlusions).
-  double intensity_temporal_weight = 1.0;
+  /// They shape the xi step only: the gamma step's evidence divides them out again
+  /// (LevelPixels::evidence_*). The intensity term is off: under the camera's own motion the
+  /// intensity at a fixed pixel changes most where the texture is, so it down-weighted exactly
+  /// the pixels that carry the motion. Measured in session 16 (docs/track.md): dense-static on
+  /// 7-Scenes kitchen 0-299 / 300-599 / 600-899 3.87 / 7.57 / 5.87 -> 3.75 / 6.69 / 5.00 cm, on
+  /// the rendered `static` preset 0.29 -> 0.19 cm; ours-prior / `ours` geometric mean of the ATE
+  /// ratios 0.993 over 17 synthetic and 0.917 over 7 real-based sequences, pooled IoU unchanged
+  /// (within 0.01; the augmented kitchen +0.01). Without the depth term as well: 0.992 / 0.929.
+  double intensity_temporal_weight = 0.0;
   double depth_temporal_weight = 1.0;
   /// Axial depth noise sigma_z = a + b (z - z0)^2, m (core::DepthNoiseModel defaults, Nguyen et
   /// al. 2012 for the Kinect v1).

@@ -467,8 +467,9 @@ TEST(JointTracker, RatioGateDropsAStaticBodysBiasedPriorButKeepsTheBox) {
   EXPECT_LT(ungated.static_share, 0.5) << report(c, ungated);
   EXPECT_GT(gated.static_share, 0.97) << report(c, gated);
   // The xi step still feels the biased prior through G_p's pull on the static planes (the gate
-  // acts in the gamma step only): 2.2 mm here, against 20 mm of prior error.
-  EXPECT_LT(translationError(gated.T_prev_cur, c.pair.cameraMotion()), 0.003) << report(c, gated);
+  // acts in the gamma step only): 3.5 mm here (2.2 mm with the intensity temporal pre-weight,
+  // off since session 16), against 20 mm of prior error.
+  EXPECT_LT(translationError(gated.T_prev_cur, c.pair.cameraMotion()), 0.004) << report(c, gated);
 
   const testing::TrackCase& b = bigBoxCase();
   TrackInput bin = inputWithTruePrior(b);
