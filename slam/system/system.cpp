@@ -544,7 +544,7 @@ FrameResult System::track(const FrameInput& in) {
   if (s.map && (measured || !s.has_reference)) {
     t0 = Clock::now();
     const track::PyramidLevel& L0 = pyramid->level(0);
-    const cv::Mat lab = track::resampleLabels(seg.segment_labels, L0.depth.cols, L0.depth.rows);
+    const cv::Mat lab = track::resampleLabels(seg.segment_labels, *pyramid, 0);
     // Per finest-level pixel its segment's gamma (every pixel static before the first solve).
     const double thr = options_.track.static_threshold;
     const int nseg = static_cast<int>(gamma.size());

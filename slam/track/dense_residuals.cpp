@@ -379,16 +379,18 @@ std::vector<SegmentNormalEquations> segmentNormalEquations(
   return out;
 }
 
-cv::Mat resampleLabels(const cv::Mat& labels, int w, int h) {
+cv::Mat resampleLabels(const cv::Mat& labels, const FramePyramid& pyramid, int l) {
+  const cv::Mat& d = pyramid.level(l).depth;
+  const int w = d.cols, h = d.rows, s = pyramid.inputScale(l);
   if (labels.cols == w && labels.rows == h) return labels;
   cv::Mat out(h, w, CV_32SC1);
-  const double sx = static_cast<double>(labels.cols) / w, sy = static_cast<double>(labels.rows) / h;
+  // Level pixel u covers input pixels [u s, (u + 1) s): its centre is input (2u + 1) s / 2.
   std::vector<int> cols(static_cast<size_t>(w));
   for (int u = 0; u < w; ++u) {
-    cols[static_cast<size_t>(u)] = std::min(labels.cols - 1, static_cast<int>((u + 0.5) * sx));
+    cols[static_cast<size_t>(u)] = std::min(labels.cols - 1, (2 * u + 1) * s / 2);
   }
   for (int v = 0; v < h; ++v) {
-    const int* src = labels.ptr<int>(std::min(labels.rows - 1, static_cast<int>((v + 0.5) * sy)));
+    const int* src = labels.ptr<int>(std::min(labels.rows - 1, (2 * v + 1) * s / 2));
     int* dst = out.ptr<int>(v);
     for (int u = 0; u < w; ++u) dst[u] = src[cols[static_cast<size_t>(u)]];
   }

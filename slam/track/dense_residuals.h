@@ -81,8 +81,9 @@ std::vector<SegmentNormalEquations> segmentNormalEquations(
     const LevelPixels& px, const PyramidLevel& prev, const std::vector<core::SE3>& T_of_segment,
     const std::vector<double>& c, const TrackOptions& o);
 
-/// The segment label image sampled at the pixel centres of a w x h level (nearest input pixel).
-cv::Mat resampleLabels(const cv::Mat& labels, int w, int h);
+/// The segment label image (the pyramid's input size) sampled at the pixel centres of level l
+/// (the input pixel under each centre: level pixels are blocks of inputScale(l) input pixels).
+cv::Mat resampleLabels(const cv::Mat& labels, const FramePyramid& pyramid, int l);
 
 /// Every pixel pass runs over this many fixed stripes (independent of the thread count), each
 /// with its own accumulators, reduced in stripe order: the same bits for any thread count.

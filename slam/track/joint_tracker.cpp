@@ -240,8 +240,7 @@ TrackResult JointTracker::track(const TrackInput& in) {
   std::vector<cv::Mat> labels(static_cast<size_t>(levels));
   if (seg) {
     for (int l = 0; l < levels; ++l) {
-      const cv::Mat& d = cur.level(l).depth;
-      labels[static_cast<size_t>(l)] = resampleLabels(seg->segment_labels, d.cols, d.rows);
+      labels[static_cast<size_t>(l)] = resampleLabels(seg->segment_labels, cur, l);
     }
   }
   // n_i: the segment's share of the finest level's labelled valid pixels. Every G term is

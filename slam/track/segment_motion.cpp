@@ -100,7 +100,7 @@ std::vector<SegmentMotion> estimateSegmentMotions(
   for (int l = so.coarsest_level; l >= so.finest_level; --l) {
     const PyramidLevel& Lp = prev.level(l);
     const PyramidLevel& Lc = cur.level(l);
-    const cv::Mat lab = resampleLabels(labels, Lc.depth.cols, Lc.depth.rows);
+    const cv::Mat lab = resampleLabels(labels, cur, l);
     const LevelPixels px = collectPixels(Lp, Lc, lab, true, o);
     if (l == so.coarsest_level && !alternatives.empty()) chooseStarts(px, Lp, alternatives, o, T);
     const int iterations = l == so.coarsest_level ? so.coarsest_iterations : so.iterations;

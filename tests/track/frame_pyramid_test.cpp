@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "slam/core/error.h"
+#include "slam/track/dense_residuals.h"
 
 namespace tessera::track {
 namespace {
@@ -137,6 +138,34 @@ TEST(FramePyramid, BlockReductionOfA960x720Input) {
   const cv::Mat gq(240, 320, CV_8UC1, cv::Scalar(9)), zq(240, 320, CV_32FC1, cv::Scalar(1.0f));
   EXPECT_EQ(FramePyramid::build(gq, zq, vga().scaled(0.5), TrackOptions()).level(0).noise_scale,
             1.0f);
+}
+
+// Labels sampled at each level's pixel centres: level l of a 3x3-reduced input covers blocks of
+// 3 2^l input pixels, so its pixel u shows input column (2u + 1) 3 2^l / 2 (not the fraction
+// input width / level width, which drifts when the width is not a multiple of the block).
+TEST(FramePyramid, LabelsAreSampledAtTheLevelPixelCentres) {
+  const cv::Mat g(730, 970, CV_8UC1, cv::Scalar(9)), z(730, 970, CV_32FC1, cv::Scalar(1.0f));
+  core::Intrinsics K = vga().scaled(970.0 / 640.0);
+  K.height = 730;
+  const FramePyramid p = FramePyramid::build(g, z, K, TrackOptions());
+  cv::Mat labels(730, 970, CV_32SC1);
+  for (int v = 0; v < 730; ++v) {
+    for (int u = 0; u < 970; ++u) labels.at<int>(v, u) = 1000 * v + u;
+  }
+  for (int l : {0, 2, 4}) {
+    const cv::Mat r = resampleLabels(labels, p, l);
+    const int s = 3 << l;
+    ASSERT_EQ(r.size(), p.level(l).depth.size());
+    for (int v : {0, r.rows - 1}) {
+      for (int u : {0, 7, r.cols - 1}) {
+        EXPECT_EQ(r.at<int>(v, u), 1000 * ((2 * v + 1) * s / 2) + (2 * u + 1) * s / 2)
+            << "level " << l << " (" << u << ", " << v << ")";
+      }
+    }
+  }
+  TrackOptions full;
+  full.finest_width = 970;  // k = 1: the input's own size, the label image itself
+  EXPECT_EQ(resampleLabels(labels, FramePyramid::build(g, z, K, full), 0).data, labels.data);
 }
 
 }  // namespace
