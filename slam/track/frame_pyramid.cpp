@@ -254,8 +254,8 @@ FramePyramid FramePyramid::build(const cv::Mat& bgr, const cv::Mat& depth,
       L.K.width = L.grey.cols;
       L.K.height = L.grey.rows;
     }
-    L.noise_scale =
-        static_cast<float>(std::min(1.0, static_cast<double>(o.noise_reference_block) / k));
+    L.noise_scale = static_cast<float>(std::min(
+        1.0, std::pow(static_cast<double>(o.noise_reference_block) / k, o.noise_scale_exponent)));
     gradients(L, o);
   }
   return p;

@@ -42,6 +42,7 @@ namespace tessera::track {
   X(double, depth_noise_b)                    \
   X(double, depth_noise_z0)                   \
   X(int, noise_reference_block)               \
+  X(double, noise_scale_exponent)             \
   X(bool, estimate_gamma)                     \
   X(double, static_threshold)                 \
   X(double, kb)                               \
@@ -144,6 +145,8 @@ void TrackOptions::validate() const {
   require(nonNegative(depth_noise_b), "depth_noise_b", "must be non-negative");
   require(std::isfinite(depth_noise_z0), "depth_noise_z0", "must be finite");
   require(noise_reference_block >= 1, "noise_reference_block", "must be >= 1");
+  require(std::isfinite(noise_scale_exponent) && noise_scale_exponent >= 0.0,
+          "noise_scale_exponent", "must be finite and non-negative");
   require(std::isfinite(static_threshold) && static_threshold > 0.0 && static_threshold < 1.0,
           "static_threshold", "must be in (0, 1)");
   require(positive(kb), "kb", "must be positive");

@@ -117,15 +117,21 @@ struct TrackOptions {
   /// The block size of the input reduction (finestReduction) at which intensity_sigma and the
   /// depth law above describe the finest level's pixels: 2, the VGA -> QVGA reduction at which
   /// every default of this struct was measured. A finest pixel that averages k x k input
-  /// samples (k > 2) has its sigmas scaled by noise_reference_block / k
-  /// (PyramidLevel::noise_scale; independent per-pixel noise averages as 1 / sqrt(samples)).
-  /// Why: without it the residuals of a 960x720 input (3 x 3 blocks) sit below the noise floor
-  /// (noise_floor_sigmas) everywhere and nothing is labelled dynamic: ours-prior on pass-behind
-  /// rendered at 960x720, pooled IoU 0.00 (VGA 0.97); with the scaling 0.97 (docs/track.md,
-  /// "Session 16"). Never scaled up (k = 1, a QVGA input): the model is pessimistic already
-  /// (noise_floor_sigmas), and doubling it lost the movers at 320x240 (overtake, pass-behind,
-  /// stop-restart pooled IoU 0.62 / 0.83 / 0.72 -> 0.44 / 0.30 / 0.46).
+  /// samples (k > 2) has its sigmas scaled by (noise_reference_block / k)^noise_scale_exponent
+  /// (PyramidLevel::noise_scale); never scaled up (k = 1, a QVGA input: doubling the model lost
+  /// the movers, overtake / pass-behind / stop-restart pooled IoU 0.62 / 0.83 / 0.72 -> 0.44 /
+  /// 0.30 / 0.46). Why: without it the residuals of a 960x720 input (3 x 3 blocks) sit below
+  /// the noise floor (noise_floor_sigmas) everywhere and nothing is labelled dynamic (ours-prior
+  /// on pass-behind rendered at 960x720: pooled IoU 0.00, VGA 0.97).
   int noise_reference_block = 2;
+  /// 1 is what independent per-pixel noise predicts (the mean of k^2 samples: sigma / k). 2
+  /// because it was measured better on every preset rendered at 960x720 and 1280x720, with the
+  /// renderer's width-scaled textures and with the VGA texture density alike (ours-prior ATE cm
+  /// / pooled IoU, exponent 1 -> 2 at 1280x720: overtake 4.05 / 0.57 -> 2.68 / 0.67,
+  /// stop-restart 3.11 / 0.72 -> 1.24 / 0.91; docs/track.md, "Session 16"): the residuals of a
+  /// finer-sampled frame fall faster than its sensor noise, since aliasing and the sub-pixel
+  /// interpolation error of the warp average away as well.
+  double noise_scale_exponent = 2.0;
   /// The law above as core::DepthNoiseModel (its axialSigma).
   core::DepthNoiseModel depthNoise() const {
     core::DepthNoiseModel m;

@@ -104,7 +104,7 @@ TEST(FramePyramid, FinestReductionKeepsAtLeastTheFinestWidth) {
 
 // A 960x720 input: one 3x3 reduction to 320x240, block means of grey, depth merged within a
 // block but never across an occlusion edge, intrinsics in the pixel-centre convention, and the
-// pre-weight noise scaled by 2/3 (a QVGA or VGA input keeps 1).
+// pre-weight noise scaled by (2/3)^2 (a QVGA or VGA input keeps 1).
 TEST(FramePyramid, BlockReductionOfA960x720Input) {
   cv::Mat grey(720, 960, CV_8UC1), depth(720, 960, CV_32FC1);
   for (int v = 0; v < 720; ++v) {
@@ -131,8 +131,12 @@ TEST(FramePyramid, BlockReductionOfA960x720Input) {
   EXPECT_NEAR(L.depth.at<float>(5, 101), 2.0f, 1e-6);
   EXPECT_NEAR(L.K.fx, K.fx / 3.0, 1e-12);
   EXPECT_NEAR(L.K.cx, (K.cx + 0.5) / 3.0 - 0.5, 1e-12);
-  EXPECT_NEAR(L.noise_scale, 2.0f / 3.0f, 1e-7);
-  EXPECT_NEAR(p.level(3).noise_scale, 2.0f / 3.0f, 1e-7);
+  EXPECT_NEAR(L.noise_scale, 4.0f / 9.0f, 1e-7);  // (2 / 3)^noise_scale_exponent
+  EXPECT_NEAR(p.level(3).noise_scale, 4.0f / 9.0f, 1e-7);
+  TrackOptions independent;
+  independent.noise_scale_exponent = 1.0;  // independent per-pixel noise: 2 / k
+  EXPECT_NEAR(FramePyramid::build(grey, depth, K, independent).level(0).noise_scale, 2.0f / 3.0f,
+              1e-7);
   const cv::Mat g(480, 640, CV_8UC1, cv::Scalar(9)), z(480, 640, CV_32FC1, cv::Scalar(1.0f));
   EXPECT_EQ(FramePyramid::build(g, z, vga(), TrackOptions()).level(0).noise_scale, 1.0f);
   const cv::Mat gq(240, 320, CV_8UC1, cv::Scalar(9)), zq(240, 320, CV_32FC1, cv::Scalar(1.0f));

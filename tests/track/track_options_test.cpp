@@ -34,6 +34,7 @@ TEST(TrackOptions, DefaultsAreValidAndDocumentedValues) {
   EXPECT_TRUE(o.estimate_exposure_gain);
   EXPECT_LT(o.grey_blur_sigma, 0.0);      // automatic: dense-static's blur only
   EXPECT_EQ(o.noise_reference_block, 2);  // the VGA -> QVGA reduction of every default
+  EXPECT_DOUBLE_EQ(o.noise_scale_exponent, 2.0);
 }
 
 TEST(TrackOptions, JsonDumpReadsBackAsYaml) {
@@ -102,7 +103,8 @@ TEST(TrackOptions, ValidateNamesTheField) {
   for (auto bad : {+[](TrackOptions& t) { t.grey_blur_sigma = std::nan(""); },
                    +[](TrackOptions& t) { t.exposure_gain_max_gradient = 0.0; },
                    +[](TrackOptions& t) { t.exposure_gain_level = -1; },
-                   +[](TrackOptions& t) { t.noise_reference_block = 0; }}) {
+                   +[](TrackOptions& t) { t.noise_reference_block = 0; },
+                   +[](TrackOptions& t) { t.noise_scale_exponent = -1.0; }}) {
     o = TrackOptions();
     bad(o);
     try {
@@ -112,7 +114,8 @@ TEST(TrackOptions, ValidateNamesTheField) {
       const std::string w = e.what();
       EXPECT_TRUE(w.find("grey_blur_sigma") != std::string::npos ||
                   w.find("exposure_gain") != std::string::npos ||
-                  w.find("noise_reference_block") != std::string::npos)
+                  w.find("noise_reference_block") != std::string::npos ||
+                  w.find("noise_scale_exponent") != std::string::npos)
           << w;
     }
   }
