@@ -39,7 +39,8 @@ ExposureGain estimateExposureGain(const FramePyramid& prev, const FramePyramid& 
       const float* d0 = P.depth.ptr<float>(v0) + u0;
       const float* d1 = P.depth.ptr<float>(v0 + 1) + u0;
       if (!(d0[0] > 0.0f && d0[1] > 0.0f && d1[0] > 0.0f && d1[1] > 0.0f)) continue;
-      // The same surface in both frames (not an occlusion, not a mover the warm start misses).
+      // The same surface in both frames (not an occlusion, not a mover the warm start misses):
+      // a generous gate on the sensor's sigma (not the level's noise_scale) plus 2 cm.
       const double zq = q.z();
       if (std::abs(at(P.depth) - zq) > 2.0 * noise.axialSigma(zq) + o.depth_merge_abs) continue;
       const float gx = at(P.grey_dx), gy = at(P.grey_dy);

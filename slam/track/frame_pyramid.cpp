@@ -167,6 +167,11 @@ int finestReduction(int width, int height, int finest_width) {
   return k;
 }
 
+double finestNoiseScale(int k, const TrackOptions& o) {
+  return std::min(
+      1.0, std::pow(static_cast<double>(o.noise_reference_block) / k, o.noise_scale_exponent));
+}
+
 FramePyramid FramePyramid::build(const cv::Mat& bgr, const cv::Mat& depth,
                                  const core::Intrinsics& K, const TrackOptions& o) {
   o.validate();
@@ -239,6 +244,7 @@ FramePyramid FramePyramid::build(const cv::Mat& bgr, const cv::Mat& depth,
     Kl.height = grey.rows;
   }
   p.input_scale_ = k;
+  const float noise_scale = static_cast<float>(finestNoiseScale(k, o));
   grey = blurred(grey, o);
   p.levels_.resize(static_cast<size_t>(o.pyramid_levels));
   for (int l = 0; l < o.pyramid_levels; ++l) {
@@ -254,8 +260,7 @@ FramePyramid FramePyramid::build(const cv::Mat& bgr, const cv::Mat& depth,
       L.K.width = L.grey.cols;
       L.K.height = L.grey.rows;
     }
-    L.noise_scale = static_cast<float>(std::min(
-        1.0, std::pow(static_cast<double>(o.noise_reference_block) / k, o.noise_scale_exponent)));
+    L.noise_scale = noise_scale;
     gradients(L, o);
   }
   return p;

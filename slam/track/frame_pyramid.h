@@ -26,8 +26,8 @@ struct PyramidLevel {
   /// ignores it: its colours average many frames' exposures.
   float exposure_gain = 1.0f;
   /// Multiplies the options' intensity and depth sigmas in the pre-weights of this level's
-  /// pixels (min(1, TrackOptions::noise_reference_block / k) for a frame reduced by k x k
-  /// blocks; 1 for a rendered model view, buildLevel).
+  /// pixels (finestNoiseScale for a frame reduced by k x k blocks, the same on every level; 1
+  /// for a rendered model view, buildLevel).
   float noise_scale = 1.0f;
 };
 
@@ -53,6 +53,11 @@ PyramidLevel buildLevel(const cv::Mat& grey, const cv::Mat& depth, const core::I
 /// 240, 848 -> 212 wide), and the solver's per-pixel terms, tuned at 320x240, lose there
 /// (docs/track.md, "Session 16": overtake rendered at 960x720, ATE 1.10 -> 3.06 cm at 240 px).
 int finestReduction(int width, int height, int finest_width);
+
+/// The pre-weights' noise scale of a frame reduced by k x k blocks: min(1, (o.noise_reference_block
+/// / k)^o.noise_scale_exponent), 1 at the reference reduction and for narrower inputs
+/// (TrackOptions::noise_scale_exponent says why).
+double finestNoiseScale(int k, const TrackOptions& o);
 
 class FramePyramid {
  public:

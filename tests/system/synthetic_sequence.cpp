@@ -1,7 +1,5 @@
 #include "synthetic_sequence.h"
 
-#include <algorithm>
-#include <filesystem>
 #include <map>
 #include <memory>
 #include <tuple>
@@ -9,6 +7,7 @@
 #include "datasets/synth/generator.h"
 #include "datasets/synth/presets.h"
 #include "datasets/tum_trajectory.h"
+#include "eval/image_folder.h"
 #include "eval/label_image.h"
 #include "tests/testing/test_data.h"
 
@@ -33,12 +32,9 @@ const SyntheticSequence& syntheticSequence(const std::string& preset, int frames
   s->prior = datasets::readTumTrajectory(s->dir + "/prior/drift-0.07.txt");
   s->K = seq.intrinsics().K;
   // masks/<stamp>.png, one per frame: in stamp order they are the frames' order.
-  std::vector<std::pair<double, std::string>> files;
-  for (const auto& e : std::filesystem::directory_iterator(s->dir + "/masks")) {
-    files.emplace_back(std::stod(e.path().stem().string()), e.path().string());
+  for (const eval::ImageFile& f : eval::listPngFiles(s->dir + "/masks")) {
+    s->masks.push_back(eval::readLabelImage(f.path, "mask"));
   }
-  std::sort(files.begin(), files.end());
-  for (const auto& f : files) s->masks.push_back(eval::readLabelImage(f.second, "mask"));
   slot = std::move(s);
   return *slot;
 }

@@ -100,6 +100,10 @@ TEST(FramePyramid, FinestReductionKeepsAtLeastTheFinestWidth) {
   EXPECT_EQ(finestReduction(1920, 1080, 320), 6);
   EXPECT_EQ(finestReduction(4000, 20, 320), 3);  // 1333x6: never below 8x6
   EXPECT_EQ(finestReduction(639, 479, 320), 1);
+  const TrackOptions o;
+  EXPECT_EQ(finestNoiseScale(1, o), 1.0);  // never scaled up
+  EXPECT_EQ(finestNoiseScale(2, o), 1.0);  // the reference reduction
+  EXPECT_DOUBLE_EQ(finestNoiseScale(4, o), 0.25);
 }
 
 // A 960x720 input: one 3x3 reduction to 320x240, block means of grey, depth merged within a
