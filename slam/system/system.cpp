@@ -500,6 +500,7 @@ FrameResult System::track(const FrameInput& in) {
     r.timings.track = msSince(t0);
     T = tr.T_prev_cur;
     last_prior_weight = tr.prior_weight;
+    r.track_restarted = tr.restarted;
     if (tr.valid) {
       measured = true;
       if (s.extractor && options_.track.history_weight > 0) {

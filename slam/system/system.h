@@ -87,6 +87,9 @@ struct FrameResult {
   int superpixels = 0;
   int bodies = 0;
   int dynamic_tracks = 0;  ///< distinct track ids in `labels`
+  /// Stage 5 collapsed from its first start and this frame's motion and labels come from a
+  /// restart (track::TrackOptions::restart_static_share).
+  bool track_restarted = false;
   /// Stage 6 (map.enabled): the motion was refined against the map's prediction; surfels in
   /// the map after this frame's fusion.
   bool map_refined = false;

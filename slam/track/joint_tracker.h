@@ -102,6 +102,10 @@ struct TrackResult {
   /// TrackOptions::initial_from_bodies: the solve started at a body prior, not at
   /// TrackInput::initial.
   bool started_at_body_prior = false;
+  /// TrackOptions::restart_static_share: solves run again after the first (0 without a
+  /// collapse), and whether the result is one of them.
+  int restarts = 0;
+  bool restarted = false;
   /// False when the solve could not be trusted (too few valid residuals at the finest level);
   /// T_prev_cur is then the odometry prior if given, else `initial`.
   bool valid = true;

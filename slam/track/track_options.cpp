@@ -64,6 +64,10 @@ namespace tessera::track {
   X(bool, initial_from_dense_bodies)          \
   X(int, initial_select_level)                \
   X(double, initial_prior_gate)               \
+  X(double, restart_static_share)             \
+  X(double, restart_min_static_share)         \
+  X(double, restart_gate)                     \
+  X(int, restart_max_solves)                  \
   X(double, temporal_decay)                   \
   X(double, temporal_clamp)                   \
   X(bool, temporal_static_only)               \
@@ -168,6 +172,12 @@ void TrackOptions::validate() const {
           "must be non-negative");
   require(initial_select_level >= 0, "initial_select_level", "must be >= 0");
   require(positive(initial_prior_gate), "initial_prior_gate", "must be positive");
+  require(restart_static_share >= 0.0 && restart_static_share <= 1.0, "restart_static_share",
+          "must be in [0, 1]");
+  require(restart_min_static_share >= 0.0 && restart_min_static_share <= 1.0,
+          "restart_min_static_share", "must be in [0, 1]");
+  require(positive(restart_gate), "restart_gate", "must be positive");
+  require(restart_max_solves >= 0, "restart_max_solves", "must be non-negative");
   require(nonNegative(temporal_decay) && temporal_decay < 1.0, "temporal_decay",
           "must be in [0, 1) (0: off)");
   require(positive(temporal_clamp), "temporal_clamp", "must be positive");

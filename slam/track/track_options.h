@@ -245,10 +245,35 @@ struct TrackOptions {
   /// the comparison costs a fraction of a millisecond and still resolves millimetres.
   int initial_select_level = 2;
   /// |S (T_b - prior)| gate, in the H term's scales (prior_translation_scale and
-  /// prior_rotation_scale_deg): 0.6 = 6 mm / 0.9 deg per frame, 2.5x the presets' prior error
-  /// per frame (7 cm/s at 30 Hz) and below a box moving 8-10 mm per frame relative to the
-  /// camera. With 3 (3 cm), overtake's moving stacks were chosen as start: ATE 5.6 -> 11.8 cm.
+  /// prior_rotation_scale_deg): 0.6 = 6 mm / 0.9 deg per frame, below a box moving 8-10 mm per
+  /// frame relative to the camera. It is NOT a multiple of the prior's error: the presets' 7 cm/s
+  /// priors are 3.7-8.5 mm off per frame (median; 90th percentile 5.5-13.6 mm, most of it the
+  /// white share of datasets/drifting_prior), so in about half the frames the background's body
+  /// is refused too, and restart_static_share below catches the frames that then collapse.
+  /// Wider gates let the stacks start the solve (session 17, ours-prior: 1.0 / 1.5 / 2.0 ->
+  /// augmented kitchen seed 1 5.95 -> 6.72 / 9.51 / 11.29 cm, pass-behind 2.21 -> 2.50 / 2.58 /
+  /// 2.90); with 3 (session 4), overtake 5.6 -> 11.8 cm.
   double initial_prior_gate = 0.6;
+  /// Restart on collapse (docs/track.md "Session 17"): a solve that ends with a static share
+  /// below this, or without enough static residual pixels to be valid, found no rigid
+  /// background. Mostly the collapse is carried over: a collapsed frame returns evidence
+  /// clamped at +temporal_clamp on every plane track, and temporal_decay times that makes the
+  /// next frame collapse too (robot-turn frames 43-47, 7-Scenes kitchen 333-335). So the frame is
+  /// solved again without the carried evidence, first from the same start, then from the
+  /// measured bodies' motions nearest to the odometry (else to the warm start); the first
+  /// restart that keeps at least restart_min_static_share is taken. 0.05: no frame of the
+  /// presets has a true static share that low (pass-behind's lowest is 0.26), and every frame
+  /// that ended below it in the session-16 sweep had collapsed. 0 = off.
+  double restart_static_share = 0.05;
+  /// 0.2: a restart has to find a background well above the collapse, not just above 0.05.
+  double restart_min_static_share = 0.2;
+  /// Gate of the restarts' body starts around the odometry (with a measured odometry prior
+  /// only), in the H term's scales like initial_prior_gate: 2 = 2 cm / 3 deg, above the 90th
+  /// percentile of the presets' prior error per frame (13.6 mm), since only collapsed frames use
+  /// it.
+  double restart_gate = 2.0;
+  /// At most this many restarts per frame (each costs one solve, ~15 ms at QVGA).
+  int restart_max_solves = 2;
   // --- temporal evidence -----------------------------------------------------------------------
   /// Decay of the evidence carried from the previous frame (SegmentPriors::carried_evidence):
   /// e_t = e_t(frame) + decay x e_{t-1}, a decaying sum of per-frame log-odds per surface (plane

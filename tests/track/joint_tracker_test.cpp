@@ -315,6 +315,9 @@ TEST(JointTracker, CarriedEvidenceIsReturnedAndShiftsGammaOnlyWhenOn) {
   TrackInput in = inputWithTruePrior(c);
   TrackOptions o = tuned();
   o.temporal_decay = 0.0;
+  // +2 on every segment collapses the frame (static share < restart_static_share); the restart
+  // would undo what this test measures (ACollapseFromCarriedEvidenceIsSolvedAgainWithoutIt).
+  o.restart_static_share = 0.0;
   const TrackResult base = JointTracker(o).track(in);
   ASSERT_TRUE(base.valid) << base.message;
   ASSERT_EQ(base.evidence.size(), base.gamma.size());
@@ -557,6 +560,41 @@ TEST(JointTracker, TooFewValidPixelsIsInvalid) {
   EXPECT_FALSE(r.valid);
   EXPECT_NE(r.message.find("valid residual pixels"), std::string::npos) << r.message;
   EXPECT_EQ(r.T_prev_cur.matrix(), in.initial.matrix());
+}
+
+
+// TrackOptions::restart_static_share: evidence carried from a collapsed frame (+temporal_clamp on
+// every segment) makes every segment of a static scene dynamic; the restart solves the frame
+// again without it and keeps the room static, and only a collapse triggers it.
+TEST(JointTracker, ACollapseFromCarriedEvidenceIsSolvedAgainWithoutIt) {
+  const testing::TrackCase& c = staticCase();
+  TrackInput in = c.input();
+  in.priors = c.priors();
+  in.odometry = c.pair.cameraMotion();
+  TrackOptions o = tuned();
+  const TrackResult base = JointTracker(o).track(in);
+  ASSERT_TRUE(base.valid) << base.message;
+  EXPECT_FALSE(base.restarted);
+  EXPECT_EQ(base.restarts, 0);
+  EXPECT_GT(base.static_share, 0.95) << report(c, base);
+
+  in.priors.carried_evidence.assign(base.gamma.size(), o.temporal_clamp);
+  o.restart_static_share = 0.0;
+  const TrackResult collapsed = JointTracker(o).track(in);
+  EXPECT_LT(collapsed.static_share, 0.05) << report(c, collapsed);
+  EXPECT_FALSE(collapsed.restarted);
+  EXPECT_EQ(collapsed.restarts, 0);
+
+  o.restart_static_share = TrackOptions().restart_static_share;
+  const TrackResult restarted = JointTracker(o).track(in);
+  ASSERT_TRUE(restarted.valid) << restarted.message;
+  EXPECT_TRUE(restarted.restarted);
+  EXPECT_EQ(restarted.restarts, 1);  // the first restart (same start, nothing carried) holds
+  EXPECT_GT(restarted.static_share, 0.95) << report(c, restarted);
+  // Without the carried evidence the restart is the frame's own solve, bit for bit, apart from
+  // the evidence it returns (which includes nothing carried either).
+  EXPECT_EQ(restarted.gamma, base.gamma);
+  EXPECT_TRUE(restarted.T_prev_cur.matrix() == base.T_prev_cur.matrix());
 }
 
 }  // namespace

@@ -35,6 +35,10 @@ TEST(TrackOptions, DefaultsAreValidAndDocumentedValues) {
   EXPECT_LT(o.grey_blur_sigma, 0.0);      // automatic: dense-static's blur only
   EXPECT_EQ(o.noise_reference_block, 2);  // the VGA -> QVGA reduction of every default
   EXPECT_DOUBLE_EQ(o.noise_scale_exponent, 2.0);
+  EXPECT_DOUBLE_EQ(o.restart_static_share, 0.05);  // docs/track.md "Session 17"
+  EXPECT_DOUBLE_EQ(o.restart_min_static_share, 0.2);
+  EXPECT_DOUBLE_EQ(o.restart_gate, 2.0);
+  EXPECT_EQ(o.restart_max_solves, 2);
 }
 
 TEST(TrackOptions, JsonDumpReadsBackAsYaml) {
@@ -104,7 +108,11 @@ TEST(TrackOptions, ValidateNamesTheField) {
                    +[](TrackOptions& t) { t.exposure_gain_max_gradient = 0.0; },
                    +[](TrackOptions& t) { t.exposure_gain_level = -1; },
                    +[](TrackOptions& t) { t.noise_reference_block = 0; },
-                   +[](TrackOptions& t) { t.noise_scale_exponent = -1.0; }}) {
+                   +[](TrackOptions& t) { t.noise_scale_exponent = -1.0; },
+                   +[](TrackOptions& t) { t.restart_static_share = 1.5; },
+                   +[](TrackOptions& t) { t.restart_min_static_share = -0.1; },
+                   +[](TrackOptions& t) { t.restart_gate = 0.0; },
+                   +[](TrackOptions& t) { t.restart_max_solves = -1; }}) {
     o = TrackOptions();
     bad(o);
     try {
@@ -115,7 +123,8 @@ TEST(TrackOptions, ValidateNamesTheField) {
       EXPECT_TRUE(w.find("grey_blur_sigma") != std::string::npos ||
                   w.find("exposure_gain") != std::string::npos ||
                   w.find("noise_reference_block") != std::string::npos ||
-                  w.find("noise_scale_exponent") != std::string::npos)
+                  w.find("noise_scale_exponent") != std::string::npos ||
+                  w.find("restart_") != std::string::npos)
           << w;
     }
   }
