@@ -557,7 +557,8 @@ TrackResult JointTracker::track(const TrackInput& in) {
             }
           }
           if (l == 0) {
-            out.evidence.assign(static_cast<size_t>(nseg), std::numeric_limits<double>::quiet_NaN());
+            out.evidence.assign(static_cast<size_t>(nseg),
+                                std::numeric_limits<double>::quiet_NaN());
             for (int i = 0; i < nseg; ++i) {
               const size_t k = static_cast<size_t>(i);
               if (gp.share[k] > 0) {
@@ -596,7 +597,8 @@ TrackResult JointTracker::track(const TrackInput& in) {
           for (const BodyTerm& b : bodies) {
             double kb = 0;
             for (int i : b.planes) {
-              kb += o.lambda_p * Fhat * share[static_cast<size_t>(i)] * gamma[static_cast<size_t>(i)];
+              kb +=
+                  o.lambda_p * Fhat * share[static_cast<size_t>(i)] * gamma[static_cast<size_t>(i)];
             }
             addMahalanobisCauchy(T, b.T, b.A, o.prior_chi2, kb, H, g);
           }
@@ -636,8 +638,8 @@ TrackResult JointTracker::track(const TrackInput& in) {
     if (numeric_failure) {
       invalid("the Gauss-Newton system became singular or non-finite");
     } else if (finest_pixels < need) {
-      invalid("only " + std::to_string(finest_pixels) + " valid residual pixels at the finest level (" +
-           std::to_string(need) + " needed)");
+      invalid("only " + std::to_string(finest_pixels) +
+              " valid residual pixels at the finest level (" + std::to_string(need) + " needed)");
     } else {
       out.T_prev_cur = T;
     }
@@ -647,7 +649,8 @@ TrackResult JointTracker::track(const TrackInput& in) {
   // TrackOptions::restart_static_share: a solve that kept (almost) no static pixels found no
   // rigid background from its start; the measured bodies' motions offer other starts, nearest
   // to the reference motion (the odometry, else the warm start) first.
-  if (G && o.restart_static_share > 0 && (!res.valid || res.static_share < o.restart_static_share)) {
+  if (G && o.restart_static_share > 0 &&
+      (!res.valid || res.static_share < o.restart_static_share)) {
     const bool gated = in.odometry && in.odometry_measured;
     const core::SE3& ref = gated ? *in.odometry : in.initial;
     // First the same start without the carried evidence: a collapse carries over into the next
@@ -660,9 +663,9 @@ TrackResult JointTracker::track(const TrackInput& in) {
         if (!c) continue;
         const double d = scaledTwistNorm(twistDifference(*c, ref), o.prior_translation_scale,
                                          o.prior_rotation_scale_deg * kDegToRad);
-        const double from_start = scaledTwistNorm(twistDifference(*c, start),
-                                                  o.prior_translation_scale,
-                                                  o.prior_rotation_scale_deg * kDegToRad);
+        const double from_start =
+            scaledTwistNorm(twistDifference(*c, start), o.prior_translation_scale,
+                            o.prior_rotation_scale_deg * kDegToRad);
         if ((gated && !(d <= o.restart_gate)) || !(from_start > 1e-3)) continue;
         cand.push_back({d, *c});
       }

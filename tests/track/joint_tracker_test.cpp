@@ -562,7 +562,6 @@ TEST(JointTracker, TooFewValidPixelsIsInvalid) {
   EXPECT_EQ(r.T_prev_cur.matrix(), in.initial.matrix());
 }
 
-
 // TrackOptions::restart_static_share: evidence carried from a collapsed frame (+temporal_clamp on
 // every segment) makes every segment of a static scene dynamic; the restart solves the frame
 // again without it and keeps the room static, and only a collapse triggers it.
