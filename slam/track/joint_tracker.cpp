@@ -647,40 +647,47 @@ TrackResult JointTracker::track(const TrackInput& in) {
   const TrackResult setup_state = res;
   solve(start, res, true);
   // TrackOptions::restart_static_share: a solve that kept (almost) no static pixels found no
-  // rigid background from its start; the measured bodies' motions offer other starts, nearest
-  // to the reference motion (the odometry, else the warm start) first.
+  // rigid background. Mostly the collapse was carried over from the previous frame, whose
+  // evidence (clamped at temporal_clamp, times temporal_decay) sits on every plane track, so
+  // the frame is solved again without it: first from the same start, then from the measured
+  // bodies' motions nearest to the reference (the odometry, else the warm start).
   if (G && o.restart_static_share > 0 &&
       (!res.valid || res.static_share < o.restart_static_share)) {
     const bool gated = in.odometry && in.odometry_measured;
     const core::SE3& ref = gated ? *in.odometry : in.initial;
-    // First the same start without the carried evidence: a collapse carries over into the next
-    // frame through it (evidence clamped at temporal_clamp, times temporal_decay, on every
-    // plane track), so it is the first suspect.
-    std::vector<std::pair<double, core::SE3>> cand{{-1.0, start}};
+    auto scaled = [&](const core::SE3& a, const core::SE3& b) {
+      return scaledTwistNorm(twistDifference(a, b), o.prior_translation_scale,
+                             o.prior_rotation_scale_deg * kDegToRad);
+    };
+    struct Start {
+      double distance;  // to the reference, in the H term's scales
+      core::SE3 T;
+      bool body;
+    };
+    std::vector<Start> body_starts;
     for (const BodyTerm& b : bodies) {
       if (!b.measured) continue;
       for (const std::optional<core::SE3>& c : {std::optional<core::SE3>(b.T), b.start_T}) {
-        if (!c) continue;
-        const double d = scaledTwistNorm(twistDifference(*c, ref), o.prior_translation_scale,
-                                         o.prior_rotation_scale_deg * kDegToRad);
-        const double from_start =
-            scaledTwistNorm(twistDifference(*c, start), o.prior_translation_scale,
-                            o.prior_rotation_scale_deg * kDegToRad);
-        if ((gated && !(d <= o.restart_gate)) || !(from_start > 1e-3)) continue;
-        cand.push_back({d, *c});
+        if (!c || !(scaled(*c, start) > 1e-3)) continue;  // the first solve's start
+        const double d = scaled(*c, ref);
+        if (gated && !(d <= o.restart_gate)) continue;
+        body_starts.push_back({d, *c, true});
       }
     }
-    std::stable_sort(cand.begin(), cand.end(),
-                     [](const auto& a, const auto& b) { return a.first < b.first; });
-    const int tries = std::min(static_cast<int>(cand.size()), o.restart_max_solves);
+    std::stable_sort(body_starts.begin(), body_starts.end(),
+                     [](const Start& a, const Start& b) { return a.distance < b.distance; });
+    std::vector<Start> starts{{0.0, start, res.started_at_body_prior}};
+    starts.insert(starts.end(), body_starts.begin(), body_starts.end());
+    const int tries = std::min(static_cast<int>(starts.size()), o.restart_max_solves);
     for (int k = 0; k < tries; ++k) {
+      const Start& st = starts[static_cast<size_t>(k)];
       TrackResult again = setup_state;
-      solve(cand[static_cast<size_t>(k)].second, again, false);
+      solve(st.T, again, false);
       ++res.restarts;
       if (again.valid && again.static_share >= o.restart_min_static_share) {
         again.restarts = res.restarts;
         again.restarted = true;
-        again.started_at_body_prior = true;
+        again.started_at_body_prior = st.body;
         res = std::move(again);
         break;
       }
