@@ -280,13 +280,16 @@ struct TrackOptions {
   /// track id; slam/system). One frame pair rarely separates a box moving 3-10 mm per frame from
   /// a static surface with biased residuals; a consistent signal accumulates to 1/(1 - decay)
   /// times its per-frame size while the per-frame noise grows only by 1/sqrt(1 - decay^2).
-  /// 0.65: a window of ~3 frames. With ratio_gates_rho (docs/track.md, "Defaults since session
-  /// 4"): 0.5 / 0.65 / 0.8 give geometric-mean ATE ratios 0.95 / 0.91 / 0.90 against the
-  /// previous defaults over 8 presets and 5 real-based sequences (0.3 is worse than 0.5 on
-  /// nearly all of them); 0.8 is
-  /// worse on the real static control (4.20 against 3.54 cm) and, without the gate, had
-  /// accumulated the kitchen's false dynamic planes (11.6 cm). 0 = off.
-  double temporal_decay = 0.65;
+  /// 0.8 (since session 17; a window of ~5 frames). Session 4 chose 0.65 because 0.8 lost the
+  /// real static control (4.20 against 3.54 cm) and, without the ratio gate, had accumulated the
+  /// kitchen's false dynamic planes (11.6 cm): collapses that carried over from frame to frame.
+  /// With restart_static_share they are caught, and 0.8 wins against 0.65 (docs/track.md
+  /// "Session 17"): geometric-mean ATE ratio 0.965 over 17 synthetic sequences, 0.905 over 7
+  /// fresh seed-3 renders, 0.966 over 7 real-based ones; augmented kitchen IoU 0.777 / 0.548 ->
+  /// 0.849 / 0.677; but `ours` on six static 7-Scenes kitchen windows is ~8 % worse (3.17 ->
+  /// 3.52 cm on frames 0-299) and their static share 0.01-0.05 lower. 0.9: walking and the
+  /// kitchen lose more. 0 = off.
+  double temporal_decay = 0.8;
   /// |carried evidence| is clamped to this (E^ units): a surface that starts or stops moving
   /// flips within a frame or two instead of being held by a long history.
   double temporal_clamp = 2.0;
