@@ -124,6 +124,11 @@ void validateInput(const TrackInput& in, const TrackOptions& o) {
   }
 }
 
+// A body whose motion stage 4 measured: reliable, with a covariance.
+bool measuredBody(const SegmentPriors::Body& b) {
+  return b.reliable && b.covariance.allFinite() && b.covariance.cwiseAbs().maxCoeff() > 0.0;
+}
+
 struct BodyTerm {
   core::SE3 T;
   core::Mat6 A;
@@ -209,9 +214,14 @@ cv::Mat TrackResult::pixelGamma(const segment::FrameSegmentation& seg) const {
 
 JointTracker::JointTracker(const TrackOptions& options) : options_(options) { options_.validate(); }
 
-TrackResult JointTracker::track(const TrackInput& in) {
+namespace {
+
+// One coarse-to-fine solve (JointTracker::track without its restarts). `start` is where the
+// solve started; `solved` is false when the frame was refused before the solve (no valid depth).
+TrackResult trackOnce(const TrackInput& in, const TrackOptions& o, core::SE3& start_out,
+                      bool& solved) {
   core::Stopwatch total_clock, clock;
-  const TrackOptions& o = options_;
+  solved = false;
   validateInput(in, o);
   const FramePyramid& prev = *in.prev;
   const FramePyramid& cur = *in.cur;
@@ -268,15 +278,14 @@ TrackResult JointTracker::track(const TrackInput& in) {
   std::vector<int> body_of_plane(static_cast<size_t>(P), -1);
   if (G && !in.priors.body_of_plane.empty()) {
     for (const auto& b : in.priors.bodies) {
-      bodies.push_back(
-          {b.T,
-           bodyInformation(b.covariance, b.reliable, o.body_sigma_floor_translation,
-                           o.body_sigma_floor_rotation_deg * kDegToRad,
-                           o.body_sigma_unknown_translation,
-                           o.body_sigma_unknown_rotation_deg * kDegToRad),
-           {},
-           b.reliable && b.covariance.allFinite() && b.covariance.cwiseAbs().maxCoeff() > 0.0,
-           b.start_T});
+      bodies.push_back({b.T,
+                        bodyInformation(b.covariance, b.reliable, o.body_sigma_floor_translation,
+                                        o.body_sigma_floor_rotation_deg * kDegToRad,
+                                        o.body_sigma_unknown_translation,
+                                        o.body_sigma_unknown_rotation_deg * kDegToRad),
+                        {},
+                        measuredBody(b),
+                        b.start_T});
     }
     for (int i = 0; i < P; ++i) {
       const int b = in.priors.body_of_plane[static_cast<size_t>(i)];
@@ -339,334 +348,342 @@ TrackResult JointTracker::track(const TrackInput& in) {
   const std::vector<double>& seg_sum_t = sums.sum_t;
   const std::vector<double>& seg_sum_b = sums.sum_b;
   const std::vector<double>& seg_cnt_b = sums.cnt_b;
-  // One coarse-to-fine solve from T into `out` (which holds the setup's state: gamma = 1).
-  auto solve = [&](core::SE3 T, TrackResult& out, bool carry) {
-    auto invalid = [&](const std::string& why) {
-      out.valid = false;
-      out.message = why;
-      out.T_prev_cur = in.odometry ? *in.odometry : in.initial;
-    };
-    std::vector<double>& gamma = out.gamma;
-    double alpha_s = 1.0, Fhat = 0.0;
-    int finest_pixels = 0;
-    Residuals r;
-    auto staticShare = [&]() {
-      if (!G) return 1.0;
-      double s = 0;
-      for (int i = 0; i < nseg; ++i) {
-        if (gamma[static_cast<size_t>(i)] >= o.static_threshold) s += share[static_cast<size_t>(i)];
+  core::SE3 T = start;
+  std::vector<double>& gamma = res.gamma;
+  double alpha_s = 1.0, Fhat = 0.0;
+  int finest_pixels = 0;
+  Residuals r;
+  auto staticShare = [&]() {
+    if (!G) return 1.0;
+    double s = 0;
+    for (int i = 0; i < nseg; ++i) {
+      if (gamma[static_cast<size_t>(i)] >= o.static_threshold) s += share[static_cast<size_t>(i)];
+    }
+    return s;
+  };
+  bool numeric_failure = false;
+  const std::vector<double> no_gamma;
+  const std::vector<double>& gamma_px = G ? gamma : no_gamma;
+  for (int l = levels - 1; l >= 0 && !numeric_failure; --l) {
+    core::Stopwatch level_clock;
+    const PyramidLevel& Lp = prev.level(l);
+    const PyramidLevel& Lc = cur.level(l);
+    const LevelPixels px = collectPixels(Lp, Lc, labels[static_cast<size_t>(l)], G, o);
+    if (l == 0) finest_pixels = 0;
+    if (px.size() < kMinLevelPixels) {
+      res.timings.level_ms[static_cast<size_t>(l)] = level_clock.lap();
+      continue;
+    }
+    // Ratio evidence: the residuals under the body priors, once per level (they do not change
+    // during the level; only the Cauchy scale does).
+    Residuals body_res;
+    if (use_ratio) computeSegmentResiduals(px, Lp, body_T, o, body_res);
+    // Residuals of the last Gauss-Newton pass are reused when its update was negligible (the
+    // pass already warped every pixel at that estimate).
+    bool residuals_current = false;
+    double gamma_change = 0;
+    int last_irls_iterations = o.max_irls_iterations;
+    int level_iterations = 0;
+    for (int it = 0; it < o.iterations_per_level; ++it) {
+      // Residuals at the current estimate: the Cauchy scales and the per-segment evidence.
+      if (!residuals_current) computeResiduals(px, Lp, T, o, r);
+      residuals_current = false;
+      // xi step: c from the static-weighted residuals (the xi step's inliers are the static
+      // pixels). Gamma step: residuals against the sensor noise alone (evidence factors), its
+      // own scale c_e over all pixels.
+      double abs_sum = 0, abs_w = 0, ev_sum = 0, ev_n = 0;
+      for (int k = 0; k < px.size(); ++k) {
+        const size_t q = static_cast<size_t>(k);
+        const int sgi = px.segment[q];
+        const double gk = (G && sgi >= 0) ? gamma[static_cast<size_t>(sgi)] : 1.0;
+        const float a = r.photometric[q], b = r.geometric[q];
+        if (!std::isnan(a)) {
+          abs_sum += gk * std::abs(a);
+          abs_w += gk;
+          ev_sum += std::abs(a) * px.evidence_I[q];
+          ev_n += 1;
+        }
+        if (!std::isnan(b)) {
+          abs_sum += gk * std::abs(b);
+          abs_w += gk;
+          ev_sum += std::abs(b) * px.evidence_D[q];
+          ev_n += 1;
+        }
       }
-      return s;
-    };
-    bool numeric_failure = false;
-    const std::vector<double> no_gamma;
-    const std::vector<double>& gamma_px = G ? gamma : no_gamma;
-    for (int l = levels - 1; l >= 0 && !numeric_failure; --l) {
-      core::Stopwatch level_clock;
-      const PyramidLevel& Lp = prev.level(l);
-      const PyramidLevel& Lc = cur.level(l);
-      const LevelPixels px = collectPixels(Lp, Lc, labels[static_cast<size_t>(l)], G, o);
-      if (l == 0) finest_pixels = 0;
-      if (px.size() < kMinLevelPixels) {
-        out.timings.level_ms[static_cast<size_t>(l)] = level_clock.lap();
-        continue;
-      }
-      // Ratio evidence: the residuals under the body priors, once per level (they do not change
-      // during the level; only the Cauchy scale does).
-      Residuals body_res;
-      if (use_ratio) computeSegmentResiduals(px, Lp, body_T, o, body_res);
-      // Residuals of the last Gauss-Newton pass are reused when its update was negligible (the
-      // pass already warped every pixel at that estimate).
-      bool residuals_current = false;
-      double gamma_change = 0;
-      int last_irls_iterations = o.max_irls_iterations;
-      int level_iterations = 0;
-      for (int it = 0; it < o.iterations_per_level; ++it) {
-        // Residuals at the current estimate: the Cauchy scales and the per-segment evidence.
-        if (!residuals_current) computeResiduals(px, Lp, T, o, r);
-        residuals_current = false;
-        // xi step: c from the static-weighted residuals (the xi step's inliers are the static
-        // pixels). Gamma step: residuals against the sensor noise alone (evidence factors), its
-        // own scale c_e over all pixels.
-        double abs_sum = 0, abs_w = 0, ev_sum = 0, ev_n = 0;
-        for (int k = 0; k < px.size(); ++k) {
+      const double c =
+          std::max(kMinCauchyScale, o.cauchy_c_factor * (abs_w > 0 ? abs_sum / abs_w : 0));
+      const double c_e =
+          std::max(kMinCauchyScale, o.cauchy_c_factor * (ev_n > 0 ? ev_sum / ev_n : 0));
+      // Robust costs per pixel, summed per stripe (fixed stripes: the same bits for any thread
+      // count) and reduced in stripe order.
+      forEachStripe(px.size(), [&](int s, int begin, int end) {
+        EvidenceSums& st = stripe_sums[static_cast<size_t>(s)];
+        st.reset();
+        for (int k = begin; k < end; ++k) {
           const size_t q = static_cast<size_t>(k);
+          const float a = r.photometric[q], b = r.geometric[q];
+          if (std::isnan(a) && std::isnan(b)) continue;
           const int sgi = px.segment[q];
           const double gk = (G && sgi >= 0) ? gamma[static_cast<size_t>(sgi)] : 1.0;
-          const float a = r.photometric[q], b = r.geometric[q];
-          if (!std::isnan(a)) {
-            abs_sum += gk * std::abs(a);
-            abs_w += gk;
-            ev_sum += std::abs(a) * px.evidence_I[q];
-            ev_n += 1;
+          st.F_sum += gk * cauchyPair(a, b, c);
+          st.F_w += gk;
+          const float aI = a * px.evidence_I[q], bD = b * px.evidence_D[q];  // NaN stays NaN
+          const double E = cauchyPair(aI, bD, c_e);
+          st.E_sum += E;
+          ++st.E_n;
+          if (sgi >= 0 && sgi < nseg) {
+            st.seg_sum[static_cast<size_t>(sgi)] += E;
+            st.seg_cnt[static_cast<size_t>(sgi)] += 1.0;
           }
-          if (!std::isnan(b)) {
-            abs_sum += gk * std::abs(b);
-            abs_w += gk;
-            ev_sum += std::abs(b) * px.evidence_D[q];
-            ev_n += 1;
-          }
-        }
-        const double c =
-            std::max(kMinCauchyScale, o.cauchy_c_factor * (abs_w > 0 ? abs_sum / abs_w : 0));
-        const double c_e =
-            std::max(kMinCauchyScale, o.cauchy_c_factor * (ev_n > 0 ? ev_sum / ev_n : 0));
-        // Robust costs per pixel, summed per stripe (fixed stripes: the same bits for any thread
-        // count) and reduced in stripe order.
-        forEachStripe(px.size(), [&](int s, int begin, int end) {
-          EvidenceSums& st = stripe_sums[static_cast<size_t>(s)];
-          st.reset();
-          for (int k = begin; k < end; ++k) {
-            const size_t q = static_cast<size_t>(k);
-            const float a = r.photometric[q], b = r.geometric[q];
-            if (std::isnan(a) && std::isnan(b)) continue;
-            const int sgi = px.segment[q];
-            const double gk = (G && sgi >= 0) ? gamma[static_cast<size_t>(sgi)] : 1.0;
-            st.F_sum += gk * cauchyPair(a, b, c);
-            st.F_w += gk;
-            const float aI = a * px.evidence_I[q], bD = b * px.evidence_D[q];  // NaN stays NaN
-            const double E = cauchyPair(aI, bD, c_e);
-            st.E_sum += E;
-            ++st.E_n;
-            if (sgi >= 0 && sgi < nseg) {
-              st.seg_sum[static_cast<size_t>(sgi)] += E;
-              st.seg_cnt[static_cast<size_t>(sgi)] += 1.0;
-            }
-            if (use_ratio && sgi >= 0 && sgi < P) {
-              // Both motions on the same residual types of the same pixel, so that a residual
-              // existing under one warp only (out of view, occlusion) does not decide.
-              const float ab = body_res.photometric[q], bb = body_res.geometric[q];
-              const bool useI = !std::isnan(a) && !std::isnan(ab);
-              const bool useD = !std::isnan(b) && !std::isnan(bb);
-              if (useI || useD) {
-                const size_t si = static_cast<size_t>(sgi);
-                const float nan = std::numeric_limits<float>::quiet_NaN();
-                // (Most pixels use both types under both motions: E is then the xi_c side.)
-                const bool same = useI == !std::isnan(a) && useD == !std::isnan(b);
-                st.sum_t[si] += same ? E : cauchyPair(useI ? aI : nan, useD ? bD : nan, c_e);
-                st.sum_b[si] += cauchyPair(useI ? ab * px.evidence_I[q] : nan,
-                                           useD ? bb * px.evidence_D[q] : nan, c_e);
-                st.cnt_b[si] += 1.0;
-              }
-            }
-          }
-        });
-        sums.reset();
-        for (const EvidenceSums& st : stripe_sums) sums += st;
-        const double F_sum = sums.F_sum, F_w = sums.F_w, E_sum = sums.E_sum;
-        const int E_n = sums.E_n;
-        // F^: the mean robust residual per static-weighted pixel, the unit of the G_p and H terms
-        // in the xi step (so they scale with R). E^: the frame's mean robust evidence per pixel
-        // (all pixels, unweighted, as StaticFusion's threshold), the unit of the gamma step.
-        const double floorF = cauchy(kMinCauchyScale, kMinCauchyScale);
-        Fhat = std::max(F_w > 0 ? F_sum / F_w : 0.0, floorF);
-        // The threshold's unit never drops below the cost of residuals at the noise level (in
-        // evidence units a residual of one sigma is 1 geometric, alpha_I photometric): in a static,
-        // well-tracked frame every segment sits near the mean and would otherwise be a coin toss.
-        const double Enoise = cauchy(o.noise_floor_sigmas * o.photometric_weight, c_e) +
-                              cauchy(o.noise_floor_sigmas, c_e);
-        double Eref = E_n > 0 ? E_sum / E_n : 0.0;
-        if (o.reference_median) {
-          // Pixel-weighted median of the segments' mean evidence: unlike the mean it is not
-          // raised by the moving segments themselves while they cover less than half the pixels.
-          std::vector<std::pair<double, double>> m;  // (mean evidence, pixels)
-          double total_px = 0;
-          for (int i = 0; i < nseg; ++i) {
-            const size_t k = static_cast<size_t>(i);
-            if (seg_cnt[k] > 0) {
-              m.push_back({seg_sum[k] / seg_cnt[k], seg_cnt[k]});
-              total_px += seg_cnt[k];
-            }
-          }
-          std::sort(m.begin(), m.end());
-          double acc = 0;
-          for (const auto& [e, n] : m) {
-            acc += n;
-            if (acc >= 0.5 * total_px) {
-              Eref = e;
-              break;
+          if (use_ratio && sgi >= 0 && sgi < P) {
+            // Both motions on the same residual types of the same pixel, so that a residual
+            // existing under one warp only (out of view, occlusion) does not decide.
+            const float ab = body_res.photometric[q], bb = body_res.geometric[q];
+            const bool useI = !std::isnan(a) && !std::isnan(ab);
+            const bool useD = !std::isnan(b) && !std::isnan(bb);
+            if (useI || useD) {
+              const size_t si = static_cast<size_t>(sgi);
+              const float nan = std::numeric_limits<float>::quiet_NaN();
+              // (Most pixels use both types under both motions: E is then the xi_c side.)
+              const bool same = useI == !std::isnan(a) && useD == !std::isnan(b);
+              st.sum_t[si] += same ? E : cauchyPair(useI ? aI : nan, useD ? bD : nan, c_e);
+              st.sum_b[si] += cauchyPair(useI ? ab * px.evidence_I[q] : nan,
+                                         useD ? bb * px.evidence_D[q] : nan, c_e);
+              st.cnt_b[si] += 1.0;
             }
           }
         }
-        const double Ehat = std::max({Eref, Enoise, floorF});
-
-        // The plane's log-likelihood ratio per pixel in E^ units: > 0 when its body's motion
-        // explains it better than xi_c does (NaN: no body prior, or no residual on this level).
-        auto planeRatio = [&](int i) {
+      });
+      sums.reset();
+      for (const EvidenceSums& st : stripe_sums) sums += st;
+      const double F_sum = sums.F_sum, F_w = sums.F_w, E_sum = sums.E_sum;
+      const int E_n = sums.E_n;
+      // F^: the mean robust residual per static-weighted pixel, the unit of the G_p and H terms
+      // in the xi step (so they scale with R). E^: the frame's mean robust evidence per pixel
+      // (all pixels, unweighted, as StaticFusion's threshold), the unit of the gamma step.
+      const double floorF = cauchy(kMinCauchyScale, kMinCauchyScale);
+      Fhat = std::max(F_w > 0 ? F_sum / F_w : 0.0, floorF);
+      // The threshold's unit never drops below the cost of residuals at the noise level (in
+      // evidence units a residual of one sigma is 1 geometric, alpha_I photometric): in a static,
+      // well-tracked frame every segment sits near the mean and would otherwise be a coin toss.
+      const double Enoise = cauchy(o.noise_floor_sigmas * o.photometric_weight, c_e) +
+                            cauchy(o.noise_floor_sigmas, c_e);
+      double Eref = E_n > 0 ? E_sum / E_n : 0.0;
+      if (o.reference_median) {
+        // Pixel-weighted median of the segments' mean evidence: unlike the mean it is not
+        // raised by the moving segments themselves while they cover less than half the pixels.
+        std::vector<std::pair<double, double>> m;  // (mean evidence, pixels)
+        double total_px = 0;
+        for (int i = 0; i < nseg; ++i) {
           const size_t k = static_cast<size_t>(i);
-          return seg_cnt_b[k] > 0 ? (seg_sum_t[k] - seg_sum_b[k]) / seg_cnt_b[k] / Ehat
-                                  : std::numeric_limits<double>::quiet_NaN();
-        };
-        if (G) {
-          // Linear coefficient per segment, in units of E^ per pixel share.
-          std::vector<double> rho_p(static_cast<size_t>(P), 0.0);
-          std::vector<double> rho_disagree(static_cast<size_t>(P), 0.0);  // log(1 + d^2 / chi2)
-          std::vector<double> residual_w(static_cast<size_t>(P), 1.0);
-          for (const BodyTerm& b : bodies) {
-            const core::Vec6 e = twistDifference(T, b.T);
-            // Minus the agreement reward: a body that moves like the camera (within sqrt(chi2)
-            // sigma) is evidence FOR static, not merely no evidence against it. The reliable
-            // reward only for bodies whose motion stage 4 measured.
-            const double d2 = e.dot(b.A * e);
-            double rp = std::log1p(d2 / o.prior_chi2) - o.prior_agreement_reward;
-            if (b.measured && o.reliable_agreement_reward > 0) {
-              rp -= o.reliable_agreement_reward * std::exp(-d2 / o.prior_chi2);
-            }
-            for (int i : b.planes) {
-              rho_p[static_cast<size_t>(i)] = rp;
-              rho_disagree[static_cast<size_t>(i)] = std::log1p(d2 / o.prior_chi2);
-              if (b.measured) residual_w[static_cast<size_t>(i)] = o.reliable_plane_residual_weight;
-            }
-          }
-          // Multi-frame evidence of the plane's track (a displacement over the window, or none).
-          if (o.history_weight > 0 && !in.priors.history_d2.empty()) {
-            for (int i = 0; i < P; ++i) {
-              const size_t k = static_cast<size_t>(i);
-              const int f = in.priors.history_frames[k];
-              if (f < o.history_min_frames) continue;
-              const double d2 = in.priors.history_d2[k];
-              const double ramp = std::min(1.0, static_cast<double>(f) / o.history_window);
-              rho_p[k] += o.history_weight * ramp *
-                          (std::log1p(d2 / o.history_chi2) -
-                           o.history_reward * std::exp(-d2 / o.history_chi2));
-            }
-          }
-          const double kb_sp = o.superpixel_kb > 0 ? o.superpixel_kb : o.kb;
-          for (int i = 0; i < nseg; ++i) {
-            const size_t k = static_cast<size_t>(i);
-            if (seg_cnt[k] > 0) {
-              gp.share[k] = share[k];
-              double lin = seg_sum[k] / seg_cnt[k] / Ehat - o.lambda_np * (i < P ? o.kb : kb_sp);
-              if (i < P && residual_w[k] != 1.0) lin *= residual_w[k];
-              double rho_drop = 0.0;
-              const double ratio = use_ratio && i < P ? planeRatio(i) : std::nan("");
-              // G_p claims the plane moves with its body, not with the camera; when the body's
-              // motion does not explain the plane's own pixels better than xi_c does, that claim
-              // is the keypoints' bias (real data: corners, unregistered depth) and is dropped.
-              // (Only the disagreement log(1 + d^2 / chi2): agreement rewards and the plane's
-              // history stay.)
-              if (!std::isnan(ratio) && !(ratio > 0.0)) rho_drop = rho_disagree[k];
-              gp.linear[k] = lin + (i < P ? o.lambda_p * (rho_p[k] - rho_drop) : 0.0);
-              if (carry && o.temporal_decay > 0 && k < in.priors.carried_evidence.size() &&
-                  std::isfinite(in.priors.carried_evidence[k])) {
-                gp.linear[k] += o.temporal_decay * in.priors.carried_evidence[k];
-              }
-            } else {
-              gp.share[k] = 0.0;  // no evidence on this level: follows its neighbours
-              gp.linear[k] = 0.0;
-            }
-          }
-          if (l == 0) {
-            out.evidence.assign(static_cast<size_t>(nseg),
-                                std::numeric_limits<double>::quiet_NaN());
-            for (int i = 0; i < nseg; ++i) {
-              const size_t k = static_cast<size_t>(i);
-              if (gp.share[k] > 0) {
-                out.evidence[k] = std::clamp(gp.linear[k], -o.temporal_clamp,
-                                             o.temporal_static_only ? 0.0 : o.temporal_clamp);
-              }
-            }
-          }
-          const std::vector<double> before = gamma;
-          gamma = solveGammaGaussSeidel(gp, gamma, o.gamma_max_sweeps, o.gamma_tolerance);
-          alpha_s = staticShare();
-          gamma_change = 0;
-          for (size_t i = 0; i < gamma.size(); ++i) {
-            gamma_change = std::max(gamma_change, std::abs(gamma[i] - before[i]));
+          if (seg_cnt[k] > 0) {
+            m.push_back({seg_sum[k] / seg_cnt[k], seg_cnt[k]});
+            total_px += seg_cnt[k];
           }
         }
-
-        // Nothing left to alternate: the segmentation settled and the last xi step converged at
-        // once, so a further xi step would start (and end) where this one is.
-        if (it > 0 && gamma_change < o.gamma_settle && last_irls_iterations <= 1) break;
-
-        // IRLS Gauss-Newton on xi_c with gamma fixed.
-        last_irls_iterations = 0;
-        // The level's Gauss-Newton budget is shared by its alternations: the first alternations
-        // get an equal share, the last one what is left.
-        const int level_budget = l == 0 ? o.finest_max_irls_iterations : o.max_irls_iterations;
-        const int share_it = std::max(1, level_budget / o.iterations_per_level);
-        const int budget = it + 1 == o.iterations_per_level
-                               ? std::max(1, level_budget - level_iterations)
-                               : share_it;
-        for (int k = 0; k < budget; ++k) {
-          NormalEquations ne = normalEquations(px, Lp, T, c, gamma_px, o, &r);
-          if (l == 0) finest_pixels = ne.residual_pixels;
-          core::Mat6 H = ne.H;
-          core::Vec6 g = ne.g;
-          for (const BodyTerm& b : bodies) {
-            double kb = 0;
-            for (int i : b.planes) {
-              kb +=
-                  o.lambda_p * Fhat * share[static_cast<size_t>(i)] * gamma[static_cast<size_t>(i)];
-            }
-            addMahalanobisCauchy(T, b.T, b.A, o.prior_chi2, kb, H, g);
-          }
-          if (in.odometry) {
-            addScaledHuber(T, *in.odometry, o.prior_translation_scale,
-                           o.prior_rotation_scale_deg * kDegToRad, o.prior_huber,
-                           o.lambda_prior * (1.0 - alpha_s) * Fhat, H, g);
-          }
-          if (ne.residual_pixels < 6) break;
-          // A relative 1e-9 diagonal keeps an exactly rank-deficient system (a single plane seen
-          // frontally) solvable without changing well-posed solutions measurably.
-          for (int i = 0; i < 6; ++i) H(i, i) += 1e-9 * H.trace() / 6.0 + 1e-15;
-          const core::Vec6 delta = -Eigen::LDLT<core::Mat6>(H).solve(g);
-          if (!delta.allFinite()) {
-            numeric_failure = true;
-            break;
-          }
-          T = core::SE3::exp(delta) * T;
-          ++out.gauss_newton_iterations;
-          ++last_irls_iterations;
-          ++level_iterations;
-          if (delta.head<3>().norm() < o.convergence_translation &&
-              delta.tail<3>().norm() < o.convergence_rotation) {
-            residuals_current = true;
+        std::sort(m.begin(), m.end());
+        double acc = 0;
+        for (const auto& [e, n] : m) {
+          acc += n;
+          if (acc >= 0.5 * total_px) {
+            Eref = e;
             break;
           }
         }
       }
-      out.timings.level_ms[static_cast<size_t>(l)] = level_clock.lap();
-    }
+      const double Ehat = std::max({Eref, Enoise, floorF});
 
-    alpha_s = staticShare();
-    out.static_share = alpha_s;
-    out.prior_weight = in.odometry ? o.lambda_prior * (1.0 - alpha_s) : 0.0;
-    const PyramidLevel& L0 = cur.level(0);
-    const int need = std::max(200, static_cast<int>(o.min_valid_share * L0.depth.total()));
-    if (numeric_failure) {
-      invalid("the Gauss-Newton system became singular or non-finite");
-    } else if (finest_pixels < need) {
-      invalid("only " + std::to_string(finest_pixels) +
-              " valid residual pixels at the finest level (" + std::to_string(need) + " needed)");
-    } else {
-      out.T_prev_cur = T;
+      // The plane's log-likelihood ratio per pixel in E^ units: > 0 when its body's motion
+      // explains it better than xi_c does (NaN: no body prior, or no residual on this level).
+      auto planeRatio = [&](int i) {
+        const size_t k = static_cast<size_t>(i);
+        return seg_cnt_b[k] > 0 ? (seg_sum_t[k] - seg_sum_b[k]) / seg_cnt_b[k] / Ehat
+                                : std::numeric_limits<double>::quiet_NaN();
+      };
+      if (G) {
+        // Linear coefficient per segment, in units of E^ per pixel share.
+        std::vector<double> rho_p(static_cast<size_t>(P), 0.0);
+        std::vector<double> rho_disagree(static_cast<size_t>(P), 0.0);  // log(1 + d^2 / chi2)
+        std::vector<double> residual_w(static_cast<size_t>(P), 1.0);
+        for (const BodyTerm& b : bodies) {
+          const core::Vec6 e = twistDifference(T, b.T);
+          // Minus the agreement reward: a body that moves like the camera (within sqrt(chi2)
+          // sigma) is evidence FOR static, not merely no evidence against it. The reliable
+          // reward only for bodies whose motion stage 4 measured.
+          const double d2 = e.dot(b.A * e);
+          double rp = std::log1p(d2 / o.prior_chi2) - o.prior_agreement_reward;
+          if (b.measured && o.reliable_agreement_reward > 0) {
+            rp -= o.reliable_agreement_reward * std::exp(-d2 / o.prior_chi2);
+          }
+          for (int i : b.planes) {
+            rho_p[static_cast<size_t>(i)] = rp;
+            rho_disagree[static_cast<size_t>(i)] = std::log1p(d2 / o.prior_chi2);
+            if (b.measured) residual_w[static_cast<size_t>(i)] = o.reliable_plane_residual_weight;
+          }
+        }
+        // Multi-frame evidence of the plane's track (a displacement over the window, or none).
+        if (o.history_weight > 0 && !in.priors.history_d2.empty()) {
+          for (int i = 0; i < P; ++i) {
+            const size_t k = static_cast<size_t>(i);
+            const int f = in.priors.history_frames[k];
+            if (f < o.history_min_frames) continue;
+            const double d2 = in.priors.history_d2[k];
+            const double ramp = std::min(1.0, static_cast<double>(f) / o.history_window);
+            rho_p[k] += o.history_weight * ramp *
+                        (std::log1p(d2 / o.history_chi2) -
+                         o.history_reward * std::exp(-d2 / o.history_chi2));
+          }
+        }
+        const double kb_sp = o.superpixel_kb > 0 ? o.superpixel_kb : o.kb;
+        for (int i = 0; i < nseg; ++i) {
+          const size_t k = static_cast<size_t>(i);
+          if (seg_cnt[k] > 0) {
+            gp.share[k] = share[k];
+            double lin = seg_sum[k] / seg_cnt[k] / Ehat - o.lambda_np * (i < P ? o.kb : kb_sp);
+            if (i < P && residual_w[k] != 1.0) lin *= residual_w[k];
+            double rho_drop = 0.0;
+            const double ratio = use_ratio && i < P ? planeRatio(i) : std::nan("");
+            // G_p claims the plane moves with its body, not with the camera; when the body's
+            // motion does not explain the plane's own pixels better than xi_c does, that claim
+            // is the keypoints' bias (real data: corners, unregistered depth) and is dropped.
+            // (Only the disagreement log(1 + d^2 / chi2): agreement rewards and the plane's
+            // history stay.)
+            if (!std::isnan(ratio) && !(ratio > 0.0)) rho_drop = rho_disagree[k];
+            gp.linear[k] = lin + (i < P ? o.lambda_p * (rho_p[k] - rho_drop) : 0.0);
+            if (o.temporal_decay > 0 && k < in.priors.carried_evidence.size() &&
+                std::isfinite(in.priors.carried_evidence[k])) {
+              gp.linear[k] += o.temporal_decay * in.priors.carried_evidence[k];
+            }
+          } else {
+            gp.share[k] = 0.0;  // no evidence on this level: follows its neighbours
+            gp.linear[k] = 0.0;
+          }
+        }
+        if (l == 0) {
+          res.evidence.assign(static_cast<size_t>(nseg), std::numeric_limits<double>::quiet_NaN());
+          for (int i = 0; i < nseg; ++i) {
+            const size_t k = static_cast<size_t>(i);
+            if (gp.share[k] > 0) {
+              res.evidence[k] = std::clamp(gp.linear[k], -o.temporal_clamp,
+                                           o.temporal_static_only ? 0.0 : o.temporal_clamp);
+            }
+          }
+        }
+        const std::vector<double> before = gamma;
+        gamma = solveGammaGaussSeidel(gp, gamma, o.gamma_max_sweeps, o.gamma_tolerance);
+        alpha_s = staticShare();
+        gamma_change = 0;
+        for (size_t i = 0; i < gamma.size(); ++i) {
+          gamma_change = std::max(gamma_change, std::abs(gamma[i] - before[i]));
+        }
+      }
+
+      // Nothing left to alternate: the segmentation settled and the last xi step converged at
+      // once, so a further xi step would start (and end) where this one is.
+      if (it > 0 && gamma_change < o.gamma_settle && last_irls_iterations <= 1) break;
+
+      // IRLS Gauss-Newton on xi_c with gamma fixed.
+      last_irls_iterations = 0;
+      // The level's Gauss-Newton budget is shared by its alternations: the first alternations
+      // get an equal share, the last one what is left.
+      const int level_budget = l == 0 ? o.finest_max_irls_iterations : o.max_irls_iterations;
+      const int share_it = std::max(1, level_budget / o.iterations_per_level);
+      const int budget = it + 1 == o.iterations_per_level
+                             ? std::max(1, level_budget - level_iterations)
+                             : share_it;
+      for (int k = 0; k < budget; ++k) {
+        NormalEquations ne = normalEquations(px, Lp, T, c, gamma_px, o, &r);
+        if (l == 0) finest_pixels = ne.residual_pixels;
+        core::Mat6 H = ne.H;
+        core::Vec6 g = ne.g;
+        for (const BodyTerm& b : bodies) {
+          double kb = 0;
+          for (int i : b.planes) {
+            kb += o.lambda_p * Fhat * share[static_cast<size_t>(i)] * gamma[static_cast<size_t>(i)];
+          }
+          addMahalanobisCauchy(T, b.T, b.A, o.prior_chi2, kb, H, g);
+        }
+        if (in.odometry) {
+          addScaledHuber(T, *in.odometry, o.prior_translation_scale,
+                         o.prior_rotation_scale_deg * kDegToRad, o.prior_huber,
+                         o.lambda_prior * (1.0 - alpha_s) * Fhat, H, g);
+        }
+        if (ne.residual_pixels < 6) break;
+        // A relative 1e-9 diagonal keeps an exactly rank-deficient system (a single plane seen
+        // frontally) solvable without changing well-posed solutions measurably.
+        for (int i = 0; i < 6; ++i) H(i, i) += 1e-9 * H.trace() / 6.0 + 1e-15;
+        const core::Vec6 delta = -Eigen::LDLT<core::Mat6>(H).solve(g);
+        if (!delta.allFinite()) {
+          numeric_failure = true;
+          break;
+        }
+        T = core::SE3::exp(delta) * T;
+        ++res.gauss_newton_iterations;
+        ++last_irls_iterations;
+        ++level_iterations;
+        if (delta.head<3>().norm() < o.convergence_translation &&
+            delta.tail<3>().norm() < o.convergence_rotation) {
+          residuals_current = true;
+          break;
+        }
+      }
     }
-  };
-  const TrackResult setup_state = res;
-  solve(start, res, true);
+    res.timings.level_ms[static_cast<size_t>(l)] = level_clock.lap();
+  }
+
+  alpha_s = staticShare();
+  res.static_share = alpha_s;
+  res.prior_weight = in.odometry ? o.lambda_prior * (1.0 - alpha_s) : 0.0;
+  const PyramidLevel& L0 = cur.level(0);
+  const int need = std::max(200, static_cast<int>(o.min_valid_share * L0.depth.total()));
+  if (numeric_failure) {
+    fail("the Gauss-Newton system became singular or non-finite");
+  } else if (finest_pixels < need) {
+    fail("only " + std::to_string(finest_pixels) + " valid residual pixels at the finest level (" +
+         std::to_string(need) + " needed)");
+  } else {
+    res.T_prev_cur = T;
+  }
+  start_out = start;
+  solved = true;
+  res.timings.solve_ms = clock.lap();
+  res.timings.total_ms = total_clock.lap();
+  return res;
+}
+
+}  // namespace
+
+TrackResult JointTracker::track(const TrackInput& in) {
+  core::Stopwatch clock;
+  const TrackOptions& o = options_;
+  core::SE3 start;
+  bool solved = false;
+  TrackResult res = trackOnce(in, o, start, solved);
   // TrackOptions::restart_static_share: a solve that kept (almost) no static pixels found no
   // rigid background. Mostly the collapse was carried over from the previous frame, whose
   // evidence (clamped at temporal_clamp, times temporal_decay) sits on every plane track, so
   // the frame is solved again without it: first from the same start, then from the measured
   // bodies' motions nearest to the reference (the odometry, else the warm start).
-  if (G && o.restart_static_share > 0 &&
-      (!res.valid || res.static_share < o.restart_static_share)) {
-    const bool gated = in.odometry && in.odometry_measured;
-    const core::SE3& ref = gated ? *in.odometry : in.initial;
-    auto scaled = [&](const core::SE3& a, const core::SE3& b) {
-      return scaledTwistNorm(twistDifference(a, b), o.prior_translation_scale,
-                             o.prior_rotation_scale_deg * kDegToRad);
-    };
-    struct Start {
-      double distance;  // to the reference, in the H term's scales
-      core::SE3 T;
-      bool body;
-    };
-    std::vector<Start> body_starts;
-    for (const BodyTerm& b : bodies) {
-      if (!b.measured) continue;
+  const bool G = o.estimate_gamma && in.segmentation && in.segmentation->numSegments() > 0;
+  if (!solved || !G || !(o.restart_static_share > 0) ||
+      (res.valid && res.static_share >= o.restart_static_share)) {
+    return res;
+  }
+  const bool gated = in.odometry && in.odometry_measured;
+  const core::SE3& ref = gated ? *in.odometry : in.initial;
+  auto scaled = [&](const core::SE3& a, const core::SE3& b) {
+    return scaledTwistNorm(twistDifference(a, b), o.prior_translation_scale,
+                           o.prior_rotation_scale_deg * kDegToRad);
+  };
+  struct Start {
+    double distance;  // to the reference, in the H term's scales
+    core::SE3 T;
+    bool body;
+  };
+  std::vector<Start> body_starts;
+  if (!in.priors.body_of_plane.empty()) {  // the bodies the solve used
+    for (const SegmentPriors::Body& b : in.priors.bodies) {
+      if (!measuredBody(b)) continue;
       for (const std::optional<core::SE3>& c : {std::optional<core::SE3>(b.T), b.start_T}) {
         if (!c || !(scaled(*c, start) > 1e-3)) continue;  // the first solve's start
         const double d = scaled(*c, ref);
@@ -674,27 +691,33 @@ TrackResult JointTracker::track(const TrackInput& in) {
         body_starts.push_back({d, *c, true});
       }
     }
-    std::stable_sort(body_starts.begin(), body_starts.end(),
-                     [](const Start& a, const Start& b) { return a.distance < b.distance; });
-    std::vector<Start> starts{{0.0, start, res.started_at_body_prior}};
-    starts.insert(starts.end(), body_starts.begin(), body_starts.end());
-    const int tries = std::min(static_cast<int>(starts.size()), o.restart_max_solves);
-    for (int k = 0; k < tries; ++k) {
-      const Start& st = starts[static_cast<size_t>(k)];
-      TrackResult again = setup_state;
-      solve(st.T, again, false);
-      ++res.restarts;
-      if (again.valid && again.static_share >= o.restart_min_static_share) {
-        again.restarts = res.restarts;
-        again.restarted = true;
-        again.started_at_body_prior = st.body;
-        res = std::move(again);
-        break;
-      }
+  }
+  std::stable_sort(body_starts.begin(), body_starts.end(),
+                   [](const Start& a, const Start& b) { return a.distance < b.distance; });
+  std::vector<Start> starts{{0.0, start, res.started_at_body_prior}};
+  starts.insert(starts.end(), body_starts.begin(), body_starts.end());
+  // A restart starts where it is told to, carries nothing and does not restart itself.
+  TrackOptions ro = o;
+  ro.initial_from_bodies = false;
+  ro.restart_static_share = 0.0;
+  const int tries = std::min(static_cast<int>(starts.size()), o.restart_max_solves);
+  for (int k = 0; k < tries; ++k) {
+    const Start& st = starts[static_cast<size_t>(k)];
+    TrackInput again_in = in;
+    again_in.initial = st.T;
+    again_in.priors.carried_evidence.clear();
+    core::SE3 unused;
+    TrackResult again = trackOnce(again_in, ro, unused, solved);
+    ++res.restarts;
+    if (again.valid && again.static_share >= o.restart_min_static_share) {
+      again.restarts = res.restarts;
+      again.restarted = true;
+      again.started_at_body_prior = st.body;
+      res = std::move(again);
+      break;
     }
   }
-  res.timings.solve_ms = clock.lap();
-  res.timings.total_ms = total_clock.lap();
+  res.timings.total_ms = clock.lap();  // every solve of the frame
   return res;
 }
 
