@@ -103,7 +103,8 @@ struct TrackResult {
   /// TrackInput::initial.
   bool started_at_body_prior = false;
   /// TrackOptions::restart_static_share: solves run again after the first (0 without a
-  /// collapse), and whether the result is one of them.
+  /// collapse), and whether the result is one of them (timings.total_ms then covers every
+  /// solve of the frame, the other timings the kept solve's).
   int restarts = 0;
   bool restarted = false;
   /// False when the solve could not be trusted (too few valid residuals at the finest level);
