@@ -1,6 +1,7 @@
 #include "datasets/sequence_intrinsics.h"
 
 #include <algorithm>
+#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <vector>
@@ -38,6 +39,8 @@ std::string SequenceIntrinsics::describe() const {
       return "camera-intrinsics.txt (" + origin + ")";
     case IntrinsicsSource::kCameraYaml:
       return "Camera.fx YAML (" + origin + ")";
+    case IntrinsicsSource::kFolderName:
+      return "preset " + origin + " (named by the folder; no intrinsics file in it)";
     case IntrinsicsSource::kPreset:
       break;
   }
@@ -97,8 +100,30 @@ SequenceIntrinsics findSequenceIntrinsics(const std::string& folder) {
       return {core::Intrinsics::fromYaml(p.string()), IntrinsicsSource::kCameraYaml, p.string()};
     }
   }
+  if (const std::string name = presetForFolderName(folder); !name.empty()) {
+    return {core::Intrinsics::preset(name), IntrinsicsSource::kFolderName, name};
+  }
   return {core::Intrinsics::preset("tum-ros-default"), IntrinsicsSource::kPreset,
           "tum-ros-default"};
+}
+
+std::string presetForFolderName(const std::string& folder) {
+  fs::path p = fs::path(folder).lexically_normal();
+  if (p.filename().empty()) p = p.parent_path();  // "dir/" normalises to "dir/" + ""
+  std::vector<std::string> words(1);
+  for (const char ch : p.filename().string()) {
+    const unsigned char c = static_cast<unsigned char>(ch);
+    if (std::isalnum(c)) {
+      words.back() += static_cast<char>(std::tolower(c));
+    } else if (!words.back().empty()) {
+      words.emplace_back();
+    }
+  }
+  for (const std::string& w : words) {
+    if (w == "freiburg3" || w == "fr3") return "tum-fr3";
+    if (w == "bonn") return "bonn";
+  }
+  return "";
 }
 
 }  // namespace tessera::datasets

@@ -15,6 +15,7 @@ enum class IntrinsicsSource {
   kIntrinsicsYaml,  ///< <folder>/intrinsics.yaml (Tessera's own form, see Intrinsics::fromYaml)
   kCameraIntrinsicsTxt,  ///< <folder>/camera-intrinsics.txt, a 3x3 matrix (7-Scenes)
   kCameraYaml,  ///< the first *.yaml in the folder (by name) with a Camera.fx key (ORB-SLAM)
+  kFolderName,  ///< none found, but the folder's name says which dataset (presetForFolderName)
   kPreset,      ///< none found: the tum-ros-default preset (525 525 319.5 239.5)
 };
 
@@ -28,10 +29,19 @@ struct SequenceIntrinsics {
 };
 
 /// Searches `folder` in this order: intrinsics.yaml, camera-intrinsics.txt, *.yaml with a
-/// Camera.fx key (sorted by file name, so the choice is deterministic), else the
-/// tum-ros-default preset. A file that is found but malformed is an error (core::InputError),
-/// never a silent fall-through to the next candidate.
+/// Camera.fx key (sorted by file name, so the choice is deterministic), the preset its name
+/// names (presetForFolderName), else the tum-ros-default preset. A file that is found but
+/// malformed is an error (core::InputError), never a silent fall-through to the next candidate.
 SequenceIntrinsics findSequenceIntrinsics(const std::string& folder);
+
+/// The intrinsics preset a raw dataset folder's name identifies, or "" when it names none. The
+/// folder's last path component, lower case, split into words at every character that is not a
+/// letter or digit: "freiburg3" or "fr3" -> tum-fr3 (TUM's undistorted freiburg3 images, as in
+/// rgbd_dataset_freiburg3_walking_xyz), "bonn" -> bonn (rgbd_bonn_balloon). freiburg1 and
+/// freiburg2 name none: their colour images are distorted and their depth was registered to
+/// them with the ROS default intrinsics, which the TUM benchmark recommends for them (and which
+/// is the fallback anyway).
+std::string presetForFolderName(const std::string& folder);
 
 /// Reads a 3x3 camera matrix written as 3 rows of 3 numbers (7-Scenes camera-intrinsics.txt):
 /// fx 0 cx / 0 fy cy / 0 0 1. The size is not in the file: width and height keep the

@@ -8,41 +8,28 @@
 #include "datasets/sequence_summary.h"
 #include "datasets/tum_sequence.h"
 #include "experiments/cli.h"
-#include "slam/core/intrinsics.h"
+#include "experiments/sequence_cli_options.h"
 
 namespace tessera::experiments {
 
 namespace {
 
 struct InfoArgs {
-  std::string dir, intrinsics, groundtruth, association;
-  double depth_scale = 0.0, max_difference = 0.02;
+  std::string dir, groundtruth, association;
+  SequenceCliOptions sequence;
+  double max_difference = 0.02;
   bool no_association_file = false, check_all = false;
 };
 
 void runInfo(const InfoArgs& a) {
-  datasets::TumSequenceOptions opt;
-  opt.depth_scale = a.depth_scale;
+  datasets::TumSequenceOptions opt = toSequenceOptions(a.sequence);
   opt.max_difference = a.max_difference;
   opt.groundtruth_file = a.groundtruth;
   opt.association_file = a.association;
   opt.use_association_file = !a.no_association_file;
-  if (!a.intrinsics.empty()) {
-    // Preset names have no '/' and no '.', file names practically always do; deciding by the
-    // spelling (not by existence) makes a mistyped path fail as a missing file, not as an
-    // unknown preset.
-    const bool is_file = a.intrinsics.find_first_of("/.") != std::string::npos;
-    (is_file ? opt.intrinsics_file : opt.intrinsics_preset) = a.intrinsics;
-  }
   const datasets::TumSequence seq(a.dir, opt);
   const datasets::SequenceSummary s = datasets::summarizeSequence(seq, a.check_all);
   std::fputs(datasets::formatSequenceSummary(seq, s).c_str(), stdout);
-}
-
-std::string presetList() {
-  std::string names;
-  for (const auto& p : core::Intrinsics::presetNames()) names += (names.empty() ? "" : ", ") + p;
-  return names;
 }
 
 }  // namespace
@@ -51,10 +38,7 @@ void registerInfoCommand(CLI::App& app) {
   auto args = std::make_shared<InfoArgs>();
   CLI::App* c = app.add_subcommand("info", "Describe a TUM-layout RGB-D sequence folder");
   c->add_option("SEQ_DIR", args->dir, "folder with rgb.txt and depth.txt")->required();
-  c->add_option("--depth-scale", args->depth_scale,
-                "raw depth units per metre (default: 1000 if camera-intrinsics.txt, else 5000)");
-  c->add_option("--intrinsics", args->intrinsics,
-                "intrinsics file (YAML or 3x3 .txt) or preset name (" + presetList() + ")");
+  addSequenceCliOptions(c, args->sequence);
   c->add_option("--groundtruth", args->groundtruth, "ground-truth file, matched by stamp");
   c->add_option("--association", args->association, "association file, used as given");
   c->add_flag("--no-association-file", args->no_association_file,

@@ -27,6 +27,7 @@
 #include "experiments/cli.h"
 #include "experiments/frame_range.h"
 #include "experiments/json_output.h"
+#include "experiments/sequence_cli_options.h"
 #include "slam/core/atomic_file.h"
 #include "slam/core/error.h"
 #include "slam/core/progress.h"
@@ -46,6 +47,7 @@ constexpr double kPriorMaxDifference = 0.02;
 
 struct RunArgs {
   std::string dir, out, variant = "ours-prior", prior, config, frames;
+  SequenceCliOptions sequence;
   int threads = 0;
   bool variant_given = false;
 };
@@ -120,7 +122,12 @@ void runRun(const RunArgs& a) {
   const system::Variant variant = options.variant;
   if (a.threads > 0) cv::setNumThreads(a.threads);
 
-  const datasets::TumSequence seq(a.dir);
+  const datasets::TumSequence seq(a.dir, toSequenceOptions(a.sequence));
+  if (seq.intrinsics().source == datasets::IntrinsicsSource::kPreset) {
+    // A guess that biases every metric silently: say so once (run.json records it too).
+    std::fprintf(stderr, "note: %s: no intrinsics file; using %s (--intrinsics to choose)\n",
+                 a.dir.c_str(), seq.intrinsics().describe().c_str());
+  }
   const auto [first, last] = parseFrameRange(a.frames, seq.size());
   if (first >= last) {
     throw core::ParameterError("--frames '" + a.frames + "' selects no frame of " + a.dir + " (" +
@@ -311,8 +318,14 @@ void runRun(const RunArgs& a) {
   j["prior"] = prior_path.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(prior_path);
   j["start_pose"] = start_source;
   const core::Intrinsics& K = seq.intrinsics().K;
-  j["intrinsics"] = {{"fx", K.fx}, {"fy", K.fy},       {"cx", K.cx},
-                     {"cy", K.cy}, {"width", K.width}, {"height", K.height}};
+  j["intrinsics"] = {{"fx", K.fx},
+                     {"fy", K.fy},
+                     {"cx", K.cx},
+                     {"cy", K.cy},
+                     {"width", K.width},
+                     {"height", K.height},
+                     {"source", seq.intrinsics().describe()}};
+  j["depth_scale"] = seq.depthScale();
   j["threads"] = cv::getNumThreads();
   j["frames"] = {{"first", first},     {"last", last - 1},
                  {"count", n},         {"sequence_frames", seq.size()},
@@ -365,6 +378,7 @@ void registerRunCommand(CLI::App& app) {
                     " if it exists)");
   c->add_option("--config", a->config, "YAML file of SystemOptions (docs/run.md)");
   c->add_option("--frames", a->frames, "frames A:B (A inclusive, B exclusive; default all)");
+  addSequenceCliOptions(c, a->sequence);
   c->add_option("--threads", a->threads, "OpenCV worker threads (0: OpenCV's default)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();

@@ -18,6 +18,7 @@
 #include "experiments/frame_range.h"
 #include "experiments/json_output.h"
 #include "experiments/segment_evaluation.h"
+#include "experiments/sequence_cli_options.h"
 #include "slam/core/atomic_file.h"
 #include "slam/core/error.h"
 #include "slam/motion/feature_matching.h"
@@ -37,8 +38,8 @@ namespace tessera::experiments {
 namespace {
 
 struct SegmentArgs {
-  std::string dir, out, frames, options, config, intrinsics;
-  double depth_scale = 0.0;
+  std::string dir, out, frames, options, config;
+  SequenceCliOptions sequence;
   bool no_overlay = false;
   bool no_motion = false;
   bool evaluate = false;
@@ -204,13 +205,7 @@ cv::Mat segmentIndexImage(const segment::FrameSegmentation& s, const std::string
 }
 
 void runSegment(const SegmentArgs& a) {
-  datasets::TumSequenceOptions so;
-  so.depth_scale = a.depth_scale;
-  if (!a.intrinsics.empty()) {
-    const bool is_file = a.intrinsics.find_first_of("/.") != std::string::npos;
-    (is_file ? so.intrinsics_file : so.intrinsics_preset) = a.intrinsics;
-  }
-  const datasets::TumSequence seq(a.dir, so);
+  const datasets::TumSequence seq(a.dir, toSequenceOptions(a.sequence));
   if (!a.options.empty() && !a.config.empty()) {
     throw core::ParameterError(
         "--options and --config: give one (--config's segment: section "
@@ -379,9 +374,7 @@ void registerSegmentCommand(CLI::App& app) {
   c->add_option("--config", args->config,
                 "YAML file of SystemOptions as for tessera run (its segment, features, matching, "
                 "association, multimotion and track settings)");
-  c->add_option("--intrinsics", args->intrinsics, "intrinsics file or preset name");
-  c->add_option("--depth-scale", args->depth_scale,
-                "raw depth units per metre (default: 1000 if camera-intrinsics.txt, else 5000)");
+  addSequenceCliOptions(c, args->sequence);
   c->add_flag("--no-overlay", args->no_overlay, "write the JSON files only");
   c->add_flag("--segments", args->segments,
               "also write NNNNNN-segments.png: i(p) as 16-bit, 1..P planes (largest first, the "

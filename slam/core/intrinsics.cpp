@@ -14,7 +14,10 @@ namespace tessera::core {
 namespace {
 
 // Calibrations published with the datasets (TUM: "Intrinsic Camera Calibration of the Kinect";
-// distortion ignored as in most RGB-D SLAM evaluations). 7-Scenes: its own camera-intrinsics.txt.
+// distortion ignored as in most RGB-D SLAM evaluations; fr3's images are already undistorted).
+// 7-Scenes: its own camera-intrinsics.txt. Bonn RGB-D Dynamic (Palazzolo et al., IROS 2019,
+// an ASUS Xtion, TUM layout and depth factor): the calibration on its web page, whose small
+// distortion (k1 0.04, k2 -0.10) is ignored likewise.
 const std::map<std::string, Intrinsics>& presets() {
   static const std::map<std::string, Intrinsics> p = {
       {"tum-fr1", {517.3, 516.5, 318.6, 255.3, 640, 480}},
@@ -22,6 +25,7 @@ const std::map<std::string, Intrinsics>& presets() {
       {"tum-fr3", {535.4, 539.2, 320.1, 247.6, 640, 480}},
       {"tum-ros-default", {525.0, 525.0, 319.5, 239.5, 640, 480}},
       {"7scenes", {585.0, 585.0, 320.0, 240.0, 640, 480}},
+      {"bonn", {542.822841, 542.576870, 315.593520, 237.756098, 640, 480}},
   };
   return p;
 }

@@ -22,7 +22,12 @@ TEST(Intrinsics, Presets) {
   EXPECT_EQ(Intrinsics::preset("tum-fr2").fy, 521.0);
   EXPECT_EQ(Intrinsics::preset("tum-fr3").cy, 247.6);
   EXPECT_EQ(Intrinsics::preset("7scenes").fx, 585.0);
-  EXPECT_EQ(Intrinsics::presetNames().size(), 5u);
+  const Intrinsics bonn = Intrinsics::preset("bonn");
+  EXPECT_EQ(bonn.fx, 542.822841);
+  EXPECT_EQ(bonn.fy, 542.576870);
+  EXPECT_EQ(bonn.cx, 315.593520);
+  EXPECT_EQ(bonn.cy, 237.756098);
+  EXPECT_EQ(Intrinsics::presetNames().size(), 6u);
   try {
     Intrinsics::preset("kinect");
     FAIL();
@@ -60,7 +65,8 @@ TEST(Intrinsics, YamlRoundTripAndForms) {
   writeText(dir + "/cam.yaml", "camera:\n  fx: 500\n  fy: 501\n  cx: 320\n  cy: 240\n");
   EXPECT_EQ(Intrinsics::fromYaml(dir + "/cam.yaml").fy, 501.0);
 
-  writeText(dir + "/orb.yaml", "%YAML:1.0\nCamera.fx: 535.4\nCamera.fy: 539.2\nCamera.cx: 320.1\nCamera.cy: 247.6\n");
+  writeText(dir + "/orb.yaml",
+            "%YAML:1.0\nCamera.fx: 535.4\nCamera.fy: 539.2\nCamera.cx: 320.1\nCamera.cy: 247.6\n");
   EXPECT_EQ(Intrinsics::fromYaml(dir + "/orb.yaml").fx, 535.4);
 }
 

@@ -441,5 +441,43 @@ TEST(TumSequenceSynthetic, InvalidOptions) {
   EXPECT_EQ(openError(dir, opt).where(), dir);
 }
 
+// A raw TUM freiburg3 or Bonn folder ships no intrinsics file: its name says which calibration
+// it needs (a wrong guess biases every metric silently). Files in the folder still win.
+TEST(TumSequenceSynthetic, IntrinsicsNamedByTheFolder) {
+  EXPECT_EQ(presetForFolderName("/data/rgbd_dataset_freiburg3_walking_xyz"), "tum-fr3");
+  EXPECT_EQ(presetForFolderName("/data/rgbd_dataset_freiburg3_walking_xyz/"), "tum-fr3");
+  EXPECT_EQ(presetForFolderName("TUM-FR3-Sitting"), "tum-fr3");
+  EXPECT_EQ(presetForFolderName("/data/rgbd_bonn_balloon2"), "bonn");
+  // freiburg1/2 keep the fallback (TUM's recommendation for their pre-registered depth), and
+  // only whole words count, in the last component only.
+  EXPECT_EQ(presetForFolderName("/data/rgbd_dataset_freiburg1_desk"), "");
+  EXPECT_EQ(presetForFolderName("/data/rgbd_dataset_freiburg2_xyz"), "");
+  EXPECT_EQ(presetForFolderName("/data/afr3b"), "");
+  EXPECT_EQ(presetForFolderName("/bonn/kitchen"), "");
+  EXPECT_EQ(presetForFolderName(""), "");
+
+  const std::string fr3 = makeSequence(1, "rgbd_dataset_freiburg3_walking_xyz");
+  fs::remove(fr3 + "/intrinsics.yaml");
+  const TumSequence a(fr3);
+  EXPECT_EQ(a.intrinsics().source, IntrinsicsSource::kFolderName);
+  EXPECT_EQ(a.intrinsics().origin, "tum-fr3");
+  EXPECT_EQ(a.intrinsics().K, core::Intrinsics::preset("tum-fr3"));
+  EXPECT_TRUE(contains(a.intrinsics().describe(), "preset tum-fr3 (named by the folder"))
+      << a.intrinsics().describe();
+  EXPECT_EQ(a.depthScale(), 5000.0);
+
+  const std::string bonn = makeSequence(1, "rgbd_bonn_crowd");
+  fs::remove(bonn + "/intrinsics.yaml");
+  EXPECT_EQ(TumSequence(bonn).intrinsics().K, core::Intrinsics::preset("bonn"));
+  EXPECT_EQ(TumSequence(bonn).depthScale(), 5000.0);
+  // An ORB-SLAM camera file in the folder wins over the name, an override over both.
+  writeFile(bonn + "/cam.yaml",
+            "%YAML:1.0\nCamera.fx: 200\nCamera.fy: 201\nCamera.cx: 2\nCamera.cy: 1\n");
+  EXPECT_EQ(TumSequence(bonn).intrinsics().source, IntrinsicsSource::kCameraYaml);
+  TumSequenceOptions o;
+  o.intrinsics_preset = "tum-fr1";
+  EXPECT_EQ(TumSequence(bonn, o).intrinsics().K, core::Intrinsics::preset("tum-fr1"));
+}
+
 }  // namespace
 }  // namespace tessera::datasets

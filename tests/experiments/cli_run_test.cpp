@@ -25,7 +25,8 @@ tessera::testing::CommandResult run(const std::string& args) {
 const std::string& sequence() {
   static const std::string dir = [] {
     const std::string d = tessera::testing::makeTempDir("cli-run-seq");
-    const tessera::testing::CommandResult r = run("synth --preset push-clear --frames 36 --out " + d);
+    const tessera::testing::CommandResult r =
+        run("synth --preset push-clear --frames 36 --out " + d);
     EXPECT_EQ(r.code, 0) << r.out;
     return d;
   }();
@@ -94,7 +95,8 @@ TEST(CliRun, OursPriorBeatsPriorOnly) {
   const std::string a = tessera::testing::makeTempDir("cli-run-a");
   const std::string b = tessera::testing::makeTempDir("cli-run-b");
   ASSERT_EQ(run("run " + sequence() + " --out " + a + " --variant ours-prior").code, 0);
-  const tessera::testing::CommandResult r = run("run " + sequence() + " --out " + b + " --variant prior-only");
+  const tessera::testing::CommandResult r =
+      run("run " + sequence() + " --out " + b + " --variant prior-only");
   ASSERT_EQ(r.code, 0) << r.out;
   const double ours = readJson(a + "/run.json")["eval"]["ate"]["rmse"].get<double>();
   const double prior = readJson(b + "/run.json")["eval"]["ate"]["rmse"].get<double>();
@@ -134,7 +136,8 @@ TEST(CliRun, PriorWithNanRowIsAnErrorNamingFileAndLine) {
     out << l << "\n";
   }
   out.close();
-  const tessera::testing::CommandResult r = run("run " + sequence() + " --out " + dir + "/o --prior " + dir + "/prior.txt");
+  const tessera::testing::CommandResult r =
+      run("run " + sequence() + " --out " + dir + "/o --prior " + dir + "/prior.txt");
   EXPECT_EQ(r.code, 1) << r.out;
   EXPECT_NE(r.out.find(dir + "/prior.txt:4"), std::string::npos) << r.out;
 }
@@ -149,8 +152,9 @@ TEST(CliRun, PriorMissingAFrameIsAnErrorNamingTheFrame) {
     out << l << "\n";
   }
   out.close();
-  const tessera::testing::CommandResult r = run("run " + sequence() + " --out " + dir + "/o --variant prior-only --prior " +
-                       dir + "/prior.txt");
+  const tessera::testing::CommandResult r =
+      run("run " + sequence() + " --out " + dir + "/o --variant prior-only --prior " + dir +
+          "/prior.txt");
   EXPECT_EQ(r.code, 1) << r.out;
   EXPECT_NE(r.out.find("prior.txt: no pose within 0.02"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("of frame 7 (stamp"), std::string::npos) << r.out;
@@ -164,17 +168,62 @@ TEST(CliRun, VariantNeedingAPriorFailsClearlyWithoutOne) {
   }
   fs::create_directory_symlink(sequence() + "/rgb", dir + "/rgb");
   fs::create_directory_symlink(sequence() + "/depth", dir + "/depth");
-  const tessera::testing::CommandResult r = run("run " + dir + " --out " + dir + "/o --variant ours-prior");
+  const tessera::testing::CommandResult r =
+      run("run " + dir + " --out " + dir + "/o --variant ours-prior");
   EXPECT_EQ(r.code, 1) << r.out;
   EXPECT_NE(r.out.find("needs an odometry prior: pass --prior FILE"), std::string::npos) << r.out;
   // `ours` needs none, and without masks/ there is no IoU.
-  const tessera::testing::CommandResult ours = run("run " + dir + " --out " + dir + "/o --variant ours --frames 0:4");
+  const tessera::testing::CommandResult ours =
+      run("run " + dir + " --out " + dir + "/o --variant ours --frames 0:4");
   ASSERT_EQ(ours.code, 0) << ours.out;
   EXPECT_EQ(ours.out.find("IoU"), std::string::npos) << ours.out;
 }
 
+// Intrinsics: a folder without a file runs on the named fallback and says so (stderr and
+// run.json); --intrinsics and --depth-scale choose, and run.json records the choice.
+TEST(CliRun, IntrinsicsAndDepthScaleAreChosenAndRecorded) {
+  const std::string dir = tessera::testing::makeTempDir("cli-run-nointrinsics");
+  for (const char* f : {"rgb.txt", "depth.txt", "groundtruth.txt"}) {
+    fs::copy_file(sequence() + "/" + f, dir + "/" + f);
+  }
+  fs::create_directory_symlink(sequence() + "/rgb", dir + "/rgb");
+  fs::create_directory_symlink(sequence() + "/depth", dir + "/depth");
+  const tessera::testing::CommandResult guess =
+      run("run " + dir + " --out " + dir + "/a --variant dense-static --frames 0:3");
+  ASSERT_EQ(guess.code, 0) << guess.out;
+  EXPECT_NE(guess.out.find("no intrinsics file; using preset tum-ros-default"), std::string::npos)
+      << guess.out;
+  nlohmann::json j = readJson(dir + "/a/run.json");
+  EXPECT_EQ(j["intrinsics"]["fx"], 525.0);
+  EXPECT_NE(j["intrinsics"]["source"].get<std::string>().find("tum-ros-default"),
+            std::string::npos);
+  EXPECT_EQ(j["depth_scale"], 5000.0);
+
+  const tessera::testing::CommandResult chosen =
+      run("run " + dir + " --out " + dir + "/b --variant dense-static --frames 0:3 --intrinsics " +
+          sequence() + "/intrinsics.yaml --depth-scale 4000");
+  ASSERT_EQ(chosen.code, 0) << chosen.out;
+  EXPECT_EQ(chosen.out.find("no intrinsics file"), std::string::npos) << chosen.out;
+  j = readJson(dir + "/b/run.json");
+  EXPECT_NE(j["intrinsics"]["source"].get<std::string>().find("override"), std::string::npos);
+  EXPECT_EQ(j["depth_scale"], 4000.0);
+
+  const tessera::testing::CommandResult preset =
+      run("run " + dir + " --out " + dir +
+          "/c --variant dense-static --frames 0:3 --intrinsics "
+          "tum-fr3");
+  ASSERT_EQ(preset.code, 0) << preset.out;
+  EXPECT_EQ(readJson(dir + "/c/run.json")["intrinsics"]["fx"], 535.4);
+  const tessera::testing::CommandResult unknown =
+      run("run " + dir + " --out " + dir + "/d --variant dense-static --intrinsics kinect");
+  EXPECT_EQ(unknown.code, 1) << unknown.out;
+  EXPECT_NE(unknown.out.find("unknown intrinsics preset 'kinect'"), std::string::npos)
+      << unknown.out;
+}
+
 TEST(CliRun, UnknownVariantIsRejected) {
-  const tessera::testing::CommandResult r = run("run " + sequence() + " --out /tmp/x --variant best");
+  const tessera::testing::CommandResult r =
+      run("run " + sequence() + " --out /tmp/x --variant best");
   EXPECT_NE(r.code, 0);
   EXPECT_NE(r.out.find("--variant"), std::string::npos) << r.out;
 }
