@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -45,6 +46,16 @@ std::vector<std::string> dataLines(const std::string& path) {
     if (!l.empty() && l[0] != '#') lines.push_back(l);
   }
   return lines;
+}
+
+// The test sequence with only `files` copied (and its image folders linked): what a folder
+// without the others looks like.
+std::string partialCopy(const std::string& tag, std::initializer_list<const char*> files) {
+  const std::string dir = tessera::testing::makeTempDir(tag);
+  for (const char* f : files) fs::copy_file(sequence() + "/" + f, dir + "/" + f);
+  fs::create_directory_symlink(sequence() + "/rgb", dir + "/rgb");
+  fs::create_directory_symlink(sequence() + "/depth", dir + "/depth");
+  return dir;
 }
 
 std::size_t pngCount(const std::string& dir) {
@@ -162,12 +173,8 @@ TEST(CliRun, PriorMissingAFrameIsAnErrorNamingTheFrame) {
 
 TEST(CliRun, VariantNeedingAPriorFailsClearlyWithoutOne) {
   // The same frames without the prior/ folder.
-  const std::string dir = tessera::testing::makeTempDir("cli-run-noprior");
-  for (const char* f : {"rgb.txt", "depth.txt", "intrinsics.yaml", "groundtruth.txt"}) {
-    fs::copy_file(sequence() + "/" + f, dir + "/" + f);
-  }
-  fs::create_directory_symlink(sequence() + "/rgb", dir + "/rgb");
-  fs::create_directory_symlink(sequence() + "/depth", dir + "/depth");
+  const std::string dir = partialCopy(
+      "cli-run-noprior", {"rgb.txt", "depth.txt", "intrinsics.yaml", "groundtruth.txt"});
   const tessera::testing::CommandResult r =
       run("run " + dir + " --out " + dir + "/o --variant ours-prior");
   EXPECT_EQ(r.code, 1) << r.out;
@@ -182,12 +189,8 @@ TEST(CliRun, VariantNeedingAPriorFailsClearlyWithoutOne) {
 // Intrinsics: a folder without a file runs on the named fallback and says so (stderr and
 // run.json); --intrinsics and --depth-scale choose, and run.json records the choice.
 TEST(CliRun, IntrinsicsAndDepthScaleAreChosenAndRecorded) {
-  const std::string dir = tessera::testing::makeTempDir("cli-run-nointrinsics");
-  for (const char* f : {"rgb.txt", "depth.txt", "groundtruth.txt"}) {
-    fs::copy_file(sequence() + "/" + f, dir + "/" + f);
-  }
-  fs::create_directory_symlink(sequence() + "/rgb", dir + "/rgb");
-  fs::create_directory_symlink(sequence() + "/depth", dir + "/depth");
+  const std::string dir =
+      partialCopy("cli-run-nointrinsics", {"rgb.txt", "depth.txt", "groundtruth.txt"});
   const tessera::testing::CommandResult guess =
       run("run " + dir + " --out " + dir + "/a --variant dense-static --frames 0:3");
   ASSERT_EQ(guess.code, 0) << guess.out;
