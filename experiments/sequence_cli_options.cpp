@@ -16,14 +16,14 @@ void addSequenceCliOptions(CLI::App* c, SequenceCliOptions& o) {
                 "raw depth units per metre (default: 1000 if camera-intrinsics.txt, else 5000)");
 }
 
-datasets::TumSequenceOptions toSequenceOptions(const SequenceCliOptions& o,
-                                               datasets::TumSequenceOptions base) {
-  base.depth_scale = o.depth_scale;
+datasets::TumSequenceOptions toSequenceOptions(const SequenceCliOptions& o) {
+  datasets::TumSequenceOptions s;
+  s.depth_scale = o.depth_scale;
   if (!o.intrinsics.empty()) {
     const bool is_file = o.intrinsics.find_first_of("/.") != std::string::npos;
-    (is_file ? base.intrinsics_file : base.intrinsics_preset) = o.intrinsics;
+    (is_file ? s.intrinsics_file : s.intrinsics_preset) = o.intrinsics;
   }
-  return base;
+  return s;
 }
 
 }  // namespace tessera::experiments

@@ -20,7 +20,6 @@ void addSequenceCliOptions(CLI::App* c, SequenceCliOptions& o);
 /// else a preset name: preset names have neither, file names practically always do, and deciding
 /// by the spelling (not by existence) makes a mistyped path fail as a missing file, not as an
 /// unknown preset.
-datasets::TumSequenceOptions toSequenceOptions(const SequenceCliOptions& o,
-                                               datasets::TumSequenceOptions base = {});
+datasets::TumSequenceOptions toSequenceOptions(const SequenceCliOptions& o);
 
 }  // namespace tessera::experiments
