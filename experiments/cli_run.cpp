@@ -218,6 +218,7 @@ void runRun(const RunArgs& a) {
                          {"total_ms", r.timings.total}});
     if (options.track.estimate_exposure_gain) per_frame.back()["exposure_gain"] = r.exposure_gain;
     if (options.track.estimate_gamma) per_frame.back()["track_restarted"] = r.track_restarted;
+    if (!r.repeated.empty()) per_frame.back()["repeated"] = r.repeated;
     if (options.map.enabled) {
       per_frame.back()["map_refined"] = r.map_refined;
       per_frame.back()["map_surfels"] = r.map_surfels;

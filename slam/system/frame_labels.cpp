@@ -56,4 +56,17 @@ cv::Mat staticLabels(const cv::Mat& depth) {
   return out;
 }
 
+cv::Mat repeatedLabels(const cv::Mat& previous, const cv::Mat& depth) {
+  cv::Mat out = staticLabels(depth);
+  if (previous.type() != CV_16UC1 || previous.size() != depth.size()) return out;
+  for (int v = 0; v < out.rows; ++v) {
+    const std::uint16_t* p = previous.ptr<std::uint16_t>(v);
+    std::uint16_t* o = out.ptr<std::uint16_t>(v);
+    for (int u = 0; u < out.cols; ++u) {
+      if (o[u] != kLabelNoDepth && p[u] != kLabelNoDepth) o[u] = p[u];
+    }
+  }
+  return out;
+}
+
 }  // namespace tessera::system

@@ -26,4 +26,11 @@ cv::Mat labelsFromGamma(const segment::FrameSegmentation& seg, const std::vector
 /// > 0), 65535 elsewhere. `depth` CV_32FC1 metres.
 cv::Mat staticLabels(const cv::Mat& depth);
 
+/// Labels of a frame that was not measured because an image repeats the previous frame's
+/// (SystemOptions::skip_repeated_frames): `previous` (the last frame's labels, CV_16UC1) where
+/// both frames have depth, 65535 where `depth` has none, 0 where only `depth` has (a surface the
+/// method has not judged: static, as the static-world variants say). An empty or differently
+/// sized `previous` gives staticLabels(depth).
+cv::Mat repeatedLabels(const cv::Mat& previous, const cv::Mat& depth);
+
 }  // namespace tessera::system

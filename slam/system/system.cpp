@@ -25,6 +25,7 @@
 #include "slam/system/frame_labels.h"
 #include "slam/system/opencv_odometry.h"
 #include "slam/system/plane_motion_history.h"
+#include "slam/system/same_image.h"
 #include "slam/track/dense_residuals.h"
 #include "slam/track/exposure_gain.h"
 #include "slam/track/joint_tracker.h"
@@ -155,6 +156,10 @@ struct System::State {
   std::optional<core::SE3> reference_odometry;
   int frames_since_reference = 0;
   core::SE3 last_motion;  // per-frame motion of the last estimated step
+  // The previous input frame's images (skip_repeated_frames) and the last result's labels.
+  cv::Mat last_bgr, last_depth, last_labels;
+  double last_static_share = 1.0;
+  core::SE3 last_pose;
 
   std::unique_ptr<segment::FrameSegmenter> segmenter;
   segment::FrameSegmentation seg_ref, seg_cur;
@@ -256,9 +261,15 @@ FrameResult System::track(const FrameInput& in) {
     r.fallback = why + ": constant velocity";
     return velocity_T;
   };
-  auto finish = [&](const core::SE3& T, bool becomes_reference, bool measured) {
+  // `elapsed` false: the frame is the previous capture again (no frame time passed for the
+  // constant-velocity model).
+  auto finish = [&](const core::SE3& T, bool becomes_reference, bool measured,
+                    bool elapsed = true) {
     r.T_prev_cur = T;
     r.pose = s.has_reference ? s.reference_pose * T : s.start_pose;
+    s.last_labels = r.labels.clone();
+    s.last_static_share = r.static_share;
+    s.last_pose = r.pose;
     if (becomes_reference) {
       if (measured && s.has_reference) {
         const int k = s.frames_since_reference + 1;
@@ -273,7 +284,7 @@ FrameResult System::track(const FrameInput& in) {
         s.reference_pose = r.pose;
         s.reference_odometry = in.odometry;
         s.has_reference = true;
-      } else {
+      } else if (elapsed) {
         ++s.frames_since_reference;
       }
     }
@@ -294,6 +305,20 @@ FrameResult System::track(const FrameInput& in) {
     return finish(odometry_T.value_or(core::SE3()), true, true);
   }
 
+  // Which image repeats the previous frame's (compared before the copies are replaced).
+  std::string repeated;
+  if (options_.skip_repeated_frames) {
+    const bool colour = sameImage(in.bgr, s.last_bgr);
+    const bool same_depth = sameImage(depth, s.last_depth);
+    if (colour && same_depth) {
+      repeated = "colour+depth";
+    } else if (colour || same_depth) {
+      repeated = colour ? "colour" : "depth";
+    }
+    in.bgr.copyTo(s.last_bgr);
+    depth.copyTo(s.last_depth);
+  }
+
   if (!depth_ok) {
     r.labels = staticLabels(depth);
     r.labels.setTo(cv::Scalar(kLabelNoDepth));
@@ -303,6 +328,23 @@ FrameResult System::track(const FrameInput& in) {
       return finish(core::SE3(), false, false);
     }
     return finish(fallbackMotion("no valid depth"), false, false);
+  }
+
+  // ---- a repeated image: stale sensor data, not measured (skip_repeated_frames) -----------
+  if (!repeated.empty() && s.has_reference && s.reference_has_data) {
+    r.repeated = repeated;
+    r.labels = repeatedLabels(s.last_labels, depth);
+    r.static_share = s.last_static_share;
+    if (repeated == "colour+depth" && !odometry_T) {
+      // Both images repeat: the previous capture again. Its pose, and no frame time elapsed for
+      // the constant-velocity model (7-Scenes' ground truth moves 0.2-1.7 mm on such frames,
+      // 8-17 mm on the others). With odometry the prior's increment says how far it moved.
+      r.tracked = false;
+      r.fallback = "repeated colour and depth image: the previous frame's pose";
+      return finish(s.reference_pose.inverse() * s.last_pose, false, false, false);
+    }
+    const std::string what = repeated == "colour+depth" ? "colour and depth" : repeated;
+    return finish(fallbackMotion("repeated " + what + " image"), false, false);
   }
 
   // ---- OpenCV peers -------------------------------------------------------------------------

@@ -90,6 +90,9 @@ struct FrameResult {
   /// Stage 5 collapsed from its first start and this frame's motion and labels come from a
   /// restart (track::TrackOptions::restart_static_share).
   bool track_restarted = false;
+  /// "colour", "depth" or "colour+depth" when that image repeats the previous frame's bit for
+  /// bit and the frame was not measured (SystemOptions::skip_repeated_frames); else empty.
+  std::string repeated;
   /// Stage 6 (map.enabled): the motion was refined against the map's prediction; surfels in
   /// the map after this frame's fusion.
   bool map_refined = false;

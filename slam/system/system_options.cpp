@@ -278,6 +278,8 @@ SystemOptions SystemOptions::fromYaml(const std::string& path) {
         o.variant = parseVariant(v.as<std::string>());
       } else if (key == "min_valid_depth_fraction") {
         o.min_valid_depth_fraction = v.as<double>();
+      } else if (key == "skip_repeated_frames") {
+        o.skip_repeated_frames = v.as<bool>();
       } else if (key == "association_uses_prior") {
         o.association_uses_prior = v.as<bool>();
       } else if (key == "segment") {
@@ -301,10 +303,11 @@ SystemOptions SystemOptions::fromYaml(const std::string& path) {
         if (v["prior"])
           applyBy(o.multimotion.prior, v["prior"], bodyPriorFields(), path, "multimotion.prior");
       } else {
-        throw core::InputError(path, "unknown key '" + key +
-                                         "' (valid: variant, min_valid_depth_fraction, "
-                                         "association_uses_prior, segment, features, matching, "
-                                         "association, multimotion, track, opencv, map)");
+        throw core::InputError(
+            path, "unknown key '" + key +
+                      "' (valid: variant, min_valid_depth_fraction, "
+                      "skip_repeated_frames, association_uses_prior, segment, features, matching, "
+                      "association, multimotion, track, opencv, map)");
       }
     } catch (const YAML::Exception& e) {
       throw core::InputError(path, "bad value for '" + key + "': " + e.what());
@@ -332,6 +335,7 @@ nlohmann::ordered_json SystemOptions::toJson() const {
   nlohmann::ordered_json j;
   j["variant"] = variantName(o.variant);
   j["min_valid_depth_fraction"] = o.min_valid_depth_fraction;
+  j["skip_repeated_frames"] = o.skip_repeated_frames;
   j["association_uses_prior"] = o.association_uses_prior;
   j["segment"] = o.segment.toJson();
   j["features"] = toJsonBy(o.features, featureFields());

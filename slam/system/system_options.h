@@ -50,6 +50,18 @@ struct SystemOptions {
   /// and it does not become the reference of the next frame. 5 %: below it the dense solver and
   /// the plane stages have too little support to be trusted (a covered lens, a depth dropout).
   double min_valid_depth_fraction = 0.05;
+  /// A frame whose colour image or depth image is bit for bit the previous frame's is not
+  /// measured: a real sensor's noise never repeats an image exactly, so the repeat is stale data
+  /// (a capture driver that re-sends its last buffer when it drops a frame; 7-Scenes' kitchen
+  /// repeats both images every 4-5 frames and 49 times one stream alone, out of step with the
+  /// other). Such a frame gets the prior's increment (ours-prior) or the constant-velocity model
+  /// (the others) like a frame without depth, keeps the last frame's labels, and does not become
+  /// the reference; the next frame is aligned against the last fresh one. Measuring it instead
+  /// finds no motion where the camera moved (and, with one stream stale, aligns colour of one
+  /// instant with depth of another); the constant-velocity model then expects no motion in the
+  /// next frame. Off: every frame is measured (a noise-free render of a still camera repeats
+  /// frames legitimately; the result is the same there, the extrapolated motion being identity).
+  bool skip_repeated_frames = true;
 
   /// Throws core::ParameterError naming the first invalid field (of every nested struct).
   void validate() const;

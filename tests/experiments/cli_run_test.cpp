@@ -224,6 +224,36 @@ TEST(CliRun, IntrinsicsAndDepthScaleAreChosenAndRecorded) {
       << unknown.out;
 }
 
+// A sequence whose frame 3 lists frame 2's images again (a driver that re-sent its last
+// buffer): the frame is not measured, and run.json says why.
+TEST(CliRun, RepeatedFramesAreRecorded) {
+  const std::string dir = partialCopy("cli-run-repeat", {"intrinsics.yaml", "groundtruth.txt"});
+  for (const char* list : {"rgb.txt", "depth.txt"}) {
+    const std::vector<std::string> lines = dataLines(sequence() + "/" + list);
+    std::ofstream out(dir + "/" + list);
+    for (std::size_t i = 0; i < lines.size(); ++i) {
+      const std::string stamp = lines[i].substr(0, lines[i].find(' '));
+      const std::size_t src = i == 3 ? 2 : i;
+      out << stamp << lines[src].substr(lines[src].find(' ')) << "\n";
+    }
+  }
+  const tessera::testing::CommandResult r =
+      run("run " + dir + " --out " + dir + "/o --variant dense-static --frames 0:6");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const nlohmann::json j = readJson(dir + "/o/run.json");
+  EXPECT_EQ(j["frames"]["tracked"], 4);  // not the first frame and not frame 3
+  ASSERT_EQ(j["frames"]["fallback"].size(), 2u);
+  EXPECT_EQ(j["frames"]["fallback"][1]["frame"], 3);
+  EXPECT_EQ(j["frames"]["fallback"][1]["reason"],
+            "repeated colour and depth image: the previous frame's pose");
+  EXPECT_EQ(j["per_frame"][3]["repeated"], "colour+depth");
+  EXPECT_FALSE(j["per_frame"][2].contains("repeated"));
+  EXPECT_EQ(j["parameters"]["skip_repeated_frames"], true);
+  const std::vector<std::string> traj = dataLines(dir + "/o/trajectory.txt");
+  ASSERT_EQ(traj.size(), 6u);
+  EXPECT_EQ(traj[3].substr(traj[3].find(' ')), traj[2].substr(traj[2].find(' ')));
+}
+
 TEST(CliRun, UnknownVariantIsRejected) {
   const tessera::testing::CommandResult r =
       run("run " + sequence() + " --out /tmp/x --variant best");

@@ -51,6 +51,21 @@ TEST(FrameLabels, StaticLabelsMarkInvalidDepth) {
   EXPECT_EQ(cv::countNonZero(l != expected), 0);
 }
 
+// A frame not measured (a repeated image) keeps the last labels where both frames have depth.
+TEST(FrameLabels, RepeatedLabelsKeepThePreviousWhereBothHaveDepth) {
+  const cv::Mat previous = (cv::Mat_<std::uint16_t>(1, 5) << 7, 65534, 65535, 0, 7);
+  const cv::Mat d = (cv::Mat_<float>(1, 5) << 1.5f, 2.f, 1.f, 0.f, 3.f);
+  const cv::Mat l = repeatedLabels(previous, d);
+  // Pixel 2 had no depth before (static: not judged), pixel 3 has none now.
+  const cv::Mat expected = (cv::Mat_<std::uint16_t>(1, 5) << 7, 65534, 0, 65535, 7);
+  EXPECT_EQ(cv::countNonZero(l != expected), 0);
+  // Without usable previous labels: the static-world labels.
+  for (const cv::Mat& bad : {cv::Mat(), cv::Mat(cv::Mat_<std::uint16_t>(1, 4, 7)),
+                             cv::Mat(cv::Mat_<float>(1, 5, 7.f))}) {
+    EXPECT_EQ(cv::countNonZero(repeatedLabels(bad, d) != staticLabels(d)), 0);
+  }
+}
+
 TEST(BodyTrackIds, IdsPersistThroughPlaneIdsAndNewBodiesGetNewIds) {
   BodyTrackIds t;
   // Frame 1: planes with persistent ids 10, 11 form dynamic body 0; plane 12 static.

@@ -34,6 +34,7 @@ TEST(SystemOptions, NestedSectionsOverrideTheirStages) {
   const SystemOptions o = SystemOptions::fromYaml(
       writeYaml("variant: sf-like\n"
                 "min_valid_depth_fraction: 0.1\n"
+                "skip_repeated_frames: false\n"
                 "segment: {min_plane_pixels: 2000, superpixel_size: 20}\n"
                 "features: {max_features: 500, noise_sigma_px: 2.0}\n"
                 "matching: {ratio: 0.7}\n"
@@ -44,6 +45,8 @@ TEST(SystemOptions, NestedSectionsOverrideTheirStages) {
                 "map: {enabled: true, stable_confidence: 2.5, refine_frame_weight: 0.5}\n"));
   EXPECT_EQ(o.variant, Variant::kSfLike);
   EXPECT_DOUBLE_EQ(o.min_valid_depth_fraction, 0.1);
+  EXPECT_FALSE(o.skip_repeated_frames);
+  EXPECT_TRUE(SystemOptions().skip_repeated_frames);
   EXPECT_EQ(o.segment.min_plane_pixels, 2000);
   EXPECT_EQ(o.segment.superpixel_size, 20);
   EXPECT_EQ(o.features.max_features, 500);
@@ -102,6 +105,7 @@ TEST(SystemOptions, JsonHasEveryStageAndTheVariant) {
     EXPECT_TRUE(j.contains(k)) << k;
   }
   EXPECT_EQ(j["track"]["estimate_gamma"], false);  // as run
+  EXPECT_EQ(j["skip_repeated_frames"], true);
   EXPECT_EQ(j["segment"]["min_plane_pixels"], 3000);
   EXPECT_EQ(j["multimotion"]["plane"]["lambda_h"], 1e4);
 }

@@ -132,6 +132,82 @@ TEST(System, ConstantVelocityStandsInWithoutOdometry) {
   EXPECT_TRUE(r[7].tracked) << r[7].fallback;
 }
 
+// Input i shows the colour of frame colour[i] and the depth of frame depth[i] of the sequence,
+// at the stamp and odometry of frame i: a repeated index is a repeated image.
+std::vector<FrameResult> runWithRepeats(Variant v, const SyntheticSequence& s,
+                                        const std::vector<int>& colour,
+                                        const std::vector<int>& depth, bool skip = true) {
+  SystemOptions o;
+  o.variant = v;
+  o.skip_repeated_frames = skip;
+  System slam(o, s.K, s.groundtruth[0].pose);
+  std::vector<FrameResult> out;
+  for (std::size_t i = 0; i < colour.size(); ++i) {
+    FrameInput in;
+    in.bgr = s.frames[static_cast<std::size_t>(colour[i])].rgb.clone();
+    in.depth = s.frames[static_cast<std::size_t>(depth[i])].depth.clone();
+    in.stamp = s.frames[i].stamp;
+    in.odometry = s.prior[i].pose;
+    out.push_back(slam.track(in));
+  }
+  return out;
+}
+
+TEST(System, ARepeatedFrameIsThePreviousCaptureAgain) {
+  const SyntheticSequence& s = pushClearSequence();
+  // Input 3 repeats frame 2 (both images); input 4 shows frame 3.
+  const std::vector<int> src = {0, 1, 2, 2, 3, 4};
+  for (Variant v : {Variant::kOurs, Variant::kDenseStatic, Variant::kOpenCvRgbd}) {
+    const std::string name = variantName(v);
+    const std::vector<FrameResult> r = runWithRepeats(v, s, src, src);
+    EXPECT_EQ(r[3].repeated, "colour+depth") << name;
+    EXPECT_FALSE(r[3].tracked) << name;
+    EXPECT_EQ(r[3].fallback, "repeated colour and depth image: the previous frame's pose") << name;
+    EXPECT_LT((r[3].pose.matrix() - r[2].pose.matrix()).norm(), 1e-12) << name;
+    EXPECT_EQ(cv::countNonZero(r[3].labels != r[2].labels), 0) << name;
+    EXPECT_DOUBLE_EQ(r[3].static_share, r[2].static_share) << name;
+    for (int i : {1, 2, 4, 5}) {
+      EXPECT_TRUE(r[i].tracked) << name << " " << i << ": " << r[i].fallback;
+      EXPECT_TRUE(r[i].repeated.empty()) << name << " " << i;
+    }
+    // Input 4 is aligned against input 2 (frame 2's data): one frame step.
+    const core::SE3 gt23 = s.groundtruth[2].pose.inverse() * s.groundtruth[3].pose;
+    EXPECT_LT((r[4].T_prev_cur.translation() - gt23.translation()).norm(), 0.01) << name;
+  }
+  // With the odometry, the prior's increment says how far the camera moved meanwhile.
+  const std::vector<FrameResult> p = runWithRepeats(Variant::kOursPrior, s, src, src);
+  EXPECT_EQ(p[3].fallback, "repeated colour and depth image: odometry prior");
+  const core::SE3 expected = p[2].pose * s.prior[2].pose.inverse() * s.prior[3].pose;
+  EXPECT_LT((p[3].pose.matrix() - expected.matrix()).norm(), 1e-9);
+  // Off: the repeat is measured (as no motion).
+  const std::vector<FrameResult> m = runWithRepeats(Variant::kOurs, s, src, src, false);
+  EXPECT_TRUE(m[3].tracked) << m[3].fallback;
+  EXPECT_TRUE(m[3].repeated.empty());
+  EXPECT_LT(m[3].T_prev_cur.translation().norm(), 0.003);
+}
+
+TEST(System, OneStaleStreamIsExtrapolatedAndSkipped) {
+  const SyntheticSequence& s = pushClearSequence();
+  // Input 3: frame 2's colour with frame 3's depth; input 4: frame 4's colour with frame 3's
+  // depth again. Both are out of step; input 5 is aligned against input 2.
+  const std::vector<FrameResult> r =
+      runWithRepeats(Variant::kOurs, s, {0, 1, 2, 2, 4, 5, 6}, {0, 1, 2, 3, 3, 5, 6});
+  EXPECT_EQ(r[3].repeated, "colour");
+  EXPECT_EQ(r[4].repeated, "depth");
+  for (int i : {3, 4}) {
+    EXPECT_FALSE(r[i].tracked);
+    EXPECT_EQ(r[i].fallback, "repeated " + r[i].repeated + " image: constant velocity");
+  }
+  // Constant velocity: frame 2's step once per elapsed frame.
+  EXPECT_LT((r[3].pose.matrix() - (r[2].pose * r[2].T_prev_cur).matrix()).norm(), 1e-9);
+  EXPECT_LT((r[4].pose.matrix() - (r[2].pose * r[2].T_prev_cur * r[2].T_prev_cur).matrix()).norm(),
+            1e-9);
+  EXPECT_TRUE(r[5].tracked) << r[5].fallback;
+  const core::SE3 gt25 = s.groundtruth[2].pose.inverse() * s.groundtruth[5].pose;
+  EXPECT_LT((r[5].T_prev_cur.translation() - gt25.translation()).norm(), 0.01);
+  EXPECT_TRUE(r[6].tracked) << r[6].fallback;
+}
+
 TEST(System, DeterministicForAnyThreadCount) {
   const SyntheticSequence& s = pushClearSequence();
   const int saved = cv::getNumThreads();
