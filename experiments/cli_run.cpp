@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -42,11 +43,17 @@ namespace fs = std::filesystem;
 
 /// The prior `tessera synth` writes (the paper's 7 cm/s drift), used when --prior is not given.
 constexpr const char* kDefaultPrior = "prior/drift-0.07.txt";
-/// Frames and prior poses pair by the TUM associate.py rule (|dt| < 0.02 s, one-to-one).
+/// A frame outside the prior's bracketing poses takes the nearest pose within this many seconds
+/// (the TUM associate.py tolerance).
 constexpr double kPriorMaxDifference = 0.02;
+/// Default of --prior-max-gap: the prior is interpolated between two poses at most this many
+/// seconds apart. 0.25 s admits odometry at 4 Hz and more; over a longer gap a turning robot's
+/// path leaves the straight interpolation by more than the prior's own drift.
+constexpr double kPriorMaxGap = 0.25;
 
 struct RunArgs {
   std::string dir, out, variant = "ours-prior", prior, config, frames;
+  double prior_max_gap = kPriorMaxGap;
   SequenceCliOptions sequence;
   int threads = 0;
   bool variant_given = false;
@@ -80,25 +87,41 @@ nlohmann::ordered_json numberOrNull(double v) {
   return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json();
 }
 
-// The prior pose of every selected frame, by the TUM rule; a frame without one is an error that
-// names the file and the frame.
-std::vector<core::SE3> priorAtFrames(const std::string& path, const datasets::TumSequence& seq,
-                                     std::size_t first, std::size_t last) {
+// The prior pose of every selected frame: a pose at the frame's stamp as it is, else the
+// interpolation (slerp + linear) between the two poses around it when they are at most `max_gap`
+// s apart (odometry runs at its own rate and clock), else the nearest pose within
+// kPriorMaxDifference (a frame just outside the prior's span). A frame without any is an error
+// that names the file and the frame.
+struct PriorAtFrames {
+  std::vector<core::SE3> poses;
+  int exact = 0, interpolated = 0, nearest = 0;
+};
+
+PriorAtFrames priorAtFrames(const std::string& path, const datasets::TumSequence& seq,
+                            std::size_t first, std::size_t last, double max_gap) {
   const core::Trajectory prior = datasets::readTumTrajectory(path);
-  std::vector<double> stamps;
-  for (std::size_t i = first; i < last; ++i) stamps.push_back(seq.frame(i).stamp);
-  const core::IndexPairs pairs =
-      core::associateTum(stamps, prior.stamps(), 0.0, kPriorMaxDifference);
-  std::vector<int> match(stamps.size(), -1);
-  for (const auto& [f, p] : pairs) match[f] = static_cast<int>(p);
-  std::vector<core::SE3> out;
-  for (std::size_t k = 0; k < stamps.size(); ++k) {
-    if (match[k] < 0) {
-      throw core::InputError(path, "no pose within " + std::to_string(kPriorMaxDifference) +
-                                       " s of frame " + std::to_string(first + k) + " (stamp " +
-                                       datasets::formatStamp(stamps[k]) + ")");
+  PriorAtFrames out;
+  for (std::size_t i = first; i < last; ++i) {
+    const double t = seq.frame(i).stamp;
+    const std::optional<std::size_t> near = prior.closestIndexWithin(t, kPriorMaxDifference);
+    if (near && prior[*near].stamp == t) {
+      out.poses.push_back(prior[*near].pose);
+      ++out.exact;
+    } else if (const std::optional<core::SE3> p = prior.interpolate(t, max_gap)) {
+      out.poses.push_back(*p);
+      ++out.interpolated;
+    } else if (near) {
+      out.poses.push_back(prior[*near].pose);
+      ++out.nearest;
+    } else {
+      char limits[96];
+      std::snprintf(limits, sizeof limits, "no pose within %g s of frame %zu", kPriorMaxDifference,
+                    i);
+      char gap[64];
+      std::snprintf(gap, sizeof gap, "no two poses at most %g s apart around it", max_gap);
+      throw core::InputError(
+          path, std::string(limits) + " (stamp " + datasets::formatStamp(t) + ") and " + gap);
     }
-    out.push_back(prior[static_cast<std::size_t>(match[k])].pose);
   }
   return out;
 }
@@ -143,13 +166,15 @@ void runRun(const RunArgs& a) {
     if (fs::exists(d)) prior_path = d.string();
   }
   std::vector<core::SE3> prior;
+  PriorAtFrames prior_pairing;
   if (system::variantNeedsPrior(variant)) {
     if (prior_path.empty()) {
       throw core::InputError(a.dir, "variant " + system::variantName(variant) +
                                         " needs an odometry prior: pass --prior FILE (" +
                                         kDefaultPrior + " does not exist)");
     }
-    prior = priorAtFrames(prior_path, seq, first, last);
+    prior_pairing = priorAtFrames(prior_path, seq, first, last, a.prior_max_gap);
+    prior = prior_pairing.poses;
   } else {
     prior_path.clear();
   }
@@ -317,6 +342,12 @@ void runRun(const RunArgs& a) {
   j["variant"] = system::variantName(variant);
   j["config"] = a.config.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(a.config);
   j["prior"] = prior_path.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(prior_path);
+  if (!prior_path.empty()) {
+    j["prior_at_frames"] = {{"exact", prior_pairing.exact},
+                            {"interpolated", prior_pairing.interpolated},
+                            {"nearest", prior_pairing.nearest},
+                            {"max_gap_s", a.prior_max_gap}};
+  }
   j["start_pose"] = start_source;
   const core::Intrinsics& K = seq.intrinsics().K;
   j["intrinsics"] = {{"fx", K.fx},
@@ -377,6 +408,10 @@ void registerRunCommand(CLI::App& app) {
   c->add_option("--prior", a->prior,
                 std::string("odometry prior, TUM format (default SEQ_DIR/") + kDefaultPrior +
                     " if it exists)");
+  c->add_option("--prior-max-gap", a->prior_max_gap,
+                "interpolate the prior between poses at most this many seconds apart")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   c->add_option("--config", a->config, "YAML file of SystemOptions (docs/run.md)");
   c->add_option("--frames", a->frames, "frames A:B (A inclusive, B exclusive; default all)");
   addSequenceCliOptions(c, a->sequence);

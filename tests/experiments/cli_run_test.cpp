@@ -3,6 +3,8 @@
 // that ours-prior beats the prior it starts from.
 #include <gtest/gtest.h>
 
+#include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -153,22 +155,64 @@ TEST(CliRun, PriorWithNanRowIsAnErrorNamingFileAndLine) {
   EXPECT_NE(r.out.find(dir + "/prior.txt:4"), std::string::npos) << r.out;
 }
 
-TEST(CliRun, PriorMissingAFrameIsAnErrorNamingTheFrame) {
+// Odometry at its own rate: a prior with every third pose (10 Hz against the 30 Hz frames) is
+// interpolated at the frame stamps; a gap wider than --prior-max-gap is an error naming the frame.
+TEST(CliRun, PriorIsInterpolatedAtTheFrameStamps) {
   const std::string dir = tessera::testing::makeTempDir("cli-run-gap");
-  std::ifstream in(sequence() + "/prior/drift-0.07.txt");
-  std::ofstream out(dir + "/prior.txt");
-  int pose = 0;
-  for (std::string l; std::getline(in, l);) {
-    if (!l.empty() && l[0] != '#' && pose++ == 7) continue;  // drop frame 7's pose
-    out << l << "\n";
+  const std::vector<std::string> poses = dataLines(sequence() + "/prior/drift-0.07.txt");
+  ASSERT_EQ(poses.size(), 36u);
+  {
+    std::ofstream out(dir + "/prior.txt");
+    for (std::size_t k = 0; k < poses.size(); ++k) {
+      if (k % 3 == 0 || k + 1 == poses.size()) out << poses[k] << "\n";
+    }
   }
-  out.close();
+  const tessera::testing::CommandResult full =
+      run("run " + sequence() + " --out " + dir + "/full --variant prior-only");
+  ASSERT_EQ(full.code, 0) << full.out;
   const tessera::testing::CommandResult r =
       run("run " + sequence() + " --out " + dir + "/o --variant prior-only --prior " + dir +
           "/prior.txt");
-  EXPECT_EQ(r.code, 1) << r.out;
-  EXPECT_NE(r.out.find("prior.txt: no pose within 0.02"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("of frame 7 (stamp"), std::string::npos) << r.out;
+  ASSERT_EQ(r.code, 0) << r.out;
+  const nlohmann::json j = readJson(dir + "/o/run.json");
+  EXPECT_EQ(j["prior_at_frames"]["exact"], 13);
+  EXPECT_EQ(j["prior_at_frames"]["interpolated"], 23);
+  EXPECT_EQ(j["prior_at_frames"]["nearest"], 0);
+  EXPECT_EQ(j["prior_at_frames"]["max_gap_s"], 0.25);
+  EXPECT_EQ(readJson(dir + "/full/run.json")["prior_at_frames"]["exact"], 36);
+  // prior-only re-anchors the prior by one rigid transform, so between two exact poses the
+  // interpolated translations lie evenly on the straight line (the printed precision: 1e-6 m).
+  const std::vector<std::string> a = dataLines(dir + "/full/trajectory.txt");
+  const std::vector<std::string> b = dataLines(dir + "/o/trajectory.txt");
+  ASSERT_EQ(a.size(), b.size());
+  auto position = [](const std::string& line) {
+    std::istringstream in(line);
+    double t;
+    std::array<double, 3> x{};
+    in >> t >> x[0] >> x[1] >> x[2];
+    return x;
+  };
+  for (std::size_t k = 0; k + 3 < b.size(); k += 3) {
+    EXPECT_EQ(a[k], b[k]) << "frame " << k;  // exact poses are used as they are
+    const std::array<double, 3> p0 = position(b[k]), p3 = position(b[k + 3]);
+    for (std::size_t m : {1u, 2u}) {
+      const std::array<double, 3> p = position(b[k + m]);
+      for (int c = 0; c < 3; ++c) {
+        EXPECT_NEAR(p[c], p0[c] + (p3[c] - p0[c]) * static_cast<double>(m) / 3.0, 2e-6)
+            << "frame " << k + m;
+      }
+    }
+  }
+  // 10 Hz poses are 0.1 s apart: with a 0.05 s limit, frame 1 has neither.
+  const tessera::testing::CommandResult narrow =
+      run("run " + sequence() + " --out " + dir + "/n --variant prior-only --prior " + dir +
+          "/prior.txt --prior-max-gap 0.05");
+  EXPECT_EQ(narrow.code, 1) << narrow.out;
+  EXPECT_NE(narrow.out.find("prior.txt: no pose within 0.02 s of frame 1 (stamp"),
+            std::string::npos)
+      << narrow.out;
+  EXPECT_NE(narrow.out.find("and no two poses at most 0.05 s apart around it"), std::string::npos)
+      << narrow.out;
 }
 
 TEST(CliRun, VariantNeedingAPriorFailsClearlyWithoutOne) {
