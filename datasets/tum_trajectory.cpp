@@ -3,16 +3,16 @@
 #include <cerrno>
 #include <charconv>
 #include <cmath>
-#include <cstring>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <iostream>
 #include <sstream>
 #include <vector>
 
-#include "slam/core/atomic_file.h"
 #include "datasets/text_table.h"
+#include "slam/core/atomic_file.h"
 #include "slam/core/error.h"
 
 namespace tessera::datasets {
@@ -73,7 +73,7 @@ core::Trajectory readTumTrajectory(const std::string& path, const TrajectoryRead
     }
     if (n != 8) {
       throw InputError(where(), "expected 8 columns (timestamp tx ty tz qx qy qz qw), found " +
-                                  std::to_string(n));
+                                    std::to_string(n));
     }
     bool finite = true;
     for (double x : v) finite = finite && std::isfinite(x);
@@ -90,6 +90,29 @@ core::Trajectory readTumTrajectory(const std::string& path, const TrajectoryRead
   }
   if (poses.empty()) throw InputError(path, "no poses in trajectory file");
   return core::Trajectory::fromUnsorted(std::move(poses));
+}
+
+core::SE3 parseTumPose(const std::string& text, const std::string& where) {
+  std::string spaced = text;
+  for (char& c : spaced) {
+    if (c == ',' || c == '\t') c = ' ';
+  }
+  std::istringstream in(spaced);
+  std::vector<double> v;
+  for (std::string tok; in >> tok;) {
+    v.push_back(parseDouble(tok, where, static_cast<int>(v.size()) + 1));
+  }
+  if (v.size() != 7) {
+    throw InputError(where,
+                     "expected 7 values (tx ty tz qx qy qz qw), found " + std::to_string(v.size()));
+  }
+  for (double x : v) {
+    if (!std::isfinite(x)) throw InputError(where, "non-finite value in pose");
+  }
+  if (v[3] == 0.0 && v[4] == 0.0 && v[5] == 0.0 && v[6] == 0.0) {
+    throw InputError(where, "quaternion is all zero");
+  }
+  return core::SE3(Eigen::Quaterniond(v[6], v[3], v[4], v[5]), core::Vec3(v[0], v[1], v[2]));
 }
 
 std::string formatStamp(double stamp) {

@@ -28,6 +28,11 @@ std::string formatTumTrajectory(const core::Trajectory& t, const std::string& he
 void writeTumTrajectory(const std::string& path, const core::Trajectory& t,
                         const std::string& header = "");
 
+/// One pose in a TUM row's order without the stamp, "tx ty tz qx qy qz qw" (spaces or commas;
+/// the quaternion is normalised). Throws core::InputError naming `where` for a count other than
+/// 7, a non-numeric or non-finite value, or an all-zero quaternion.
+core::SE3 parseTumPose(const std::string& text, const std::string& where);
+
 /// Formats a stamp like formatTumLine does (shared by every TUM-style list writer).
 std::string formatStamp(double stamp);
 

@@ -54,6 +54,7 @@ constexpr double kPriorMaxGap = 0.25;
 struct RunArgs {
   std::string dir, out, variant = "ours-prior", prior, config, frames;
   double prior_max_gap = kPriorMaxGap;
+  std::string prior_camera_pose;
   SequenceCliOptions sequence;
   int threads = 0;
   bool variant_given = false;
@@ -91,14 +92,17 @@ nlohmann::ordered_json numberOrNull(double v) {
 // interpolation (slerp + linear) between the two poses around it when they are at most `max_gap`
 // s apart (odometry runs at its own rate and clock), else the nearest pose within
 // kPriorMaxDifference (a frame just outside the prior's span). A frame without any is an error
-// that names the file and the frame.
+// that names the file and the frame. `camera_in_body`: the camera's pose in the frame the prior
+// describes (a robot's base for wheel odometry); the interpolated body pose is moved to the
+// camera after the interpolation, so the camera follows the body's interpolated path.
 struct PriorAtFrames {
   std::vector<core::SE3> poses;
   int exact = 0, interpolated = 0, nearest = 0;
 };
 
 PriorAtFrames priorAtFrames(const std::string& path, const datasets::TumSequence& seq,
-                            std::size_t first, std::size_t last, double max_gap) {
+                            std::size_t first, std::size_t last, double max_gap,
+                            const core::SE3& camera_in_body) {
   const core::Trajectory prior = datasets::readTumTrajectory(path);
   PriorAtFrames out;
   for (std::size_t i = first; i < last; ++i) {
@@ -123,6 +127,7 @@ PriorAtFrames priorAtFrames(const std::string& path, const datasets::TumSequence
           path, std::string(limits) + " (stamp " + datasets::formatStamp(t) + ") and " + gap);
     }
   }
+  for (core::SE3& p : out.poses) p = p * camera_in_body;
   return out;
 }
 
@@ -173,7 +178,11 @@ void runRun(const RunArgs& a) {
                                         " needs an odometry prior: pass --prior FILE (" +
                                         kDefaultPrior + " does not exist)");
     }
-    prior_pairing = priorAtFrames(prior_path, seq, first, last, a.prior_max_gap);
+    const core::SE3 camera_in_body =
+        a.prior_camera_pose.empty()
+            ? core::SE3()
+            : datasets::parseTumPose(a.prior_camera_pose, "--prior-camera-pose");
+    prior_pairing = priorAtFrames(prior_path, seq, first, last, a.prior_max_gap, camera_in_body);
     prior = prior_pairing.poses;
   } else {
     prior_path.clear();
@@ -347,6 +356,9 @@ void runRun(const RunArgs& a) {
                             {"interpolated", prior_pairing.interpolated},
                             {"nearest", prior_pairing.nearest},
                             {"max_gap_s", a.prior_max_gap}};
+    j["prior_camera_pose"] = a.prior_camera_pose.empty()
+                                 ? nlohmann::ordered_json()
+                                 : nlohmann::ordered_json(a.prior_camera_pose);
   }
   j["start_pose"] = start_source;
   const core::Intrinsics& K = seq.intrinsics().K;
@@ -412,6 +424,9 @@ void registerRunCommand(CLI::App& app) {
                 "interpolate the prior between poses at most this many seconds apart")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  c->add_option("--prior-camera-pose", a->prior_camera_pose,
+                "\"tx ty tz qx qy qz qw\": the camera's pose in the frame the prior describes "
+                "(e.g. wheel odometry's base); default: the prior is the camera's");
   c->add_option("--config", a->config, "YAML file of SystemOptions (docs/run.md)");
   c->add_option("--frames", a->frames, "frames A:B (A inclusive, B exclusive; default all)");
   addSequenceCliOptions(c, a->sequence);

@@ -123,6 +123,30 @@ TEST(ReadTumTrajectory, ErrorsNameFileAndLine) {
   }
 }
 
+TEST(ParseTumPose, SevenValuesInTheRowOrderQuaternionNormalised) {
+  const core::SE3 p = parseTumPose("0.1, -0.2\t0.3 0 0 0.7071068 0.7071068", "--opt");
+  EXPECT_NEAR(p.translation().x(), 0.1, 1e-15);
+  EXPECT_NEAR(p.translation().z(), 0.3, 1e-15);
+  // 90 deg about z: x -> y.
+  EXPECT_NEAR((p.rotation() * core::Vec3::UnitX() - core::Vec3::UnitY()).norm(), 0.0, 1e-7);
+  EXPECT_NEAR(p.rotation().determinant(), 1.0, 1e-12);
+  const std::pair<const char*, const char*> bad[] = {
+      {"0 0 0 0 0 1", "expected 7 values (tx ty tz qx qy qz qw), found 6"},
+      {"0 0 0 0 0 0 1 2", "expected 7 values (tx ty tz qx qy qz qw), found 8"},
+      {"0 0 x 0 0 0 1", "column 3 is not a number: 'x'"},
+      {"0 0 0 nan 0 0 1", "non-finite value in pose"},
+      {"0 0 0 0 0 0 0", "quaternion is all zero"},
+  };
+  for (const auto& [text, what] : bad) {
+    try {
+      parseTumPose(text, "--opt");
+      ADD_FAILURE() << "no error for " << text;
+    } catch (const core::InputError& e) {
+      EXPECT_EQ(std::string(e.what()), std::string("--opt: ") + what) << text;
+    }
+  }
+}
+
 TEST(ReadTumTrajectory, MissingAndEmptyFiles) {
   const std::string dir = testing::makeTempDir("traj");
   try {

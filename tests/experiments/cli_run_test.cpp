@@ -12,12 +12,16 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "datasets/tum_trajectory.h"
+#include "slam/core/se3.h"
 #include "tests/testing/command.h"
 #include "tests/testing/test_data.h"
 
 namespace {
 
 namespace fs = std::filesystem;
+namespace core = tessera::core;
+namespace datasets = tessera::datasets;
 
 tessera::testing::CommandResult run(const std::string& args) {
   return tessera::testing::runCommand(std::string(TESSERA_CLI) + " " + args);
@@ -213,6 +217,43 @@ TEST(CliRun, PriorIsInterpolatedAtTheFrameStamps) {
       << narrow.out;
   EXPECT_NE(narrow.out.find("and no two poses at most 0.05 s apart around it"), std::string::npos)
       << narrow.out;
+}
+
+// Wheel odometry describes the robot's base, not the camera: with the camera's pose in the base
+// given, a base-frame prior gives the camera prior back.
+TEST(CliRun, PriorOfTheRobotBaseIsMovedToTheCamera) {
+  const std::string dir = tessera::testing::makeTempDir("cli-run-base");
+  const std::string mount = "0.10 -0.02 0.35 -0.5 0.5 -0.5 0.5";  // optical frame on a base
+  const core::SE3 camera_in_base = datasets::parseTumPose(mount, "test");
+  const core::Trajectory camera = datasets::readTumTrajectory(sequence() + "/prior/drift-0.07.txt");
+  datasets::writeTumTrajectory(dir + "/base.txt",
+                               camera.transformed(core::SE3(), camera_in_base.inverse()));
+  ASSERT_EQ(run("run " + sequence() + " --out " + dir + "/cam --variant prior-only").code, 0);
+  const tessera::testing::CommandResult r =
+      run("run " + sequence() + " --out " + dir + "/o --variant prior-only --prior " + dir +
+          "/base.txt --prior-camera-pose '" + mount + "'");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(readJson(dir + "/o/run.json")["prior_camera_pose"], mount);
+  const core::Trajectory a = datasets::readTumTrajectory(dir + "/cam/trajectory.txt");
+  const core::Trajectory b = datasets::readTumTrajectory(dir + "/o/trajectory.txt");
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    EXPECT_LT((a[k].pose.matrix() - b[k].pose.matrix()).norm(), 1e-6) << "frame " << k;
+  }
+  // Without the mount the base's motion is taken for the camera's: metres off.
+  ASSERT_EQ(run("run " + sequence() + " --out " + dir + "/raw --variant prior-only --prior " + dir +
+                "/base.txt")
+                .code,
+            0);
+  const core::Trajectory c = datasets::readTumTrajectory(dir + "/raw/trajectory.txt");
+  EXPECT_GT((a.back().pose.translation() - c.back().pose.translation()).norm(), 0.05);
+  const tessera::testing::CommandResult bad =
+      run("run " + sequence() + " --out " + dir + "/x --variant prior-only --prior " + dir +
+          "/base.txt --prior-camera-pose '1 2 3 0 0 0'");
+  EXPECT_EQ(bad.code, 1) << bad.out;
+  EXPECT_NE(bad.out.find("--prior-camera-pose: expected 7 values (tx ty tz qx qy qz qw), found 6"),
+            std::string::npos)
+      << bad.out;
 }
 
 TEST(CliRun, VariantNeedingAPriorFailsClearlyWithoutOne) {
