@@ -64,6 +64,13 @@ std::string partialCopy(const std::string& tag, std::initializer_list<const char
   return dir;
 }
 
+// Runs `tessera ARGS` and expects exit code 1 with every one of `parts` in the output.
+void expectFailure(const std::string& args, std::initializer_list<const char*> parts) {
+  const tessera::testing::CommandResult r = run(args);
+  EXPECT_EQ(r.code, 1) << r.out;
+  for (const char* p : parts) EXPECT_NE(r.out.find(p), std::string::npos) << p << "\n" << r.out;
+}
+
 std::size_t pngCount(const std::string& dir) {
   std::size_t n = 0;
   for (const auto& e : fs::directory_iterator(dir)) n += e.path().extension() == ".png";
@@ -153,10 +160,9 @@ TEST(CliRun, PriorWithNanRowIsAnErrorNamingFileAndLine) {
     out << l << "\n";
   }
   out.close();
-  const tessera::testing::CommandResult r =
-      run("run " + sequence() + " --out " + dir + "/o --prior " + dir + "/prior.txt");
-  EXPECT_EQ(r.code, 1) << r.out;
-  EXPECT_NE(r.out.find(dir + "/prior.txt:4"), std::string::npos) << r.out;
+  const std::string where = dir + "/prior.txt:4";
+  expectFailure("run " + sequence() + " --out " + dir + "/o --prior " + dir + "/prior.txt",
+                {where.c_str()});
 }
 
 // Odometry at its own rate: a prior with every third pose (10 Hz against the 30 Hz frames) is
@@ -208,15 +214,10 @@ TEST(CliRun, PriorIsInterpolatedAtTheFrameStamps) {
     }
   }
   // 10 Hz poses are 0.1 s apart: with a 0.05 s limit, frame 1 has neither.
-  const tessera::testing::CommandResult narrow =
-      run("run " + sequence() + " --out " + dir + "/n --variant prior-only --prior " + dir +
-          "/prior.txt --prior-max-gap 0.05");
-  EXPECT_EQ(narrow.code, 1) << narrow.out;
-  EXPECT_NE(narrow.out.find("prior.txt: no pose within 0.02 s of frame 1 (stamp"),
-            std::string::npos)
-      << narrow.out;
-  EXPECT_NE(narrow.out.find("and no two poses at most 0.05 s apart around it"), std::string::npos)
-      << narrow.out;
+  expectFailure("run " + sequence() + " --out " + dir + "/n --variant prior-only --prior " + dir +
+                    "/prior.txt --prior-max-gap 0.05",
+                {"prior.txt: no pose within 0.02 s of frame 1 (stamp",
+                 "and no two poses at most 0.05 s apart around it"});
 }
 
 // Wheel odometry describes the robot's base, not the camera: with the camera's pose in the base
@@ -240,30 +241,24 @@ TEST(CliRun, PriorOfTheRobotBaseIsMovedToTheCamera) {
   for (std::size_t k = 0; k < a.size(); ++k) {
     EXPECT_LT((a[k].pose.matrix() - b[k].pose.matrix()).norm(), 1e-6) << "frame " << k;
   }
-  // Without the mount the base's motion is taken for the camera's: metres off.
+  // Without the mount the base's motion is taken for the camera's: far off.
   ASSERT_EQ(run("run " + sequence() + " --out " + dir + "/raw --variant prior-only --prior " + dir +
                 "/base.txt")
                 .code,
             0);
   const core::Trajectory c = datasets::readTumTrajectory(dir + "/raw/trajectory.txt");
   EXPECT_GT((a.back().pose.translation() - c.back().pose.translation()).norm(), 0.05);
-  const tessera::testing::CommandResult bad =
-      run("run " + sequence() + " --out " + dir + "/x --variant prior-only --prior " + dir +
-          "/base.txt --prior-camera-pose '1 2 3 0 0 0'");
-  EXPECT_EQ(bad.code, 1) << bad.out;
-  EXPECT_NE(bad.out.find("--prior-camera-pose: expected 7 values (tx ty tz qx qy qz qw), found 6"),
-            std::string::npos)
-      << bad.out;
+  expectFailure("run " + sequence() + " --out " + dir + "/x --variant prior-only --prior " + dir +
+                    "/base.txt --prior-camera-pose '1 2 3 0 0 0'",
+                {"--prior-camera-pose: expected 7 values (tx ty tz qx qy qz qw), found 6"});
 }
 
 TEST(CliRun, VariantNeedingAPriorFailsClearlyWithoutOne) {
   // The same frames without the prior/ folder.
   const std::string dir = partialCopy(
       "cli-run-noprior", {"rgb.txt", "depth.txt", "intrinsics.yaml", "groundtruth.txt"});
-  const tessera::testing::CommandResult r =
-      run("run " + dir + " --out " + dir + "/o --variant ours-prior");
-  EXPECT_EQ(r.code, 1) << r.out;
-  EXPECT_NE(r.out.find("needs an odometry prior: pass --prior FILE"), std::string::npos) << r.out;
+  expectFailure("run " + dir + " --out " + dir + "/o --variant ours-prior",
+                {"needs an odometry prior: pass --prior FILE"});
   // `ours` needs none, and without masks/ there is no IoU.
   const tessera::testing::CommandResult ours =
       run("run " + dir + " --out " + dir + "/o --variant ours --frames 0:4");
