@@ -21,7 +21,8 @@ std::string printed(const char* format, double v) {
 
 }  // namespace
 
-SequenceSummary summarizeSequence(const TumSequence& seq, bool check_all_frames) {
+SequenceSummary summarizeSequence(const TumSequence& seq, bool check_all_frames,
+                                  const std::function<void(std::size_t, const TumFrame&)>& visit) {
   SequenceSummary s;
   s.frames = seq.size();
   s.first_stamp = seq.frame(0).stamp;
@@ -34,7 +35,10 @@ SequenceSummary summarizeSequence(const TumSequence& seq, bool check_all_frames)
   const double pixels = static_cast<double>(f.depth.total());
   s.valid_depth_fraction = pixels > 0 ? cv::countNonZero(f.depth) / pixels : 0.0;
   if (check_all_frames) {
-    for (std::size_t i = 0; i < seq.size(); ++i) seq.loadFrame(i);
+    for (std::size_t i = 0; i < seq.size(); ++i) {
+      const TumFrame frame = seq.loadFrame(i);
+      if (visit) visit(i, frame);
+    }
     s.frames_checked = seq.size();
   }
   return s;

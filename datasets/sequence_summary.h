@@ -3,6 +3,7 @@
 // whether a folder was read the way its author meant (intrinsics source, depth scale,
 // association, ground-truth coverage) before spending hours running on it.
 #include <cstddef>
+#include <functional>
 #include <string>
 
 #include "datasets/tum_sequence.h"
@@ -22,8 +23,12 @@ struct SequenceSummary {
 };
 
 /// Decodes frame 0 (and, with check_all_frames, every frame, so that a corrupt image deep in a
-/// sequence is found now rather than mid-run; errors propagate as core::InputError).
-SequenceSummary summarizeSequence(const TumSequence& seq, bool check_all_frames = false);
+/// sequence is found now rather than mid-run; errors propagate as core::InputError). `visit`,
+/// when given, sees every frame the full check decodes, in order (callers add their own checks
+/// without a second decoding pass).
+SequenceSummary summarizeSequence(
+    const TumSequence& seq, bool check_all_frames = false,
+    const std::function<void(std::size_t, const TumFrame&)>& visit = {});
 
 /// One "key value" line per item, stable for scripts: frames, stamps, duration, fps, image
 /// size, intrinsics and source, depth scale and source, association, ground truth and coverage.

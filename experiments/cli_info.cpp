@@ -3,12 +3,14 @@
 // is visible before any run.
 #include <cstdio>
 #include <memory>
+#include <opencv2/core.hpp>
 #include <string>
 
 #include "datasets/sequence_summary.h"
 #include "datasets/tum_sequence.h"
 #include "experiments/cli.h"
 #include "experiments/sequence_cli_options.h"
+#include "slam/system/same_image.h"
 
 namespace tessera::experiments {
 
@@ -28,8 +30,27 @@ void runInfo(const InfoArgs& a) {
   opt.association_file = a.association;
   opt.use_association_file = !a.no_association_file;
   const datasets::TumSequence seq(a.dir, opt);
-  const datasets::SequenceSummary s = datasets::summarizeSequence(seq, a.check_all);
+  // With the full check, which frames repeat the previous frame's colour or depth image bit for
+  // bit: `tessera run` does not measure them (SystemOptions::skip_repeated_frames).
+  cv::Mat last_rgb, last_depth;
+  int both = 0, colour = 0, depth = 0;
+  const datasets::SequenceSummary s =
+      datasets::summarizeSequence(seq, a.check_all, [&](std::size_t, const datasets::TumFrame& f) {
+        const bool c = system::sameImage(f.rgb, last_rgb);
+        const bool d = system::sameImage(f.depth, last_depth);
+        both += c && d;
+        colour += c && !d;
+        depth += d && !c;
+        last_rgb = f.rgb;
+        last_depth = f.depth;
+      });
   std::fputs(datasets::formatSequenceSummary(seq, s).c_str(), stdout);
+  if (a.check_all) {
+    std::printf(
+        "repeated_frames %d (colour and depth %d, colour only %d, depth only %d; not measured by "
+        "tessera run)\n",
+        both + colour + depth, both, colour, depth);
+  }
 }
 
 }  // namespace

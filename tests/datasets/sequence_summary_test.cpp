@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <vector>
 #include <opencv2/imgcodecs.hpp>
 
 #include "slam/core/error.h"
@@ -64,6 +65,33 @@ TEST(SequenceSummary, CheckAllFramesFindsACorruptFrame) {
   } catch (const core::InputError& e) {
     EXPECT_EQ(e.where(), dir + "/b.png: frame 1");
   }
+}
+
+// The full check hands every decoded frame to the caller's visitor, in order (tessera info counts
+// repeated frames with it); the quick summary decodes frame 0 only and calls nobody.
+TEST(SequenceSummary, TheFullCheckShowsEveryFrameToTheVisitor) {
+  const std::string dir = testing::makeTempDir("summary-visit");
+  std::ofstream(dir + "/rgb.txt") << "1 a.png\n2 a.png\n3 c.png\n";
+  std::ofstream(dir + "/depth.txt") << "1 da.png\n2 da.png\n3 dc.png\n";
+  std::ofstream(dir + "/intrinsics.yaml")
+      << "fx: 2\nfy: 2\ncx: 0.5\ncy: 0.5\nwidth: 2\nheight: 2\n";
+  cv::imwrite(dir + "/a.png", cv::Mat(2, 2, CV_8UC3, cv::Scalar(1, 2, 3)));
+  cv::imwrite(dir + "/c.png", cv::Mat(2, 2, CV_8UC3, cv::Scalar(9, 9, 9)));
+  cv::imwrite(dir + "/da.png", cv::Mat(2, 2, CV_16UC1, cv::Scalar(5000)));
+  cv::imwrite(dir + "/dc.png", cv::Mat(2, 2, CV_16UC1, cv::Scalar(6000)));
+  const TumSequence seq(dir);
+  std::vector<std::size_t> seen;
+  std::vector<float> depth;
+  auto visit = [&](std::size_t i, const TumFrame& f) {
+    seen.push_back(i);
+    depth.push_back(f.depth.at<float>(0, 0));
+  };
+  summarizeSequence(seq, false, visit);
+  EXPECT_TRUE(seen.empty());
+  const SequenceSummary s = summarizeSequence(seq, true, visit);
+  EXPECT_EQ(s.frames_checked, 3u);
+  EXPECT_EQ(seen, (std::vector<std::size_t>{0, 1, 2}));
+  EXPECT_EQ(depth, (std::vector<float>{1.0f, 1.0f, 1.2f}));
 }
 
 }  // namespace

@@ -304,10 +304,10 @@ TEST(CliRun, IntrinsicsAndDepthScaleAreChosenAndRecorded) {
       << unknown.out;
 }
 
-// A sequence whose frame 3 lists frame 2's images again (a driver that re-sent its last
-// buffer): the frame is not measured, and run.json says why.
-TEST(CliRun, RepeatedFramesAreRecorded) {
-  const std::string dir = partialCopy("cli-run-repeat", {"intrinsics.yaml", "groundtruth.txt"});
+// The test sequence with frame 3 listing frame 2's images again (a driver that re-sent its last
+// buffer).
+std::string withFrame3Repeating(const std::string& tag) {
+  const std::string dir = partialCopy(tag, {"intrinsics.yaml", "groundtruth.txt"});
   for (const char* list : {"rgb.txt", "depth.txt"}) {
     const std::vector<std::string> lines = dataLines(sequence() + "/" + list);
     std::ofstream out(dir + "/" + list);
@@ -317,6 +317,12 @@ TEST(CliRun, RepeatedFramesAreRecorded) {
       out << stamp << lines[src].substr(lines[src].find(' ')) << "\n";
     }
   }
+  return dir;
+}
+
+// The repeated frame is not measured, and run.json says why.
+TEST(CliRun, RepeatedFramesAreRecorded) {
+  const std::string dir = withFrame3Repeating("cli-run-repeat");
   const tessera::testing::CommandResult r =
       run("run " + dir + " --out " + dir + "/o --variant dense-static --frames 0:6");
   ASSERT_EQ(r.code, 0) << r.out;
@@ -332,6 +338,21 @@ TEST(CliRun, RepeatedFramesAreRecorded) {
   const std::vector<std::string> traj = dataLines(dir + "/o/trajectory.txt");
   ASSERT_EQ(traj.size(), 6u);
   EXPECT_EQ(traj[3].substr(traj[3].find(' ')), traj[2].substr(traj[2].find(' ')));
+}
+
+// `tessera info --check-all` counts them before any run.
+TEST(CliInfo, TheFullCheckCountsRepeatedFrames) {
+  const std::string dir = withFrame3Repeating("cli-info-repeat");
+  const tessera::testing::CommandResult r = run("info " + dir + " --check-all");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("frames_checked 36\n"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("repeated_frames 1 (colour and depth 1, colour only 0, depth only 0;"),
+            std::string::npos)
+      << r.out;
+  // Without the full check nothing is decoded beyond frame 0, so nothing is claimed.
+  const tessera::testing::CommandResult quick = run("info " + dir);
+  ASSERT_EQ(quick.code, 0) << quick.out;
+  EXPECT_EQ(quick.out.find("repeated_frames"), std::string::npos) << quick.out;
 }
 
 TEST(CliRun, UnknownVariantIsRejected) {
