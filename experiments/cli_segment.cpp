@@ -28,6 +28,7 @@
 #include "slam/segment/frame_segmenter.h"
 #include "slam/segment/segmentation_overlay.h"
 #include "slam/system/dense_plane_terms.h"
+#include "slam/system/same_image.h"
 #include "slam/system/system_options.h"
 #include "slam/track/exposure_gain.h"
 #include "slam/track/frame_pyramid.h"
@@ -258,8 +259,21 @@ void runSegment(const SegmentArgs& a) {
   core::SE3 velocity;
   std::vector<std::optional<core::SE3>> dense_prev;  // the previous pair's dense motions
   motion::RelativeMotionHistory history_prev;        // stage 4's pairwise history (history_decay)
+  cv::Mat last_rgb, last_depth;                      // the previous input frame (repeats)
+  int repeated_frames = 0;
   for (std::size_t i = first; i < last; ++i) {
     const datasets::TumFrame f = seq.loadFrame(i);
+    // As in `tessera run` (SystemOptions::skip_repeated_frames): a frame repeating the previous
+    // frame's colour or depth image is stale data; stages 2-4 and the evaluation skip it and the
+    // next frame is compared with the last fresh one.
+    std::string repeated;
+    if (with_motion && sys.skip_repeated_frames && i > first) {
+      const bool c = system::sameImage(f.rgb, last_rgb), d = system::sameImage(f.depth, last_depth);
+      repeated = c && d ? "colour+depth" : c ? "colour" : d ? "depth" : "";
+    }
+    last_rgb = f.rgb;
+    last_depth = f.depth;
+    repeated_frames += !repeated.empty();
     try {
       segmenter.segment(f.rgb, f.depth, seq.intrinsics().K, s);
     } catch (const core::ParameterError& e) {
@@ -269,7 +283,7 @@ void runSegment(const SegmentArgs& a) {
     std::optional<motion::PlaneAssociation> assoc;
     std::optional<motion::MultimotionResult> mm;
     motion::FrameFeatures f_cur;
-    if (with_motion) {
+    if (with_motion && repeated.empty()) {
       f_cur = features.extract(f.rgb, f.depth, seq.intrinsics().K, s);
       std::unique_ptr<track::FramePyramid> pyramid;
       if (mm_options.plane.dense_weight > 0.0) {
@@ -295,10 +309,12 @@ void runSegment(const SegmentArgs& a) {
     }
     const std::string stem = fmt::format("{}/{:06d}", a.out, i);
     nlohmann::ordered_json fj = frameJson(i, seq.frame(i), s);
-    if (with_motion) {
+    if (with_motion && repeated.empty()) {
       fj["motion"] = motionJson(ids.ids(), assoc ? &*assoc : nullptr, mm ? &*mm : nullptr, f_cur);
+    } else if (!repeated.empty()) {
+      fj["repeated"] = repeated;
     }
-    if (evaluator) {
+    if (evaluator && repeated.empty()) {
       if (!f.groundtruth) {
         throw core::InputError(a.dir + "/groundtruth.txt",
                                "no ground-truth pose for frame " + std::to_string(i));
@@ -313,7 +329,7 @@ void runSegment(const SegmentArgs& a) {
     writeJson(stem + ".json", fj);
     if (a.segments) writePng(stem + "-segments.png", segmentIndexImage(s, stem + "-segments.png"));
     if (!a.no_overlay) {
-      writePng(stem + ".png", with_motion
+      writePng(stem + ".png", with_motion && repeated.empty()
                                   ? segment::renderSegmentationOverlay(
                                         f.rgb, s, overlayOptions(ids.ids(), mm ? &*mm : nullptr))
                                   : segment::renderSegmentationOverlay(f.rgb, s));
@@ -334,7 +350,7 @@ void runSegment(const SegmentArgs& a) {
     share += s.planarShare();
     sps += s.superpixels.size();
     ms += s.timings.total_ms;
-    if (with_motion) {
+    if (with_motion && repeated.empty()) {
       std::swap(s, s_prev);
       f_prev = std::move(f_cur);
     }
@@ -343,6 +359,7 @@ void runSegment(const SegmentArgs& a) {
     nlohmann::ordered_json m = evaluator->summary();
     m["sequence"] = a.dir;
     m["frames_range"] = {first, last};
+    m["repeated_frames"] = repeated_frames;  // not evaluated (skip_repeated_frames)
     m["per_frame"] = eval_frames;
     writeJson(a.out + "/metrics.json", m);
     std::printf("%s", evaluator->report().c_str());
@@ -351,6 +368,7 @@ void runSegment(const SegmentArgs& a) {
   nlohmann::ordered_json summary;
   summary["sequence"] = a.dir;
   summary["frames"] = summary_frames;
+  summary["repeated_frames"] = repeated_frames;
   summary["mean"] = {{"planes", planes / n},
                      {"planar_share", share / n},
                      {"superpixels", sps / n},

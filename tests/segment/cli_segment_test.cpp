@@ -194,6 +194,30 @@ TEST(CliSegment, FrameRangeAndBadArguments) {
   EXPECT_NE(no_gt.out.find("scene.json"), std::string::npos) << no_gt.out;
 }
 
+// A frame that repeats the previous one's images (as `tessera run`, skip_repeated_frames): stage 1
+// as usual, no stages 2-4, and the next frame is compared with the last fresh one.
+TEST(CliSegment, ARepeatedFrameGetsNoMotion) {
+  const std::string seq = writeSyntheticSequence();
+  std::ofstream(seq + "/rgb.txt") << "1.0 rgb/0.png\n1.0333 rgb/0.png\n1.0667 rgb/1.png\n";
+  std::ofstream(seq + "/depth.txt") << "1.0 depth/0.png\n1.0333 depth/0.png\n1.0667 depth/1.png\n";
+  const std::string out = tessera::testing::makeTempDir("cli-segment-repeat");
+  const tessera::testing::CommandResult r = run("segment " + seq + " --out " + out);
+  ASSERT_EQ(r.code, 0) << r.out;
+  auto json = [](const std::string& path) {
+    std::ifstream in(path);
+    return nlohmann::json::parse(in);
+  };
+  const nlohmann::json f1 = json(out + "/000001.json"), f2 = json(out + "/000002.json");
+  EXPECT_EQ(f1.at("repeated"), "colour+depth");
+  EXPECT_FALSE(f1.contains("motion"));
+  EXPECT_EQ(f1.at("planes").size(), json(out + "/000000.json").at("planes").size());
+  EXPECT_FALSE(f2.contains("repeated"));
+  ASSERT_TRUE(f2.contains("motion"));
+  EXPECT_FALSE(f2.at("motion").at("bodies").empty());
+  EXPECT_EQ(json(out + "/summary.json").at("repeated_frames"), 1);
+  EXPECT_TRUE(fs::exists(out + "/000001.png"));  // the stage-1 overlay
+}
+
 TEST(CliSegment, EvaluateScoresASyntheticSequence) {
   // A tiny tessera synth sequence (3 frames, 160 x 120, ~1 s): metrics.json has every section
   // and the numbers are within their ranges; the static body follows the camera.
