@@ -4,7 +4,8 @@
 // iteration = one frame; the System runs over the frames in order and starts afresh at the end
 // of the sequence (outside the timing), so every iteration is a steady-state frame t >= 1.
 // Counters: mean ms per stage per frame. BM_Features*: stage 2a alone (CPU column), keypoints per
-// frame. Run: build/bin/bench_pipeline
+// frame. BM_RepeatedFrameCheck: what skip_repeated_frames adds per frame. Run:
+// build/bin/bench_pipeline
 #include <benchmark/benchmark.h>
 
 #include <cstdlib>
@@ -21,6 +22,7 @@
 #include "datasets/tum_trajectory.h"
 #include "slam/motion/plane_features.h"
 #include "slam/segment/frame_segmenter.h"
+#include "slam/system/same_image.h"
 #include "slam/system/system.h"
 
 namespace {
@@ -157,8 +159,28 @@ void BM_FeaturesKitchen(benchmark::State& state) {
   runFeatures(state, real("7scenes-kitchen-1000", 60));
 }
 
+// What skip_repeated_frames costs per frame: the colour and depth comparisons against the
+// previous input frame and the copies that keep it (System::track). Equal images (the worst
+// case: every byte compared) and different ones (the usual case: the first row differs).
+void BM_RepeatedFrameCheck(benchmark::State& state, bool equal) {
+  const Sequence& s = synthetic();
+  const datasets::TumFrame& a = s.frames[0];
+  const datasets::TumFrame& b = s.frames[equal ? 0 : 1];
+  cv::Mat last_bgr = a.rgb.clone(), last_depth = a.depth.clone();
+  for (auto _ : state) {
+    const bool c = system::sameImage(b.rgb, last_bgr);
+    const bool d = system::sameImage(b.depth, last_depth);
+    benchmark::DoNotOptimize(c);
+    benchmark::DoNotOptimize(d);
+    b.rgb.copyTo(last_bgr);
+    b.depth.copyTo(last_depth);
+  }
+}
+
 }  // namespace
 
+BENCHMARK_CAPTURE(BM_RepeatedFrameCheck, equal, true)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_RepeatedFrameCheck, different, false)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_FeaturesSynthetic)->Unit(benchmark::kMillisecond)->Iterations(80);
 BENCHMARK(BM_FeaturesKitchen)->Unit(benchmark::kMillisecond)->Iterations(120);
 
