@@ -208,7 +208,7 @@ void runRun(const RunArgs& a) {
   std::vector<std::vector<double>> stage_ms;
   nlohmann::ordered_json fallbacks = nlohmann::ordered_json::array();
   nlohmann::ordered_json per_frame = nlohmann::ordered_json::array();
-  std::size_t tracked = 0;
+  std::size_t tracked = 0, repeated = 0;
   double static_share_sum = 0;
   core::ProgressReporter progress("run " + system::variantName(variant), n);
   const auto t0 = std::chrono::steady_clock::now();
@@ -261,6 +261,7 @@ void runRun(const RunArgs& a) {
       per_frame.back()["map_correction_m"] = r.map_correction_m;
       per_frame.back()["map_correction_deg"] = r.map_correction_deg;
     }
+    repeated += !r.repeated.empty();
     if (r.tracked) {
       ++tracked;
     } else {
@@ -371,9 +372,10 @@ void runRun(const RunArgs& a) {
                      {"source", seq.intrinsics().describe()}};
   j["depth_scale"] = seq.depthScale();
   j["threads"] = cv::getNumThreads();
-  j["frames"] = {{"first", first},     {"last", last - 1},
-                 {"count", n},         {"sequence_frames", seq.size()},
-                 {"tracked", tracked}, {"fallback", fallbacks}};
+  j["frames"] = {{"first", first},       {"last", last - 1},
+                 {"count", n},           {"sequence_frames", seq.size()},
+                 {"tracked", tracked},   {"repeated", repeated},
+                 {"fallback", fallbacks}};
   nlohmann::ordered_json timings;
   const auto names = system::StageTimings{}.named();
   for (std::size_t s = 0; s < names.size(); ++s) {
@@ -394,9 +396,12 @@ void runRun(const RunArgs& a) {
   const Percentiles total = percentiles(stage_ms.back());
   fs::path name = fs::path(a.dir);
   if (name.filename().empty()) name = name.parent_path();
-  std::printf("%s %s: %zu frames (%zu tracked), %.1f fps, median %.1f ms/frame%s -> %s\n",
+  const std::string repeats =
+      repeated > 0 ? ", " + std::to_string(repeated) + " repeated" : std::string();
+  std::printf("%s %s: %zu frames (%zu tracked%s), %.1f fps, median %.1f ms/frame%s -> %s\n",
               system::variantName(variant).c_str(), name.filename().c_str(), n, tracked,
-              wall_s > 0 ? n / wall_s : 0.0, total.median, summary_eval.c_str(), a.out.c_str());
+              repeats.c_str(), wall_s > 0 ? n / wall_s : 0.0, total.median, summary_eval.c_str(),
+              a.out.c_str());
 }
 
 }  // namespace

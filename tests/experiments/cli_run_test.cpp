@@ -328,6 +328,8 @@ TEST(CliRun, RepeatedFramesAreRecorded) {
   ASSERT_EQ(r.code, 0) << r.out;
   const nlohmann::json j = readJson(dir + "/o/run.json");
   EXPECT_EQ(j["frames"]["tracked"], 4);  // not the first frame and not frame 3
+  EXPECT_EQ(j["frames"]["repeated"], 1);
+  EXPECT_NE(r.out.find(": 6 frames (4 tracked, 1 repeated),"), std::string::npos) << r.out;
   ASSERT_EQ(j["frames"]["fallback"].size(), 2u);
   EXPECT_EQ(j["frames"]["fallback"][1]["frame"], 3);
   EXPECT_EQ(j["frames"]["fallback"][1]["reason"],
