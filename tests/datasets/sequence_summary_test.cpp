@@ -5,8 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
-#include <vector>
 #include <opencv2/imgcodecs.hpp>
+#include <vector>
 
 #include "slam/core/error.h"
 #include "tests/testing/test_data.h"
