@@ -24,6 +24,9 @@
 //   6 map::refineAgainstModel, SurfelMap::fuse  (map.enabled) T_prev_cur refined against the
 //                                               map rendered at pose_{t-1}; static pixels fused
 //   pose_t = pose_{t-1} T_prev_cur; labels from gamma; frame t becomes the reference of t+1.
+// Not measured, and never the reference (FrameResult::tracked false, `fallback` says why): a
+// frame without enough valid depth, and a frame whose colour or depth image repeats the
+// previous frame's bit for bit (SystemOptions::skip_repeated_frames; stale sensor data).
 #include <memory>
 #include <opencv2/core.hpp>
 #include <optional>
