@@ -1,16 +1,16 @@
 // `tessera info SEQ_DIR`: how a TUM-layout sequence folder is read (frames, timing, intrinsics
 // and where they came from, depth scale, association, ground-truth coverage), so a wrong guess
 // is visible before any run.
+#include <array>
 #include <cstdio>
 #include <memory>
-#include <opencv2/core.hpp>
 #include <string>
 
 #include "datasets/sequence_summary.h"
 #include "datasets/tum_sequence.h"
 #include "experiments/cli.h"
 #include "experiments/sequence_cli_options.h"
-#include "slam/system/same_image.h"
+#include "slam/system/repeated_frame.h"
 
 namespace tessera::experiments {
 
@@ -32,24 +32,20 @@ void runInfo(const InfoArgs& a) {
   const datasets::TumSequence seq(a.dir, opt);
   // With the full check, which frames repeat the previous frame's colour or depth image bit for
   // bit: `tessera run` does not measure them (SystemOptions::skip_repeated_frames).
-  cv::Mat last_rgb, last_depth;
-  int both = 0, colour = 0, depth = 0;
+  system::RepeatedFrameDetector repeats;
+  std::array<int, 4> count{};  // by system::Repeat
   const datasets::SequenceSummary s =
       datasets::summarizeSequence(seq, a.check_all, [&](std::size_t, const datasets::TumFrame& f) {
-        const bool c = system::sameImage(f.rgb, last_rgb);
-        const bool d = system::sameImage(f.depth, last_depth);
-        both += c && d;
-        colour += c && !d;
-        depth += d && !c;
-        last_rgb = f.rgb;
-        last_depth = f.depth;
+        ++count[static_cast<std::size_t>(repeats.next(f.rgb, f.depth))];
       });
   std::fputs(datasets::formatSequenceSummary(seq, s).c_str(), stdout);
   if (a.check_all) {
+    auto n = [&](system::Repeat r) { return count[static_cast<std::size_t>(r)]; };
     std::printf(
         "repeated_frames %d (colour and depth %d, colour only %d, depth only %d; not measured by "
         "tessera run)\n",
-        both + colour + depth, both, colour, depth);
+        n(system::Repeat::kBoth) + n(system::Repeat::kColour) + n(system::Repeat::kDepth),
+        n(system::Repeat::kBoth), n(system::Repeat::kColour), n(system::Repeat::kDepth));
   }
 }
 

@@ -2,6 +2,7 @@
 // [--frames A:B]`: the per-frame pipeline (slam/system) over a TUM-layout sequence; writes the
 // trajectory, per-pixel labels and run.json, and evaluates against the ground truth when the
 // sequence has it (docs/run.md).
+#include <fmt/format.h>
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -32,7 +33,6 @@
 #include "slam/core/atomic_file.h"
 #include "slam/core/error.h"
 #include "slam/core/progress.h"
-#include "slam/core/stamp_association.h"
 #include "slam/system/system.h"
 
 namespace tessera::experiments {
@@ -118,13 +118,10 @@ PriorAtFrames priorAtFrames(const std::string& path, const datasets::TumSequence
       out.poses.push_back(prior[*near].pose);
       ++out.nearest;
     } else {
-      char limits[96];
-      std::snprintf(limits, sizeof limits, "no pose within %g s of frame %zu", kPriorMaxDifference,
-                    i);
-      char gap[64];
-      std::snprintf(gap, sizeof gap, "no two poses at most %g s apart around it", max_gap);
       throw core::InputError(
-          path, std::string(limits) + " (stamp " + datasets::formatStamp(t) + ") and " + gap);
+          path, fmt::format("no pose within {} s of frame {} (stamp {}) and no "
+                            "two poses at most {} s apart around it",
+                            kPriorMaxDifference, i, datasets::formatStamp(t), max_gap));
     }
   }
   for (core::SE3& p : out.poses) p = p * camera_in_body;

@@ -28,7 +28,7 @@
 #include "slam/segment/frame_segmenter.h"
 #include "slam/segment/segmentation_overlay.h"
 #include "slam/system/dense_plane_terms.h"
-#include "slam/system/same_image.h"
+#include "slam/system/repeated_frame.h"
 #include "slam/system/system_options.h"
 #include "slam/track/exposure_gain.h"
 #include "slam/track/frame_pyramid.h"
@@ -259,21 +259,18 @@ void runSegment(const SegmentArgs& a) {
   core::SE3 velocity;
   std::vector<std::optional<core::SE3>> dense_prev;  // the previous pair's dense motions
   motion::RelativeMotionHistory history_prev;        // stage 4's pairwise history (history_decay)
-  cv::Mat last_rgb, last_depth;                      // the previous input frame (repeats)
+  system::RepeatedFrameDetector repeats;
   int repeated_frames = 0;
   for (std::size_t i = first; i < last; ++i) {
     const datasets::TumFrame f = seq.loadFrame(i);
     // As in `tessera run` (SystemOptions::skip_repeated_frames): a frame repeating the previous
     // frame's colour or depth image is stale data; stages 2-4 and the evaluation skip it and the
     // next frame is compared with the last fresh one.
-    std::string repeated;
-    if (with_motion && sys.skip_repeated_frames && i > first) {
-      const bool c = system::sameImage(f.rgb, last_rgb), d = system::sameImage(f.depth, last_depth);
-      repeated = c && d ? "colour+depth" : c ? "colour" : d ? "depth" : "";
-    }
-    last_rgb = f.rgb;
-    last_depth = f.depth;
-    repeated_frames += !repeated.empty();
+    const system::Repeat repeat = with_motion && sys.skip_repeated_frames
+                                      ? repeats.next(f.rgb, f.depth)
+                                      : system::Repeat::kNone;
+    const bool measured = with_motion && repeat == system::Repeat::kNone;
+    repeated_frames += repeat != system::Repeat::kNone;
     try {
       segmenter.segment(f.rgb, f.depth, seq.intrinsics().K, s);
     } catch (const core::ParameterError& e) {
@@ -283,7 +280,7 @@ void runSegment(const SegmentArgs& a) {
     std::optional<motion::PlaneAssociation> assoc;
     std::optional<motion::MultimotionResult> mm;
     motion::FrameFeatures f_cur;
-    if (with_motion && repeated.empty()) {
+    if (measured) {
       f_cur = features.extract(f.rgb, f.depth, seq.intrinsics().K, s);
       std::unique_ptr<track::FramePyramid> pyramid;
       if (mm_options.plane.dense_weight > 0.0) {
@@ -309,12 +306,12 @@ void runSegment(const SegmentArgs& a) {
     }
     const std::string stem = fmt::format("{}/{:06d}", a.out, i);
     nlohmann::ordered_json fj = frameJson(i, seq.frame(i), s);
-    if (with_motion && repeated.empty()) {
+    if (measured) {
       fj["motion"] = motionJson(ids.ids(), assoc ? &*assoc : nullptr, mm ? &*mm : nullptr, f_cur);
-    } else if (!repeated.empty()) {
-      fj["repeated"] = repeated;
+    } else if (repeat != system::Repeat::kNone) {
+      fj["repeated"] = system::repeatName(repeat);
     }
-    if (evaluator && repeated.empty()) {
+    if (evaluator && repeat == system::Repeat::kNone) {
       if (!f.groundtruth) {
         throw core::InputError(a.dir + "/groundtruth.txt",
                                "no ground-truth pose for frame " + std::to_string(i));
@@ -329,7 +326,7 @@ void runSegment(const SegmentArgs& a) {
     writeJson(stem + ".json", fj);
     if (a.segments) writePng(stem + "-segments.png", segmentIndexImage(s, stem + "-segments.png"));
     if (!a.no_overlay) {
-      writePng(stem + ".png", with_motion && repeated.empty()
+      writePng(stem + ".png", measured
                                   ? segment::renderSegmentationOverlay(
                                         f.rgb, s, overlayOptions(ids.ids(), mm ? &*mm : nullptr))
                                   : segment::renderSegmentationOverlay(f.rgb, s));
@@ -350,7 +347,7 @@ void runSegment(const SegmentArgs& a) {
     share += s.planarShare();
     sps += s.superpixels.size();
     ms += s.timings.total_ms;
-    if (with_motion && repeated.empty()) {
+    if (measured) {
       std::swap(s, s_prev);
       f_prev = std::move(f_cur);
     }

@@ -25,7 +25,7 @@
 #include "slam/system/frame_labels.h"
 #include "slam/system/opencv_odometry.h"
 #include "slam/system/plane_motion_history.h"
-#include "slam/system/same_image.h"
+#include "slam/system/repeated_frame.h"
 #include "slam/track/dense_residuals.h"
 #include "slam/track/exposure_gain.h"
 #include "slam/track/joint_tracker.h"
@@ -156,8 +156,10 @@ struct System::State {
   std::optional<core::SE3> reference_odometry;
   int frames_since_reference = 0;
   core::SE3 last_motion;  // per-frame motion of the last estimated step
-  // The previous input frame's images (skip_repeated_frames) and the last result's labels.
-  cv::Mat last_bgr, last_depth, last_labels;
+  // skip_repeated_frames: the previous input frame's images, and the last result's labels,
+  // static share and pose (what a repeated frame keeps).
+  RepeatedFrameDetector repeats;
+  cv::Mat last_labels;
   double last_static_share = 1.0;
   core::SE3 last_pose;
 
@@ -267,9 +269,11 @@ FrameResult System::track(const FrameInput& in) {
                     bool elapsed = true) {
     r.T_prev_cur = T;
     r.pose = s.has_reference ? s.reference_pose * T : s.start_pose;
-    s.last_labels = r.labels.clone();
-    s.last_static_share = r.static_share;
-    s.last_pose = r.pose;
+    if (options_.skip_repeated_frames) {
+      s.last_labels = r.labels.clone();  // the caller owns r.labels
+      s.last_static_share = r.static_share;
+      s.last_pose = r.pose;
+    }
     if (becomes_reference) {
       if (measured && s.has_reference) {
         const int k = s.frames_since_reference + 1;
@@ -305,19 +309,8 @@ FrameResult System::track(const FrameInput& in) {
     return finish(odometry_T.value_or(core::SE3()), true, true);
   }
 
-  // Which image repeats the previous frame's (compared before the copies are replaced).
-  std::string repeated;
-  if (options_.skip_repeated_frames) {
-    const bool colour = sameImage(in.bgr, s.last_bgr);
-    const bool same_depth = sameImage(depth, s.last_depth);
-    if (colour && same_depth) {
-      repeated = "colour+depth";
-    } else if (colour || same_depth) {
-      repeated = colour ? "colour" : "depth";
-    }
-    in.bgr.copyTo(s.last_bgr);
-    depth.copyTo(s.last_depth);
-  }
+  const Repeat repeat =
+      options_.skip_repeated_frames ? s.repeats.next(in.bgr, depth) : Repeat::kNone;
 
   if (!depth_ok) {
     r.labels = staticLabels(depth);
@@ -331,11 +324,11 @@ FrameResult System::track(const FrameInput& in) {
   }
 
   // ---- a repeated image: stale sensor data, not measured (skip_repeated_frames) -----------
-  if (!repeated.empty() && s.has_reference && s.reference_has_data) {
-    r.repeated = repeated;
+  if (repeat != Repeat::kNone && s.has_reference && s.reference_has_data) {
+    r.repeated = repeatName(repeat);
     r.labels = repeatedLabels(s.last_labels, depth);
     r.static_share = s.last_static_share;
-    if (repeated == "colour+depth" && !odometry_T) {
+    if (repeat == Repeat::kBoth && !odometry_T) {
       // Both images repeat: the previous capture again. Its pose, and no frame time elapsed for
       // the constant-velocity model (7-Scenes' ground truth moves 0.2-1.7 mm on such frames,
       // 8-17 mm on the others). With odometry the prior's increment says how far it moved.
@@ -343,7 +336,7 @@ FrameResult System::track(const FrameInput& in) {
       r.fallback = "repeated colour and depth image: the previous frame's pose";
       return finish(s.reference_pose.inverse() * s.last_pose, false, false, false);
     }
-    const std::string what = repeated == "colour+depth" ? "colour and depth" : repeated;
+    const std::string what = repeat == Repeat::kBoth ? "colour and depth" : r.repeated;
     return finish(fallbackMotion("repeated " + what + " image"), false, false);
   }
 

@@ -22,7 +22,7 @@
 #include "datasets/tum_trajectory.h"
 #include "slam/motion/plane_features.h"
 #include "slam/segment/frame_segmenter.h"
-#include "slam/system/same_image.h"
+#include "slam/system/repeated_frame.h"
 #include "slam/system/system.h"
 
 namespace {
@@ -159,21 +159,17 @@ void BM_FeaturesKitchen(benchmark::State& state) {
   runFeatures(state, real("7scenes-kitchen-1000", 60));
 }
 
-// What skip_repeated_frames costs per frame: the colour and depth comparisons against the
-// previous input frame and the copies that keep it (System::track). Equal images (the worst
-// case: every byte compared) and different ones (the usual case: the first row differs).
+// What skip_repeated_frames costs per frame: RepeatedFrameDetector::next as System::track calls
+// it (the colour and depth comparisons against the previous input frame and the copies that
+// keep it). Equal images (the worst case: every byte compared) and alternating different ones
+// (the usual case: the first row differs).
 void BM_RepeatedFrameCheck(benchmark::State& state, bool equal) {
   const Sequence& s = synthetic();
-  const datasets::TumFrame& a = s.frames[0];
-  const datasets::TumFrame& b = s.frames[equal ? 0 : 1];
-  cv::Mat last_bgr = a.rgb.clone(), last_depth = a.depth.clone();
+  system::RepeatedFrameDetector repeats;
+  std::size_t i = 0;
   for (auto _ : state) {
-    const bool c = system::sameImage(b.rgb, last_bgr);
-    const bool d = system::sameImage(b.depth, last_depth);
-    benchmark::DoNotOptimize(c);
-    benchmark::DoNotOptimize(d);
-    b.rgb.copyTo(last_bgr);
-    b.depth.copyTo(last_depth);
+    const datasets::TumFrame& f = s.frames[equal ? 0 : i++ % 2];
+    benchmark::DoNotOptimize(repeats.next(f.rgb, f.depth));
   }
 }
 
