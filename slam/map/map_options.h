@@ -60,6 +60,13 @@ struct MapOptions {
   /// x-translation against yaw; Kinect v1's depth distortion differs between the views a surfel
   /// was fused from) cannot slide the pose along it. 0 = frame-to-model alone.
   double refine_frame_weight = 0.0;
+  /// Without the map (`enabled` false): the same refinement against a keyframe, the finest
+  /// level of an earlier frame, kept for at most this many frames (KeyframeReference). 0 = off.
+  /// A keyframe carries no fused distortion and no label history, only its own view: on
+  /// 7-Scenes' kitchen `ours` with 10 goes from 8.84 to 5.70 cm over the 1000 frames, but
+  /// where movers are taken for static their displacement over the keyframe's span pulls the
+  /// pose (ours on overtake 5.1 -> 18.1 cm; docs/map.md "Session 20"), so it is off.
+  int keyframe_max_frames = 0;
   /// The refinement runs only when the prediction covers at least this share of the frame's
   /// static pixels: a young or partial map would pull the pose toward its own few surfels.
   double min_model_coverage = 0.5;

@@ -71,14 +71,20 @@ RefinementResult refineAgainstModel(const RefinementInput& in, const MapOptions&
   // with its gamma, linearised once there (stage 5 converged, so its gradient is ~0 and its
   // Gauss-Newton information is what each direction of the motion is worth to it).
   core::Mat6 anchor = core::Mat6::Zero();
+  // With a keyframe model the anchor lives in the previous frame's coordinates: a left step
+  // delta of T_model_cur is the step Ad(chain^-1) delta of T_prev_cur.
+  const core::SE3 frame_initial =
+      in.frame_chain ? in.frame_chain->inverse() * in.initial : in.initial;
+  const core::Mat6 Ad =
+      in.frame_chain ? in.frame_chain->inverse().adjoint() : core::Mat6::Identity();
   if (mo.refine_frame_weight > 0.0 && in.frame_reference) {
     const track::LevelPixels pf =
         track::collectPixels(*in.frame_reference, C, in.frame_labels, true, o);
     track::Residuals rf;
-    track::computeResiduals(pf, *in.frame_reference, in.initial, o, rf);
+    track::computeResiduals(pf, *in.frame_reference, frame_initial, o, rf);
     const double cf = track::cauchyScaleOf(rf, o);
     const track::NormalEquations nf =
-        track::normalEquations(pf, *in.frame_reference, in.initial, cf, in.frame_gamma, o);
+        track::normalEquations(pf, *in.frame_reference, frame_initial, cf, in.frame_gamma, o);
     if (nf.residual_pixels >= 6) anchor = mo.refine_frame_weight * nf.H;
   }
   const std::vector<double> gamma = {1.0};
@@ -106,8 +112,9 @@ RefinementResult refineAgainstModel(const RefinementInput& in, const MapOptions&
                             in.prior_weight * Fhat, H, g);
     }
     if (mo.refine_frame_weight > 0.0) {
-      H += anchor;
-      g += anchor * track::twistDifference(T, in.initial);
+      const core::SE3 Tf = in.frame_chain ? in.frame_chain->inverse() * T : T;
+      H += Ad.transpose() * anchor * Ad;
+      g += Ad.transpose() * anchor * track::twistDifference(Tf, frame_initial);
     }
     for (int i = 0; i < 6; ++i) H(i, i) += 1e-9 * H.trace() / 6.0 + 1e-15;
     const core::Vec6 delta = -Eigen::LDLT<core::Mat6>(H).solve(g);

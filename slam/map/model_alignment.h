@@ -31,6 +31,11 @@ struct RefinementInput {
   const track::PyramidLevel* frame_reference = nullptr;
   cv::Mat frame_labels;
   std::vector<double> frame_gamma;
+  /// The model's pose in the previous frame's camera frame (T_model_prev) when the model is not
+  /// the previous pose's view (a keyframe): `initial` is then T_model_cur, and the anchor's
+  /// frame-to-frame motion is frame_chain^-1 initial. nullopt = the model is at the previous
+  /// pose.
+  std::optional<core::SE3> frame_chain;
 };
 
 struct RefinementResult {

@@ -11,6 +11,7 @@
 #include <set>
 
 #include "slam/core/error.h"
+#include "slam/map/keyframe_reference.h"
 #include "slam/map/model_agreement.h"
 #include "slam/map/model_alignment.h"
 #include "slam/map/surfel_map.h"
@@ -115,6 +116,21 @@ void wholeFrameSegmentation(const cv::Mat& depth, segment::FrameSegmentation& s)
 
 // alpha_s as the dense solver defines it: the share of the labelled valid pixels of a level
 // (`labels` resampled to it) whose segment has gamma >= thr.
+// Per finest-level pixel 0 where its segment is static (gamma >= thr), -1 elsewhere: the
+// pixels the keyframe refinement aligns.
+cv::Mat staticPixelLabels(const cv::Mat& labels, const std::vector<double>& gamma, double thr) {
+  cv::Mat out(labels.size(), CV_32SC1, cv::Scalar(-1));
+  const int nseg = static_cast<int>(gamma.size());
+  for (int v = 0; v < labels.rows; ++v) {
+    const int* l = labels.ptr<int>(v);
+    int* o = out.ptr<int>(v);
+    for (int u = 0; u < labels.cols; ++u) {
+      if (l[u] >= 0 && l[u] < nseg && gamma[static_cast<std::size_t>(l[u])] >= thr) o[u] = 0;
+    }
+  }
+  return out;
+}
+
 double staticShare(const cv::Mat& labels, const cv::Mat& depth, const std::vector<double>& gamma,
                    double thr) {
   double n = 0, st = 0;
@@ -182,7 +198,8 @@ struct System::State {
   std::vector<std::optional<core::SE3>> dense_ref;
   // Stage 4's pairwise relative-motion history over seg_ref's planes (multimotion.history_decay).
   motion::RelativeMotionHistory motion_history_ref;
-  std::unique_ptr<map::SurfelMap> map;  // stage 6 (map.enabled)
+  std::unique_ptr<map::SurfelMap> map;             // stage 6 (map.enabled)
+  std::optional<map::KeyframeReference> keyframe;  // map.keyframe_max_frames without the map
 };
 
 System::System(const SystemOptions& options, const core::Intrinsics& K, const core::SE3& start_pose)
@@ -202,6 +219,8 @@ System::System(const SystemOptions& options, const core::Intrinsics& K, const co
     state_->tracker = std::make_unique<track::JointTracker>(options_.track);
   if (variantUsesDenseSolver(v) && options_.map.enabled) {
     state_->map = std::make_unique<map::SurfelMap>(options_.map, options_.track.depthNoise());
+  } else if (variantUsesDenseSolver(v) && options_.map.keyframe_max_frames > 0) {
+    state_->keyframe.emplace(options_.map.keyframe_max_frames);
   }
   if (v == Variant::kOpenCvRgbd || v == Variant::kOpenCvRgbdIcp) {
     state_->peer =
@@ -574,6 +593,41 @@ FrameResult System::track(const FrameInput& in) {
   } else {
     r.tracked = false;
     r.fallback = "first frame";
+  }
+
+  // ---- stage 6 without a map: refine against the keyframe (map.keyframe_max_frames) ---------
+  if (s.keyframe && pyramid) {
+    t0 = Clock::now();
+    const track::PyramidLevel& L0 = pyramid->level(0);
+    bool refined = false;
+    if (measured && s.keyframe->valid() && s.has_reference) {
+      const cv::Mat lab = track::resampleLabels(seg.segment_labels, *pyramid, 0);
+      map::RefinementInput ri;
+      ri.cur = &L0;
+      ri.static_labels = staticPixelLabels(lab, gamma, options_.track.static_threshold);
+      ri.odometry = prior_T.value_or(velocity_T);
+      ri.prior_weight = last_prior_weight;
+      if (options_.map.refine_frame_weight > 0.0) {
+        ri.frame_reference = &s.pyramid_ref->level(0);
+        ri.frame_labels = lab;
+        ri.frame_gamma = gamma;
+      }
+      const core::SE3 before = T;
+      const map::RefinementResult rr =
+          s.keyframe->refine(ri, s.reference_pose, T, options_.map, options_.track);
+      r.map_coverage = rr.coverage;
+      r.map_gain = rr.gain;
+      refined = rr.applied;
+      if (rr.applied) {
+        const core::SE3 d = before.inverse() * T;
+        r.map_correction_m = d.translation().norm();
+        r.map_correction_deg = core::rotationAngle(d.rotation()) * 180.0 / M_PI;
+      }
+      r.map_refined = rr.applied;
+    }
+    s.keyframe->advance(L0, s.has_reference ? s.reference_pose * T : s.start_pose, measured,
+                        refined);
+    r.timings.map = msSince(t0);
   }
 
   // ---- stage 6: refine against the map's prediction, fuse the static pixels ----------------

@@ -163,6 +163,7 @@ const std::vector<Field<map::MapOptions>>& mapFields() {
       field("refine_iterations", &F::refine_iterations),
       field("refine_photometric_scale", &F::refine_photometric_scale),
       field("refine_frame_weight", &F::refine_frame_weight),
+      field("keyframe_max_frames", &F::keyframe_max_frames),
       field("min_model_coverage", &F::min_model_coverage),
       field("max_correction_translation", &F::max_correction_translation),
       field("max_correction_rotation_deg", &F::max_correction_rotation_deg),

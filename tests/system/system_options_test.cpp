@@ -42,7 +42,8 @@ TEST(SystemOptions, NestedSectionsOverrideTheirStages) {
                 "multimotion: {lambda_2: 25, plane: {lambda_h: 1000}, prior: {min_inliers: 8}}\n"
                 "track: {static_threshold: 0.6, pyramid_levels: 4}\n"
                 "opencv: {max_depth: 5.0}\n"
-                "map: {enabled: true, stable_confidence: 2.5, refine_frame_weight: 0.5}\n"));
+                "map: {enabled: true, stable_confidence: 2.5, refine_frame_weight: 0.5, "
+                "keyframe_max_frames: 7}\n"));
   EXPECT_EQ(o.variant, Variant::kSfLike);
   EXPECT_DOUBLE_EQ(o.min_valid_depth_fraction, 0.1);
   EXPECT_FALSE(o.skip_repeated_frames);
@@ -62,6 +63,8 @@ TEST(SystemOptions, NestedSectionsOverrideTheirStages) {
   EXPECT_TRUE(o.map.enabled);
   EXPECT_DOUBLE_EQ(o.map.stable_confidence, 2.5);
   EXPECT_DOUBLE_EQ(o.map.refine_frame_weight, 0.5);
+  EXPECT_EQ(o.map.keyframe_max_frames, 7);
+  EXPECT_EQ(SystemOptions().map.keyframe_max_frames, 0);
 }
 
 TEST(SystemOptions, ErrorsNameTheKey) {

@@ -11,6 +11,7 @@
 #include "eval/ate.h"
 #include "eval/segmentation.h"
 #include "slam/core/error.h"
+#include "slam/map/keyframe_reference.h"
 #include "synthetic_sequence.h"
 #include "tests/testing/test_data.h"
 
@@ -269,6 +270,42 @@ TEST(System, TheMapRefinesOnceItCoversTheFrameAndIsTheSameForAnyThreadCount) {
       runVariant(Variant::kOursPrior, s, 3, {}, nullptr, dir + "/none.ply");
   EXPECT_FALSE(std::filesystem::exists(dir + "/none.ply"));
   EXPECT_FALSE(off.back().map_refined);
+}
+
+TEST(System, TheKeyframeRefinesEveryFrameAfterItsOwnAndIsTheSameForAnyThreadCount) {
+  const SyntheticSequence& s = pushClearSequence();
+  map::MapOptions mo;
+  mo.keyframe_max_frames = 4;
+  const int saved = cv::getNumThreads();
+  cv::setNumThreads(1);
+  const std::vector<FrameResult> one = runVariant(Variant::kOursPrior, s, 12, {}, &mo);
+  cv::setNumThreads(2);
+  const std::vector<FrameResult> two = runVariant(Variant::kOursPrior, s, 12, {}, &mo);
+  cv::setNumThreads(saved);
+  // Frame 0 is the first keyframe; frames 1-4 are refined against it (a rendered view covers
+  // the next frames' static pixels), frame 4 is the last it serves, frame 5 is refined against
+  // frame 4.
+  EXPECT_FALSE(one[0].map_refined);
+  int refined = 0;
+  for (std::size_t i = 0; i < one.size(); ++i) {
+    EXPECT_TRUE(one[i].pose.matrix() == two[i].pose.matrix()) << i;
+    EXPECT_EQ(one[i].map_refined, two[i].map_refined) << i;
+    EXPECT_EQ(one[i].map_surfels, 0) << i;  // no map
+    if (one[i].map_refined) {
+      ++refined;
+      EXPECT_GT(one[i].map_coverage, 0.5) << i;
+      EXPECT_LT(one[i].map_correction_m, mo.max_correction_translation) << i;
+    }
+  }
+  EXPECT_GE(refined, 9);
+  // The refinement moves the poses; off, they are stage 5's.
+  const std::vector<FrameResult> off = runVariant(Variant::kOursPrior, s, 12, {}, nullptr);
+  EXPECT_FALSE(one.back().pose.matrix() == off.back().pose.matrix());
+  EXPECT_FALSE(off.back().map_refined);
+  map::MapOptions bad;
+  bad.keyframe_max_frames = -1;
+  EXPECT_THROW(bad.validate(), core::ParameterError);
+  EXPECT_THROW(map::KeyframeReference(0), core::ParameterError);
 }
 
 TEST(System, OursPriorBeatsThePriorOnTheDynamicSequence) {
