@@ -24,7 +24,8 @@ void MapOptions::validate() const {
   need(refine_iterations >= 0, "refine_iterations must be >= 0");
   need(refine_photometric_scale >= 0.0, "refine_photometric_scale must be >= 0");
   need(refine_frame_weight >= 0.0, "refine_frame_weight must be >= 0");
-  need(keyframe_max_frames >= 0, "keyframe_max_frames must be >= 0 (0: off)");
+  need(keyframe_max_frames >= -1,
+       "keyframe_max_frames must be >= -1 (0: off, -1: the variant's choice)");
   need(min_model_coverage >= 0.0 && min_model_coverage <= 1.0,
        "min_model_coverage must be in [0, 1]");
   need(max_correction_translation > 0.0 && max_correction_rotation_deg > 0.0,

@@ -61,12 +61,15 @@ struct MapOptions {
   /// was fused from) cannot slide the pose along it. 0 = frame-to-model alone.
   double refine_frame_weight = 0.0;
   /// Without the map (`enabled` false): the same refinement against a keyframe, the finest
-  /// level of an earlier frame, kept for at most this many frames (KeyframeReference). 0 = off.
-  /// A keyframe carries no fused distortion and no label history, only its own view: on
-  /// 7-Scenes' kitchen `ours` with 10 goes from 8.84 to 5.70 cm over the 1000 frames, but
-  /// where movers are taken for static their displacement over the keyframe's span pulls the
-  /// pose (ours on overtake 5.1 -> 18.1 cm; docs/map.md "Session 20"), so it is off.
-  int keyframe_max_frames = 0;
+  /// level of an earlier frame, kept for at most this many frames (KeyframeReference). 0 = off;
+  /// -1 = the variant's choice (system::SystemOptions::variantAdjusted): 10 for `ours`, off
+  /// for the others. A keyframe carries no fused distortion and no label history, only its own
+  /// view. `ours` has no odometry, so nothing else bounds its drift: with 10, over the 1000
+  /// 7-Scenes kitchen frames 8.84 -> 5.97 cm, geometric mean of the ATE ratios 0.53 over the
+  /// renders. With an odometry prior (ours-prior) the prior bounds the drift and the keyframe
+  /// costs more than it gains where movers are taken for static (their displacement over the
+  /// keyframe's span pulls the pose: gm 1.14 over the renders); docs/map.md "Session 20".
+  int keyframe_max_frames = -1;
   /// The refinement runs only when the prediction covers at least this share of the frame's
   /// static pixels: a young or partial map would pull the pose toward its own few surfels.
   double min_model_coverage = 0.5;

@@ -605,8 +605,13 @@ FrameResult System::track(const FrameInput& in) {
       map::RefinementInput ri;
       ri.cur = &L0;
       ri.static_labels = staticPixelLabels(lab, gamma, options_.track.static_threshold);
-      ri.odometry = prior_T.value_or(velocity_T);
-      ri.prior_weight = last_prior_weight;
+      // H only toward a measured odometry: the constant-velocity model is the previous frame's
+      // refined motion, so pulling toward it feeds the refinement's own bias back every frame
+      // (`ours` on stop-restart, N 10: 10.9 cm with it, 3.7 without; docs/map.md "Session 20").
+      if (variant == Variant::kOursPrior && prior_T) {
+        ri.odometry = prior_T;
+        ri.prior_weight = last_prior_weight;
+      }
       if (options_.map.refine_frame_weight > 0.0) {
         ri.frame_reference = &s.pyramid_ref->level(0);
         ri.frame_labels = lab;

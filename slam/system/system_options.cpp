@@ -323,6 +323,10 @@ SystemOptions SystemOptions::fromYaml(const std::string& path) {
 SystemOptions SystemOptions::variantAdjusted() const {
   SystemOptions o = *this;
   if (o.variant == Variant::kDenseStatic) o.track.estimate_gamma = false;
+  // map.keyframe_max_frames -1: a keyframe for the variant without odometry (MapOptions).
+  if (o.map.keyframe_max_frames < 0) {
+    o.map.keyframe_max_frames = o.variant == Variant::kOurs ? kOursKeyframeFrames : 0;
+  }
   if (o.variant == Variant::kSfLike) {
     // Above the pixel count of any image up to 4K (scaled by area from VGA, it stays > 1e7 px
     // at VGA): no plane survives, every valid pixel is a super-pixel's.

@@ -28,6 +28,9 @@
 
 namespace tessera::system {
 
+/// map.keyframe_max_frames of the `ours` variant when left at -1 (MapOptions).
+constexpr int kOursKeyframeFrames = 10;
+
 struct SystemOptions {
   /// Which method runs (variant.h). ours-prior is the paper's method with its odometry prior.
   Variant variant = Variant::kOursPrior;

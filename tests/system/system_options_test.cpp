@@ -64,7 +64,21 @@ TEST(SystemOptions, NestedSectionsOverrideTheirStages) {
   EXPECT_DOUBLE_EQ(o.map.stable_confidence, 2.5);
   EXPECT_DOUBLE_EQ(o.map.refine_frame_weight, 0.5);
   EXPECT_EQ(o.map.keyframe_max_frames, 7);
-  EXPECT_EQ(SystemOptions().map.keyframe_max_frames, 0);
+  // -1 (the default): a keyframe for `ours` only; an explicit value for every variant.
+  SystemOptions d;
+  EXPECT_EQ(d.map.keyframe_max_frames, -1);
+  d.variant = Variant::kOurs;
+  EXPECT_EQ(d.variantAdjusted().map.keyframe_max_frames, kOursKeyframeFrames);
+  for (Variant v : {Variant::kOursPrior, Variant::kDenseStatic, Variant::kSfLike}) {
+    d.variant = v;
+    EXPECT_EQ(d.variantAdjusted().map.keyframe_max_frames, 0) << variantName(v);
+  }
+  d.variant = Variant::kOurs;
+  d.map.keyframe_max_frames = 0;
+  EXPECT_EQ(d.variantAdjusted().map.keyframe_max_frames, 0);
+  SystemOptions explicit_n = o;
+  explicit_n.variant = Variant::kOursPrior;
+  EXPECT_EQ(explicit_n.variantAdjusted().map.keyframe_max_frames, 7);
 }
 
 TEST(SystemOptions, ErrorsNameTheKey) {

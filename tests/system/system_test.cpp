@@ -303,7 +303,7 @@ TEST(System, TheKeyframeRefinesEveryFrameAfterItsOwnAndIsTheSameForAnyThreadCoun
   EXPECT_FALSE(one.back().pose.matrix() == off.back().pose.matrix());
   EXPECT_FALSE(off.back().map_refined);
   map::MapOptions bad;
-  bad.keyframe_max_frames = -1;
+  bad.keyframe_max_frames = -2;
   EXPECT_THROW(bad.validate(), core::ParameterError);
   EXPECT_THROW(map::KeyframeReference(0), core::ParameterError);
 }
