@@ -131,6 +131,29 @@ cv::Mat staticPixelLabels(const cv::Mat& labels, const std::vector<double>& gamm
   return out;
 }
 
+// Stage 6's frame-to-frame anchor (MapOptions::refine_frame_weight): stage 5's reference level,
+// the current frame's segment labels at that level and stage 5's gamma.
+void setAnchor(map::RefinementInput& ri, const track::PyramidLevel& reference,
+               const cv::Mat& labels, const std::vector<double>& gamma) {
+  ri.frame_reference = &reference;
+  ri.frame_labels = labels;
+  ri.frame_gamma = gamma;
+}
+
+// What a stage-6 refinement did (coverage, gain, whether applied and how far it moved stage 5's
+// motion `before` to `after`).
+void recordRefinement(const map::RefinementResult& rr, const core::SE3& before,
+                      const core::SE3& after, FrameResult& r) {
+  r.map_coverage = rr.coverage;
+  r.map_gain = rr.gain;
+  r.map_refined = rr.applied;
+  if (rr.applied) {
+    const core::SE3 d = before.inverse() * after;
+    r.map_correction_m = d.translation().norm();
+    r.map_correction_deg = core::rotationAngle(d.rotation()) * 180.0 / M_PI;
+  }
+}
+
 double staticShare(const cv::Mat& labels, const cv::Mat& depth, const std::vector<double>& gamma,
                    double thr) {
   double n = 0, st = 0;
@@ -612,23 +635,13 @@ FrameResult System::track(const FrameInput& in) {
         ri.odometry = prior_T;
         ri.prior_weight = last_prior_weight;
       }
-      if (options_.map.refine_frame_weight > 0.0) {
-        ri.frame_reference = &s.pyramid_ref->level(0);
-        ri.frame_labels = lab;
-        ri.frame_gamma = gamma;
-      }
+      if (options_.map.refine_frame_weight > 0.0)
+        setAnchor(ri, s.pyramid_ref->level(0), lab, gamma);
       const core::SE3 before = T;
       const map::RefinementResult rr =
           s.keyframe->refine(ri, s.reference_pose, T, options_.map, options_.track);
-      r.map_coverage = rr.coverage;
-      r.map_gain = rr.gain;
+      recordRefinement(rr, before, T, r);
       refined = rr.applied;
-      if (rr.applied) {
-        const core::SE3 d = before.inverse() * T;
-        r.map_correction_m = d.translation().norm();
-        r.map_correction_deg = core::rotationAngle(d.rotation()) * 180.0 / M_PI;
-      }
-      r.map_refined = rr.applied;
     }
     s.keyframe->advance(L0, s.has_reference ? s.reference_pose * T : s.start_pose, measured,
                         refined);
@@ -673,20 +686,11 @@ FrameResult System::track(const FrameInput& in) {
         ri.odometry = prior_T;
         ri.prior_weight = last_prior_weight;
         if (options_.map.refine_frame_weight > 0.0) {
-          ri.frame_reference = &s.pyramid_ref->level(0);
-          ri.frame_labels = lab;
-          ri.frame_gamma = gamma;
+          setAnchor(ri, s.pyramid_ref->level(0), lab, gamma);
         }
         const map::RefinementResult rr = map::refineAgainstModel(ri, options_.map, options_.track);
-        r.map_coverage = rr.coverage;
-        r.map_gain = rr.gain;
-        if (rr.applied) {
-          const core::SE3 d = T.inverse() * rr.T_prev_cur;
-          r.map_correction_m = d.translation().norm();
-          r.map_correction_deg = core::rotationAngle(d.rotation()) * 180.0 / M_PI;
-          T = rr.T_prev_cur;
-        }
-        r.map_refined = rr.applied;
+        recordRefinement(rr, T, rr.T_prev_cur, r);
+        if (rr.applied) T = rr.T_prev_cur;
         if ((options_.map.static_veto || options_.map.dynamic_kb > 0) && rr.applied &&
             options_.track.estimate_gamma) {
           // The labels are judged against the refinement's prediction, or against their own
