@@ -250,9 +250,10 @@ void runRun(const RunArgs& a) {
     if (options.track.estimate_exposure_gain) per_frame.back()["exposure_gain"] = r.exposure_gain;
     if (options.track.estimate_gamma) per_frame.back()["track_restarted"] = r.track_restarted;
     if (!r.repeated.empty()) per_frame.back()["repeated"] = r.repeated;
-    if (slam.options().map.enabled || slam.options().map.keyframe_max_frames > 0) {
+    const map::MapOptions& mo = slam.options().map;  // as run (the variant's keyframe choice)
+    if (mo.enabled || mo.keyframe_max_frames > 0) {
       per_frame.back()["map_refined"] = r.map_refined;
-      if (options.map.enabled) per_frame.back()["map_surfels"] = r.map_surfels;
+      if (mo.enabled) per_frame.back()["map_surfels"] = r.map_surfels;
       per_frame.back()["map_coverage"] = r.map_coverage;
       per_frame.back()["map_gain"] = r.map_gain;
       per_frame.back()["map_correction_m"] = r.map_correction_m;

@@ -24,12 +24,8 @@ RefinementResult KeyframeReference::refine(RefinementInput in, const core::SE3& 
   if (in.odometry) in.odometry = chain * *in.odometry;
   in.frame_chain = chain;
   RefinementResult r = refineAgainstModel(in, mo, o);
-  r.T_prev_cur = core::SE3::fromMatrix((chain.inverse() * r.T_prev_cur).matrix());
-  if (r.applied) {
-    T_prev_cur = r.T_prev_cur;
-  } else {
-    r.T_prev_cur = T_prev_cur;
-  }
+  if (r.applied) T_prev_cur = core::SE3::fromMatrix((chain.inverse() * r.T_prev_cur).matrix());
+  r.T_prev_cur = T_prev_cur;
   return r;
 }
 

@@ -8,8 +8,9 @@
 //
 //   map::KeyframeReference kf(options.keyframe_max_frames);
 //   per frame, after stage 5 (T = its T_prev_cur, reference_pose the previous frame's pose):
-//     kf.refine(in, reference_pose, T, map_options, track_options);   // T refined when applied
-//     kf.advance(cur_finest, reference_pose * T, measured);
+//     const map::RefinementResult r =
+//         kf.refine(in, reference_pose, T, map_options, track_options);  // T refined if applied
+//     kf.advance(cur_finest, reference_pose * T, measured, r.applied);
 #include <optional>
 
 #include "slam/core/se3.h"

@@ -114,10 +114,8 @@ void wholeFrameSegmentation(const cv::Mat& depth, segment::FrameSegmentation& s)
   s.planar_pixels = 0;
 }
 
-// alpha_s as the dense solver defines it: the share of the labelled valid pixels of a level
-// (`labels` resampled to it) whose segment has gamma >= thr.
-// Per finest-level pixel 0 where its segment is static (gamma >= thr), -1 elsewhere: the
-// pixels the keyframe refinement aligns.
+// Per level pixel 0 where its segment is static (gamma >= thr), -1 elsewhere (and where the
+// label is no segment): the pixels stage 6's refinement aligns.
 cv::Mat staticPixelLabels(const cv::Mat& labels, const std::vector<double>& gamma, double thr) {
   cv::Mat out(labels.size(), CV_32SC1, cv::Scalar(-1));
   const int nseg = static_cast<int>(gamma.size());
@@ -154,6 +152,8 @@ void recordRefinement(const map::RefinementResult& rr, const core::SE3& before,
   }
 }
 
+// alpha_s as the dense solver defines it: the share of the labelled valid pixels of a level
+// (`labels` resampled to it) whose segment has gamma >= thr.
 double staticShare(const cv::Mat& labels, const cv::Mat& depth, const std::vector<double>& gamma,
                    double thr) {
   double n = 0, st = 0;
@@ -623,7 +623,7 @@ FrameResult System::track(const FrameInput& in) {
     t0 = Clock::now();
     const track::PyramidLevel& L0 = pyramid->level(0);
     bool refined = false;
-    if (measured && s.keyframe->valid() && s.has_reference) {
+    if (measured && s.keyframe->valid()) {
       const cv::Mat lab = track::resampleLabels(seg.segment_labels, *pyramid, 0);
       map::RefinementInput ri;
       ri.cur = &L0;
@@ -653,23 +653,17 @@ FrameResult System::track(const FrameInput& in) {
     t0 = Clock::now();
     const track::PyramidLevel& L0 = pyramid->level(0);
     const cv::Mat lab = track::resampleLabels(seg.segment_labels, *pyramid, 0);
-    // Per finest-level pixel its segment's gamma (every pixel static before the first solve).
+    // Per finest-level pixel its segment's gamma (every pixel static before the first solve)
+    // as the fusion weight (0 without a segment), and the static pixels the refinement aligns.
     const double thr = options_.track.static_threshold;
     const int nseg = static_cast<int>(gamma.size());
     auto perPixel = [&](cv::Mat& weight, cv::Mat& static_labels) {
-      weight = cv::Mat(L0.depth.size(), CV_32FC1, cv::Scalar(0.0f));
-      static_labels = cv::Mat(L0.depth.size(), CV_32SC1, cv::Scalar(-1));
-      for (int v = 0; v < lab.rows; ++v) {
-        const int* l = lab.ptr<int>(v);
-        float* w = weight.ptr<float>(v);
-        int* sl = static_labels.ptr<int>(v);
-        for (int u = 0; u < lab.cols; ++u) {
-          if (l[u] < 0 || l[u] >= nseg) continue;
-          const double g = gamma[static_cast<std::size_t>(l[u])];
-          w[u] = options_.map.fuse_all_pixels ? 1.0f : static_cast<float>(g);
-          if (g >= thr || options_.map.align_all_pixels) sl[u] = 0;
-        }
-      }
+      weight = track::segmentValueImage(
+          lab, options_.map.fuse_all_pixels ? std::vector<double>(gamma.size(), 1.0) : gamma);
+      cv::patchNaNs(weight, 0.0);
+      static_labels = staticPixelLabels(
+          lab, gamma,
+          options_.map.align_all_pixels ? -std::numeric_limits<double>::infinity() : thr);
     };
     cv::Mat weight, static_labels;
     perPixel(weight, static_labels);

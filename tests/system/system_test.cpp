@@ -302,6 +302,16 @@ TEST(System, TheKeyframeRefinesEveryFrameAfterItsOwnAndIsTheSameForAnyThreadCoun
   const std::vector<FrameResult> off = runVariant(Variant::kOursPrior, s, 12, {}, nullptr);
   EXPECT_FALSE(one.back().pose.matrix() == off.back().pose.matrix());
   EXPECT_FALSE(off.back().map_refined);
+  // What it is for: `ours` has no odometry, so only the keyframe bounds its frame-to-frame
+  // drift; its default (-1: 10 frames for `ours`) against frame to frame. (Measured on these 40
+  // frames: ~0.24 against ~0.99 cm; docs/map.md "Session 20".)
+  map::MapOptions frame_to_frame;
+  frame_to_frame.keyframe_max_frames = 0;
+  const std::vector<FrameResult> with_kf = runVariant(Variant::kOurs, s, 40);
+  const std::vector<FrameResult> without = runVariant(Variant::kOurs, s, 40, {}, &frame_to_frame);
+  EXPECT_TRUE(with_kf.back().map_refined);
+  EXPECT_FALSE(without.back().map_refined);
+  EXPECT_LT(ate(s, with_kf), 0.5 * ate(s, without));
   map::MapOptions bad;
   bad.keyframe_max_frames = -2;
   EXPECT_THROW(bad.validate(), core::ParameterError);
