@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "slam/core/error.h"
+#include "slam/track/depth_smoothing.h"
 
 namespace tessera::track {
 
@@ -73,10 +74,13 @@ cv::Mat blurred(const cv::Mat& grey, const TrackOptions& o) {
   return out;
 }
 
-void gradients(PyramidLevel& L, const TrackOptions& o) {
+// Grey gradients (when `grey`) and depth gradients of a level.
+void gradients(PyramidLevel& L, const TrackOptions& o, bool grey = true) {
   const int w = L.grey.cols, h = L.grey.rows;
-  L.grey_dx.create(h, w, CV_32FC1);
-  L.grey_dy.create(h, w, CV_32FC1);
+  if (grey) {
+    L.grey_dx.create(h, w, CV_32FC1);
+    L.grey_dy.create(h, w, CV_32FC1);
+  }
   L.depth_dx.create(h, w, CV_32FC1);
   L.depth_dy.create(h, w, CV_32FC1);
   // Depth difference of two valid neighbours, or nothing when either is invalid or they are
@@ -118,7 +122,9 @@ void gradients(PyramidLevel& L, const TrackOptions& o) {
     for (int u = 0; u < w; ++u) {
       const int ul = std::max(u - 1, 0), ur = std::min(u + 1, w - 1);
       const float sx = (u == 0 || u == w - 1) ? 1.0f : 0.5f;
-      if (!L.grey_needs_depth) {
+      if (!grey) {
+        // depth only
+      } else if (!L.grey_needs_depth) {
         gx[u] = sx * (g[ur] - g[ul]);
         gy[u] = sy * (gd[u] - gu[u]);
       } else {
@@ -262,6 +268,26 @@ FramePyramid FramePyramid::build(const cv::Mat& bgr, const cv::Mat& depth,
     }
     L.noise_scale = noise_scale;
     gradients(L, o);
+  }
+  if (o.depth_smooth_radius > 0) {
+    // The levels for the alignment: the same grey images and pixels, the finest depth denoised
+    // and every coarser depth reduced from it (their own depth and gradient images).
+    p.alignment_.resize(p.levels_.size());
+    for (size_t l = 0; l < p.levels_.size(); ++l) {
+      PyramidLevel A = p.levels_[l];
+      A.depth_dx = cv::Mat();
+      A.depth_dy = cv::Mat();
+      if (l == 0) {
+        A.depth =
+            smoothDepthPairs(A.depth, o.depth_smooth_radius, o.depth_merge_abs, o.depth_merge_rel);
+      } else {
+        cv::Mat unused;
+        A.depth = cv::Mat();
+        reduceBlocks(p.alignment_[l - 1].grey, p.alignment_[l - 1].depth, 2, o, unused, A.depth);
+      }
+      gradients(A, o, false);
+      p.alignment_[l] = std::move(A);
+    }
   }
   return p;
 }

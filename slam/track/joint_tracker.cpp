@@ -369,6 +369,18 @@ TrackResult trackOnce(const TrackInput& in, const TrackOptions& o, core::SE3& st
     const PyramidLevel& Lp = prev.level(l);
     const PyramidLevel& Lc = cur.level(l);
     const LevelPixels px = collectPixels(Lp, Lc, labels[static_cast<size_t>(l)], G, o);
+    // The alignment's view of the level (FramePyramid::alignmentLevel: at the finest level the
+    // depth denoised): the xi step, its Cauchy scale and F^ use it; the gamma step's evidence
+    // stays on the raw depth, whose noise its thresholds are made for. The same pixels in the
+    // same order as px.
+    const PyramidLevel& Ap = prev.alignmentLevel(l);
+    const PyramidLevel& Ac = cur.alignmentLevel(l);
+    const bool separate = &Ap != &Lp || &Ac != &Lc;
+    LevelPixels px_alignment;
+    if (separate) px_alignment = collectPixels(Ap, Ac, labels[static_cast<size_t>(l)], G, o);
+    const LevelPixels& pxa = separate ? px_alignment : px;
+    Residuals r_alignment;
+    Residuals& ra = separate ? r_alignment : r;
     if (l == 0) finest_pixels = 0;
     if (px.size() < kMinLevelPixels) {
       res.timings.level_ms[static_cast<size_t>(l)] = level_clock.lap();
@@ -386,32 +398,47 @@ TrackResult trackOnce(const TrackInput& in, const TrackOptions& o, core::SE3& st
     int level_iterations = 0;
     for (int it = 0; it < o.iterations_per_level; ++it) {
       // Residuals at the current estimate: the Cauchy scales and the per-segment evidence.
-      if (!residuals_current) computeResiduals(px, Lp, T, o, r);
+      if (!residuals_current) computeResiduals(pxa, Ap, T, o, ra);
+      if (separate) computeResiduals(px, Lp, T, o, r);
       residuals_current = false;
       // xi step: c from the static-weighted residuals (the xi step's inliers are the static
       // pixels). Gamma step: residuals against the sensor noise alone (evidence factors), its
       // own scale c_e over all pixels.
-      double abs_sum = 0, abs_w = 0, ev_sum = 0, ev_n = 0;
+      // F^ (the unit of G_p and H) stays on the raw residuals too: the denoised residuals are
+      // smaller while their Gauss-Newton information is not, so an F^ from them would weaken
+      // the priors against R (ours-prior, overtake: 2.47 -> 3.60 cm).
+      double abs_sum = 0, abs_w = 0, raw_sum = 0, raw_w = 0, ev_sum = 0, ev_n = 0;
       for (int k = 0; k < px.size(); ++k) {
         const size_t q = static_cast<size_t>(k);
         const int sgi = px.segment[q];
         const double gk = (G && sgi >= 0) ? gamma[static_cast<size_t>(sgi)] : 1.0;
         const float a = r.photometric[q], b = r.geometric[q];
-        if (!std::isnan(a)) {
-          abs_sum += gk * std::abs(a);
+        const float aa = ra.photometric[q], ba = ra.geometric[q];
+        if (!std::isnan(aa)) {
+          abs_sum += gk * std::abs(aa);
           abs_w += gk;
+        }
+        if (!std::isnan(a)) {
+          raw_sum += gk * std::abs(a);
+          raw_w += gk;
           ev_sum += std::abs(a) * px.evidence_I[q];
           ev_n += 1;
         }
-        if (!std::isnan(b)) {
-          abs_sum += gk * std::abs(b);
+        if (!std::isnan(ba)) {
+          abs_sum += gk * std::abs(ba);
           abs_w += gk;
+        }
+        if (!std::isnan(b)) {
+          raw_sum += gk * std::abs(b);
+          raw_w += gk;
           ev_sum += std::abs(b) * px.evidence_D[q];
           ev_n += 1;
         }
       }
       const double c =
           std::max(kMinCauchyScale, o.cauchy_c_factor * (abs_w > 0 ? abs_sum / abs_w : 0));
+      const double c_raw =
+          std::max(kMinCauchyScale, o.cauchy_c_factor * (raw_w > 0 ? raw_sum / raw_w : 0));
       const double c_e =
           std::max(kMinCauchyScale, o.cauchy_c_factor * (ev_n > 0 ? ev_sum / ev_n : 0));
       // Robust costs per pixel, summed per stripe (fixed stripes: the same bits for any thread
@@ -425,7 +452,7 @@ TrackResult trackOnce(const TrackInput& in, const TrackOptions& o, core::SE3& st
           if (std::isnan(a) && std::isnan(b)) continue;
           const int sgi = px.segment[q];
           const double gk = (G && sgi >= 0) ? gamma[static_cast<size_t>(sgi)] : 1.0;
-          st.F_sum += gk * cauchyPair(a, b, c);
+          st.F_sum += gk * cauchyPair(a, b, c_raw);
           st.F_w += gk;
           const float aI = a * px.evidence_I[q], bD = b * px.evidence_D[q];  // NaN stays NaN
           const double E = cauchyPair(aI, bD, c_e);
@@ -592,7 +619,7 @@ TrackResult trackOnce(const TrackInput& in, const TrackOptions& o, core::SE3& st
                              ? std::max(1, level_budget - level_iterations)
                              : share_it;
       for (int k = 0; k < budget; ++k) {
-        NormalEquations ne = normalEquations(px, Lp, T, c, gamma_px, o, &r);
+        NormalEquations ne = normalEquations(pxa, Ap, T, c, gamma_px, o, &ra);
         if (l == 0) finest_pixels = ne.residual_pixels;
         core::Mat6 H = ne.H;
         core::Vec6 g = ne.g;

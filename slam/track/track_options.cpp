@@ -22,6 +22,7 @@ namespace tessera::track {
   X(double, exposure_gain_max_gradient)       \
   X(double, depth_merge_abs)                  \
   X(double, depth_merge_rel)                  \
+  X(int, depth_smooth_radius)                 \
   X(double, min_depth)                        \
   X(double, max_depth)                        \
   X(int, iterations_per_level)                \
@@ -131,6 +132,8 @@ void TrackOptions::validate() const {
   require(positive(max_depth) && max_depth > min_depth, "max_depth", "must exceed min_depth");
   require(iterations_per_level >= 1, "iterations_per_level", "must be >= 1");
   require(max_irls_iterations >= 1, "max_irls_iterations", "must be >= 1");
+  require(depth_smooth_radius >= 0 && depth_smooth_radius <= 16, "depth_smooth_radius",
+          "must be in [0, 16]");
   require(finest_max_irls_iterations >= 1, "finest_max_irls_iterations", "must be >= 1");
   require(nonNegative(convergence_translation), "convergence_translation", "must be non-negative");
   require(nonNegative(convergence_rotation), "convergence_rotation", "must be non-negative");

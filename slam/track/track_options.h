@@ -54,6 +54,13 @@ struct TrackOptions {
   /// occlusion edge (a foreground/background mean is a surface that does not exist).
   double depth_merge_abs = 0.02;
   double depth_merge_rel = 0.03;
+  /// Radius (finest-level pixels) of the symmetric pair mean that denoises the depth the xi
+  /// step aligns (FramePyramid::alignmentLevel; depth_smoothing.h says why; pairs whose second
+  /// difference exceeds the merge tolerance above are left out). 0 = off. 3 (a 7x7 window, 14x14
+  /// VGA pixels) spans several quantisation steps on slanted surfaces: dense-static on 7-Scenes
+  /// kitchen 0-299 3.71 -> 1.88 cm, ours-prior on the renders 3-4 % (r 2 about the same, r 6 / 8
+  /// lose on the render and the kitchen; docs/track.md "Session 21").
+  int depth_smooth_radius = 3;
   /// Depth range used by the solver, m (Kinect-class sensors: nothing valid below ~0.4 m; beyond
   /// ~6 m the axial noise exceeds 7 cm and the samples only add noise).
   double min_depth = 0.3;

@@ -69,6 +69,43 @@ TEST(FramePyramid, GradientsOfARamp) {
   EXPECT_NEAR(L.grey_dx.at<float>(100, 100), 0.0f, 1e-6);
 }
 
+TEST(FramePyramid, TheAlignmentLevelsAreDenoisedAndTheJudgedLevelsAreNot) {
+  // A quantised ramp: with depth_smooth_radius the alignment's levels differ from level(l),
+  // level(l) is the radius-0 pyramid bit for bit, and both have the same valid pixels.
+  cv::Mat depth(480, 640, CV_32FC1), bgr(480, 640, CV_8UC1, cv::Scalar(90));
+  for (int v = 0; v < 480; ++v) {
+    for (int u = 0; u < 640; ++u) {
+      depth.at<float>(v, u) = std::round((1.5f + 0.002f * u) / 0.02f) * 0.02f;  // 2 cm steps
+    }
+  }
+  depth.at<float>(200, 300) = 0.0f;
+  TrackOptions off;
+  off.depth_smooth_radius = 0;
+  const FramePyramid raw = FramePyramid::build(bgr, depth, vga(), off);
+  const FramePyramid p = FramePyramid::build(bgr, depth, vga(), TrackOptions());
+  for (int l = 0; l < p.levels(); ++l) {
+    EXPECT_EQ(cv::norm(p.level(l).depth, raw.level(l).depth, cv::NORM_INF), 0.0) << l;
+    EXPECT_EQ(&raw.alignmentLevel(l), &raw.level(l));
+    const PyramidLevel& A = p.alignmentLevel(l);
+    EXPECT_EQ(A.valid, p.level(l).valid) << l;
+    EXPECT_EQ(cv::countNonZero((A.depth > 0) != (p.level(l).depth > 0)), 0) << l;
+    EXPECT_EQ(A.grey.data, p.level(l).grey.data);  // shared, not copied
+  }
+  const PyramidLevel& A0 = p.alignmentLevel(0);
+  EXPECT_GT(cv::norm(A0.depth, raw.level(0).depth, cv::NORM_INF), 0.001);
+  // The staircase's slope is everywhere in the denoised gradient (4 mm per QVGA pixel), not
+  // only at the steps.
+  int near_slope = 0, n = 0;
+  for (int u = 20; u < 300; ++u, ++n) {
+    near_slope += std::abs(A0.depth_dx.at<float>(60, u) - 0.004f) < 0.0015f;
+  }
+  EXPECT_GT(near_slope, 0.9 * n);
+  int raw_near = 0;
+  for (int u = 20; u < 300; ++u)
+    raw_near += std::abs(raw.level(0).depth_dx.at<float>(60, u) - 0.004f) < 0.0015f;
+  EXPECT_LT(raw_near, 0.6 * n);
+}
+
 TEST(FramePyramid, BadInputThrows) {
   const core::Intrinsics K = vga();
   const cv::Mat bgr(480, 640, CV_8UC3), depth(480, 640, CV_32FC1, cv::Scalar(1.0f));
