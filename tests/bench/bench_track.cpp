@@ -18,6 +18,7 @@
 #include "slam/core/stopwatch.h"
 #include "slam/segment/frame_segmenter.h"
 #include "slam/track/dense_residuals.h"
+#include "slam/track/depth_smoothing.h"
 #include "slam/track/joint_tracker.h"
 #include "slam/track/segment_motion.h"
 #include "tests/track/track_scene.h"
@@ -226,6 +227,23 @@ void BM_ResidualPassQvga(benchmark::State& state) {
   cv::setNumThreads(threads);
 }
 BENCHMARK(BM_ResidualPassQvga)->Unit(benchmark::kMillisecond);
+
+// The alignment's depth denoising of one QVGA finest level (track::smoothDepthPairs at the
+// default radius), 1 and 2 threads.
+void BM_DepthSmoothingQvga(benchmark::State& state) {
+  const auto& p = renderedPairs(false)[0];
+  const track::TrackOptions o;
+  const cv::Mat& depth = p.cur.level(0).depth;
+  const int threads = cv::getNumThreads();
+  cv::setNumThreads(static_cast<int>(state.range(0)));
+  for (auto _ : state) {
+    const cv::Mat s =
+        track::smoothDepthPairs(depth, o.depth_smooth_radius, o.depth_merge_abs, o.depth_merge_rel);
+    benchmark::DoNotOptimize(s.data);
+  }
+  cv::setNumThreads(threads);
+}
+BENCHMARK(BM_DepthSmoothingQvga)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
 // Stage 3's dense evidence: every plane's own dense motion (track::estimateSegmentMotions with
 // its defaults, levels 2-1), on the rendered big-box pair; argument: OpenCV threads.
