@@ -26,6 +26,8 @@ void MapOptions::validate() const {
   need(refine_frame_weight >= 0.0, "refine_frame_weight must be >= 0");
   need(keyframe_max_frames >= -1,
        "keyframe_max_frames must be >= -1 (0: off, -1: the variant's choice)");
+  need(keyframe_denoised >= -1 && keyframe_denoised <= 1,
+       "keyframe_denoised must be -1 (the variant's choice), 0 or 1");
   need(min_model_coverage >= 0.0 && min_model_coverage <= 1.0,
        "min_model_coverage must be in [0, 1]");
   need(max_correction_translation > 0.0 && max_correction_rotation_deg > 0.0,

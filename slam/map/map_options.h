@@ -62,14 +62,21 @@ struct MapOptions {
   double refine_frame_weight = 0.0;
   /// Without the map (`enabled` false): the same refinement against a keyframe, the finest
   /// level of an earlier frame, kept for at most this many frames (KeyframeReference). 0 = off;
-  /// -1 = the variant's choice (system::SystemOptions::variantAdjusted): 10 for `ours`, off
-  /// for the others. A keyframe carries no fused distortion and no label history, only its own
-  /// view. `ours` has no odometry, so nothing else bounds its drift: with 10, over the 1000
-  /// 7-Scenes kitchen frames 8.84 -> 5.97 cm, geometric mean of the ATE ratios 0.53 over the
-  /// renders. With an odometry prior (ours-prior) the prior bounds the drift and the keyframe
-  /// costs more than it gains where movers are taken for static (their displacement over the
-  /// keyframe's span pulls the pose: gm 1.14 over the renders); docs/map.md "Session 20".
+  /// -1 = the variant's choice (system::SystemOptions::variantAdjusted): 10 for `ours` and
+  /// ours-prior, off for the peers (they stay frame to frame). A keyframe carries no fused
+  /// distortion and no label history, only its own view. `ours` has no odometry, so nothing
+  /// else bounds its drift: with 10, over the 1000 7-Scenes kitchen frames 8.84 -> 5.97 cm,
+  /// geometric mean of the ATE ratios 0.53 over the renders (docs/map.md "Session 20").
+  /// ours-prior: on the raw finest level it lost (gm 1.14 over the renders, session 20), on the
+  /// denoised one (keyframe_denoised) it gains: gm 0.73 (docs/map.md "Session 21").
   int keyframe_max_frames = -1;
+  /// Which finest level the keyframe refinement aligns: 1 = the denoised one the xi step aligns
+  /// (track::FramePyramid::alignmentLevel, TrackOptions::depth_smooth_radius), 0 = the raw one,
+  /// -1 = the variant's choice: 1 for ours-prior, 0 for the others. Measured, not understood:
+  /// `ours` on the real kitchen loses with the denoised level (all 1000 frames 5.60 -> 7.13 cm,
+  /// 600-899 4.52 -> 7.73) though the renders gain (gm 0.79), while ours-prior on the renders
+  /// gains only with it (docs/map.md "Session 21").
+  int keyframe_denoised = -1;
   /// The refinement runs only when the prediction covers at least this share of the frame's
   /// static pixels: a young or partial map would pull the pose toward its own few surfels.
   double min_model_coverage = 0.5;

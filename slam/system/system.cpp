@@ -621,7 +621,12 @@ FrameResult System::track(const FrameInput& in) {
   // ---- stage 6 without a map: refine against the keyframe (map.keyframe_max_frames) ---------
   if (s.keyframe && pyramid) {
     t0 = Clock::now();
-    const track::PyramidLevel& L0 = pyramid->level(0);
+    // The finest level the keyframe aligns (map.keyframe_denoised, the variant's choice).
+    const bool denoised = options_.map.keyframe_denoised == 1;
+    auto finest = [&](const track::FramePyramid& p) -> const track::PyramidLevel& {
+      return denoised ? p.alignmentLevel(0) : p.level(0);
+    };
+    const track::PyramidLevel& L0 = finest(*pyramid);
     bool refined = false;
     if (measured && s.keyframe->valid()) {
       const cv::Mat lab = track::resampleLabels(seg.segment_labels, *pyramid, 0);
@@ -635,8 +640,7 @@ FrameResult System::track(const FrameInput& in) {
         ri.odometry = prior_T;
         ri.prior_weight = last_prior_weight;
       }
-      if (options_.map.refine_frame_weight > 0.0)
-        setAnchor(ri, s.pyramid_ref->level(0), lab, gamma);
+      if (options_.map.refine_frame_weight > 0.0) setAnchor(ri, finest(*s.pyramid_ref), lab, gamma);
       const core::SE3 before = T;
       const map::RefinementResult rr =
           s.keyframe->refine(ri, s.reference_pose, T, options_.map, options_.track);

@@ -164,6 +164,7 @@ const std::vector<Field<map::MapOptions>>& mapFields() {
       field("refine_photometric_scale", &F::refine_photometric_scale),
       field("refine_frame_weight", &F::refine_frame_weight),
       field("keyframe_max_frames", &F::keyframe_max_frames),
+      field("keyframe_denoised", &F::keyframe_denoised),
       field("min_model_coverage", &F::min_model_coverage),
       field("max_correction_translation", &F::max_correction_translation),
       field("max_correction_rotation_deg", &F::max_correction_rotation_deg),
@@ -323,10 +324,12 @@ SystemOptions SystemOptions::fromYaml(const std::string& path) {
 SystemOptions SystemOptions::variantAdjusted() const {
   SystemOptions o = *this;
   if (o.variant == Variant::kDenseStatic) o.track.estimate_gamma = false;
-  // map.keyframe_max_frames -1: a keyframe for the variant without odometry (MapOptions).
+  // map.keyframe_max_frames / keyframe_denoised -1: the variant's choice (MapOptions).
+  const bool ours = o.variant == Variant::kOurs, ours_prior = o.variant == Variant::kOursPrior;
   if (o.map.keyframe_max_frames < 0) {
-    o.map.keyframe_max_frames = o.variant == Variant::kOurs ? kOursKeyframeFrames : 0;
+    o.map.keyframe_max_frames = ours || ours_prior ? kOursKeyframeFrames : 0;
   }
+  if (o.map.keyframe_denoised < 0) o.map.keyframe_denoised = ours_prior ? 1 : 0;
   if (o.variant == Variant::kSfLike) {
     // Above the pixel count of any image up to 4K (scaled by area from VGA, it stays > 1e7 px
     // at VGA): no plane survives, every valid pixel is a super-pixel's.

@@ -28,7 +28,7 @@
 
 namespace tessera::system {
 
-/// map.keyframe_max_frames of the `ours` variant when left at -1 (MapOptions).
+/// map.keyframe_max_frames of `ours` and ours-prior when left at -1 (MapOptions).
 constexpr int kOursKeyframeFrames = 10;
 
 struct SystemOptions {

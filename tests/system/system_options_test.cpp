@@ -64,18 +64,30 @@ TEST(SystemOptions, NestedSectionsOverrideTheirStages) {
   EXPECT_DOUBLE_EQ(o.map.stable_confidence, 2.5);
   EXPECT_DOUBLE_EQ(o.map.refine_frame_weight, 0.5);
   EXPECT_EQ(o.map.keyframe_max_frames, 7);
-  // -1 (the default): a keyframe for `ours` only; an explicit value for every variant.
+  // -1 (the default): a keyframe for `ours` and ours-prior, the denoised level for
+  // ours-prior only; an explicit value for every variant.
   SystemOptions d;
   EXPECT_EQ(d.map.keyframe_max_frames, -1);
-  d.variant = Variant::kOurs;
-  EXPECT_EQ(d.variantAdjusted().map.keyframe_max_frames, kOursKeyframeFrames);
-  for (Variant v : {Variant::kOursPrior, Variant::kDenseStatic, Variant::kSfLike}) {
+  EXPECT_EQ(d.map.keyframe_denoised, -1);
+  for (Variant v : {Variant::kOurs, Variant::kOursPrior}) {
+    d.variant = v;
+    EXPECT_EQ(d.variantAdjusted().map.keyframe_max_frames, kOursKeyframeFrames) << variantName(v);
+    EXPECT_EQ(d.variantAdjusted().map.keyframe_denoised, v == Variant::kOursPrior ? 1 : 0);
+  }
+  for (Variant v : {Variant::kDenseStatic, Variant::kSfLike}) {
     d.variant = v;
     EXPECT_EQ(d.variantAdjusted().map.keyframe_max_frames, 0) << variantName(v);
+    EXPECT_EQ(d.variantAdjusted().map.keyframe_denoised, 0) << variantName(v);
   }
   d.variant = Variant::kOurs;
   d.map.keyframe_max_frames = 0;
+  d.map.keyframe_denoised = 1;
   EXPECT_EQ(d.variantAdjusted().map.keyframe_max_frames, 0);
+  EXPECT_EQ(d.variantAdjusted().map.keyframe_denoised, 1);
+  d.map.keyframe_denoised = 2;
+  EXPECT_THROW(d.map.validate(), core::ParameterError);
+  EXPECT_NE(errorOf("map: {keyframe_denoised: yes}\n").find("keyframe_denoised"),
+            std::string::npos);
   SystemOptions explicit_n = o;
   explicit_n.variant = Variant::kOursPrior;
   EXPECT_EQ(explicit_n.variantAdjusted().map.keyframe_max_frames, 7);

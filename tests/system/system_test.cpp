@@ -265,9 +265,12 @@ TEST(System, TheMapRefinesOnceItCoversTheFrameAndIsTheSameForAnyThreadCount) {
   }
   ASSERT_GT(both, 0);
   EXPECT_LT(held_sum, free_sum);
-  // Without the map nothing is written and nothing is refined.
+  // Without the map (and its keyframe, ours-prior's default) nothing is written and nothing is
+  // refined.
+  map::MapOptions none;
+  none.keyframe_max_frames = 0;
   const std::vector<FrameResult> off =
-      runVariant(Variant::kOursPrior, s, 3, {}, nullptr, dir + "/none.ply");
+      runVariant(Variant::kOursPrior, s, 3, {}, &none, dir + "/none.ply");
   EXPECT_FALSE(std::filesystem::exists(dir + "/none.ply"));
   EXPECT_FALSE(off.back().map_refined);
 }
@@ -298,15 +301,21 @@ TEST(System, TheKeyframeRefinesEveryFrameAfterItsOwnAndIsTheSameForAnyThreadCoun
     }
   }
   EXPECT_GE(refined, 9);
+  // ours-prior's keyframe aligns the denoised finest level (map.keyframe_denoised -1 -> 1); the
+  // raw level gives other poses.
+  map::MapOptions raw = mo;
+  raw.keyframe_denoised = 0;
+  const std::vector<FrameResult> on_raw = runVariant(Variant::kOursPrior, s, 12, {}, &raw);
+  EXPECT_FALSE(one.back().pose.matrix() == on_raw.back().pose.matrix());
   // The refinement moves the poses; off, they are stage 5's.
-  const std::vector<FrameResult> off = runVariant(Variant::kOursPrior, s, 12, {}, nullptr);
+  map::MapOptions frame_to_frame;
+  frame_to_frame.keyframe_max_frames = 0;
+  const std::vector<FrameResult> off = runVariant(Variant::kOursPrior, s, 12, {}, &frame_to_frame);
   EXPECT_FALSE(one.back().pose.matrix() == off.back().pose.matrix());
   EXPECT_FALSE(off.back().map_refined);
   // What it is for: `ours` has no odometry, so only the keyframe bounds its frame-to-frame
-  // drift; its default (-1: 10 frames for `ours`) against frame to frame. (Measured on these 40
-  // frames: ~0.24 against ~0.99 cm; docs/map.md "Session 20".)
-  map::MapOptions frame_to_frame;
-  frame_to_frame.keyframe_max_frames = 0;
+  // drift; its default (-1: 10 frames) against frame to frame. (Measured on these 40 frames:
+  // ~0.24 against ~0.99 cm; docs/map.md "Session 20".)
   const std::vector<FrameResult> with_kf = runVariant(Variant::kOurs, s, 40);
   const std::vector<FrameResult> without = runVariant(Variant::kOurs, s, 40, {}, &frame_to_frame);
   EXPECT_TRUE(with_kf.back().map_refined);
