@@ -369,10 +369,9 @@ TrackResult trackOnce(const TrackInput& in, const TrackOptions& o, core::SE3& st
     const PyramidLevel& Lp = prev.level(l);
     const PyramidLevel& Lc = cur.level(l);
     const LevelPixels px = collectPixels(Lp, Lc, labels[static_cast<size_t>(l)], G, o);
-    // The alignment's view of the level (FramePyramid::alignmentLevel: at the finest level the
-    // depth denoised): the xi step, its Cauchy scale and F^ use it; the gamma step's evidence
-    // stays on the raw depth, whose noise its thresholds are made for. The same pixels in the
-    // same order as px.
+    // The alignment's view of the level (FramePyramid::alignmentLevel: the depth denoised):
+    // the xi step and its Cauchy scale use it; F^ and the gamma step's evidence stay on the raw
+    // depth, whose noise their thresholds are made for. The same pixels in the same order as px.
     const PyramidLevel& Ap = prev.alignmentLevel(l);
     const PyramidLevel& Ac = cur.alignmentLevel(l);
     const bool separate = &Ap != &Lp || &Ac != &Lc;
