@@ -122,12 +122,10 @@ void gradients(PyramidLevel& L, const TrackOptions& o, bool grey = true) {
     for (int u = 0; u < w; ++u) {
       const int ul = std::max(u - 1, 0), ur = std::min(u + 1, w - 1);
       const float sx = (u == 0 || u == w - 1) ? 1.0f : 0.5f;
-      if (!grey) {
-        // depth only
-      } else if (!L.grey_needs_depth) {
+      if (grey && !L.grey_needs_depth) {
         gx[u] = sx * (g[ur] - g[ul]);
         gy[u] = sy * (gd[u] - gu[u]);
-      } else {
+      } else if (grey) {
         // Only neighbours with a surface have an intensity (one-sided next to a hole).
         gx[u] = oneSided(u > 0 && d[u - 1] > 0.0f, u + 1 < w && d[u + 1] > 0.0f, g[u],
                          u > 0 ? g[u - 1] : 0.0f, u + 1 < w ? g[u + 1] : 0.0f);
