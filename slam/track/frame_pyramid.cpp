@@ -13,35 +13,43 @@ namespace tessera::track {
 
 namespace {
 
-// Reduction by k x k blocks (the remainder rows and columns are dropped). Grey values: mean of
-// the block. Depth: mean of the block's valid samples that lie within the merge tolerance of the
-// nearest one (no averaging across occlusion edges). Samples are visited row by row, so k = 2
-// sums in the same order as the 2x2 halving it generalises.
-void reduceBlocks(const cv::Mat& grey, const cv::Mat& depth, int k, const TrackOptions& o,
-                  cv::Mat& grey_out, cv::Mat& depth_out) {
+// Reductions by k x k blocks (the remainder rows and columns are dropped), row by row, so k = 2
+// sums in the same order as the 2x2 halving it generalises. Grey: the mean of the block.
+void reduceGrey(const cv::Mat& grey, int k, cv::Mat& out) {
   const int w = grey.cols / k, h = grey.rows / k;
-  grey_out.create(h, w, CV_32FC1);
-  depth_out.create(h, w, CV_32FC1);
+  out.create(h, w, CV_32FC1);
   const float inv_area = 1.0f / static_cast<float>(k * k);
-  std::vector<const float*> g(static_cast<size_t>(k)), d(static_cast<size_t>(k));
   for (int v = 0; v < h; ++v) {
-    for (int r = 0; r < k; ++r) {
-      g[static_cast<size_t>(r)] = grey.ptr<float>(k * v + r);
-      d[static_cast<size_t>(r)] = depth.ptr<float>(k * v + r);
+    float* go = out.ptr<float>(v);
+    for (int u = 0; u < w; ++u) {
+      float gsum = 0.0f;
+      for (int r = 0; r < k; ++r) {
+        const float* g = grey.ptr<float>(k * v + r) + k * u;
+        for (int c = 0; c < k; ++c) gsum += g[c];
+      }
+      go[u] = inv_area * gsum;
     }
-    float* go = grey_out.ptr<float>(v);
-    float* dout = depth_out.ptr<float>(v);
+  }
+}
+
+// Depth: the mean of the block's valid samples that lie within the merge tolerance of the
+// nearest one (no averaging across occlusion edges).
+void reduceDepth(const cv::Mat& depth, int k, const TrackOptions& o, cv::Mat& out) {
+  const int w = depth.cols / k, h = depth.rows / k;
+  out.create(h, w, CV_32FC1);
+  std::vector<const float*> d(static_cast<size_t>(k));
+  for (int v = 0; v < h; ++v) {
+    for (int r = 0; r < k; ++r) d[static_cast<size_t>(r)] = depth.ptr<float>(k * v + r);
+    float* dout = out.ptr<float>(v);
     for (int u = 0; u < w; ++u) {
       const int a = k * u;
-      float gsum = 0.0f, zmin = 0.0f;
+      float zmin = 0.0f;
       for (int r = 0; r < k; ++r) {
         for (int c = 0; c < k; ++c) {
-          gsum += g[static_cast<size_t>(r)][a + c];
           const float z = d[static_cast<size_t>(r)][a + c];
           if (z > 0.0f && (zmin == 0.0f || z < zmin)) zmin = z;
         }
       }
-      go[u] = inv_area * gsum;
       if (zmin == 0.0f) {
         dout[u] = 0.0f;
         continue;
@@ -240,7 +248,8 @@ FramePyramid FramePyramid::build(const cv::Mat& bgr, const cv::Mat& depth,
   core::Intrinsics Kl = K;
   if (k > 1) {
     cv::Mat g2, z2;
-    reduceBlocks(grey, z, k, o, g2, z2);
+    reduceGrey(grey, k, g2);
+    reduceDepth(z, k, o, z2);
     grey = g2;
     z = z2;
     Kl = Kl.scaled(1.0 / k);
@@ -259,7 +268,8 @@ FramePyramid FramePyramid::build(const cv::Mat& bgr, const cv::Mat& depth,
       L.K = Kl;
     } else {
       const PyramidLevel& up = p.levels_[static_cast<size_t>(l - 1)];
-      reduceBlocks(up.grey, up.depth, 2, o, L.grey, L.depth);
+      reduceGrey(up.grey, 2, L.grey);
+      reduceDepth(up.depth, 2, o, L.depth);
       L.K = up.K.scaled(0.5);
       L.K.width = L.grey.cols;
       L.K.height = L.grey.rows;
@@ -268,23 +278,23 @@ FramePyramid FramePyramid::build(const cv::Mat& bgr, const cv::Mat& depth,
     gradients(L, o);
   }
   if (o.depth_smooth_radius > 0) {
-    // The levels for the alignment: the same grey images and pixels, the finest depth denoised
-    // and every coarser depth reduced from it (their own depth and gradient images).
+    // The levels for the alignment: the same grey images (and grey gradients) and pixels, the
+    // finest depth denoised and every coarser depth reduced from it. Their depth and depth
+    // gradient images are their own: created empty, not written into the shared raw ones.
     p.alignment_.resize(p.levels_.size());
     for (size_t l = 0; l < p.levels_.size(); ++l) {
-      PyramidLevel A = p.levels_[l];
+      PyramidLevel& A = p.alignment_[l];
+      A = p.levels_[l];
+      A.depth = cv::Mat();
       A.depth_dx = cv::Mat();
       A.depth_dy = cv::Mat();
       if (l == 0) {
-        A.depth =
-            smoothDepthPairs(A.depth, o.depth_smooth_radius, o.depth_merge_abs, o.depth_merge_rel);
+        A.depth = smoothDepthPairs(p.levels_[0].depth, o.depth_smooth_radius, o.depth_merge_abs,
+                                   o.depth_merge_rel);
       } else {
-        cv::Mat unused;
-        A.depth = cv::Mat();
-        reduceBlocks(p.alignment_[l - 1].grey, p.alignment_[l - 1].depth, 2, o, unused, A.depth);
+        reduceDepth(p.alignment_[l - 1].depth, 2, o, A.depth);
       }
       gradients(A, o, false);
-      p.alignment_[l] = std::move(A);
     }
   }
   return p;

@@ -79,12 +79,12 @@ class FramePyramid {
   /// Input pixels per pixel of level l along each axis (k 2^l).
   int inputScale(int l = 0) const { return input_scale_ << l; }
   bool empty() const { return levels_.empty(); }
-  /// The level the Gauss-Newton alignment uses: level(l), except at the finest level with
-  /// TrackOptions::depth_smooth_radius > 0, where the depth (and its gradients) are denoised
-  /// by smoothDepthPairs (depth_smoothing.h says why). The same pixels are valid in both, in
-  /// the same order, so per-pixel results of the two index alike. Everything that judges
-  /// residuals against the sensor noise (the gamma step's evidence, the labels) uses level(l):
-  /// its noise model and thresholds are the raw sensor's.
+  /// The level the Gauss-Newton alignment uses: level(l) when TrackOptions::depth_smooth_radius
+  /// is 0; else the same grey images with the finest depth denoised by smoothDepthPairs
+  /// (depth_smoothing.h says why) and every coarser depth reduced from it. The same pixels are
+  /// valid in both, in the same order, so per-pixel results of the two index alike. Everything
+  /// that judges residuals against the sensor noise (the gamma step's evidence, the labels)
+  /// uses level(l): its noise model and thresholds are the raw sensor's.
   const PyramidLevel& alignmentLevel(int l) const {
     return alignment_.empty() ? level(l) : alignment_.at(static_cast<size_t>(l));
   }

@@ -369,6 +369,11 @@ TrackResult trackOnce(const TrackInput& in, const TrackOptions& o, core::SE3& st
     const PyramidLevel& Lp = prev.level(l);
     const PyramidLevel& Lc = cur.level(l);
     const LevelPixels px = collectPixels(Lp, Lc, labels[static_cast<size_t>(l)], G, o);
+    if (l == 0) finest_pixels = 0;
+    if (px.size() < kMinLevelPixels) {
+      res.timings.level_ms[static_cast<size_t>(l)] = level_clock.lap();
+      continue;
+    }
     // The alignment's view of the level (FramePyramid::alignmentLevel: the depth denoised):
     // the xi step and its Cauchy scale use it; F^ and the gamma step's evidence stay on the raw
     // depth, whose noise their thresholds are made for. The same pixels in the same order as px.
@@ -380,11 +385,6 @@ TrackResult trackOnce(const TrackInput& in, const TrackOptions& o, core::SE3& st
     const LevelPixels& pxa = separate ? px_alignment : px;
     Residuals r_alignment;
     Residuals& ra = separate ? r_alignment : r;
-    if (l == 0) finest_pixels = 0;
-    if (px.size() < kMinLevelPixels) {
-      res.timings.level_ms[static_cast<size_t>(l)] = level_clock.lap();
-      continue;
-    }
     // Ratio evidence: the residuals under the body priors, once per level (they do not change
     // during the level; only the Cauchy scale does).
     Residuals body_res;
