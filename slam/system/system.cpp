@@ -406,16 +406,31 @@ FrameResult System::track(const FrameInput& in) {
   // One grey image for ORB and the dense solver's pyramid (both would convert the same way).
   cv::Mat grey;
   cv::cvtColor(in.bgr, grey, cv::COLOR_BGR2GRAY);
-  // The ORB pass needs only the image and the depth (FeatureExtractor::detect), so with more
-  // than one OpenCV thread it runs on a second thread beside the segmentation, which is mostly
-  // sequential; the keypoints are tied to the segments afterwards (attach). Declared before its
-  // future: a throwing segmenter waits for the pass (std::async's future joins) before
-  // `orb_cur` goes away.
+  // The ORB pass needs only the image and the depth (FeatureExtractor::detect), and so does
+  // the dense solver's pyramid, so with more than one OpenCV thread both run on a second thread
+  // beside the segmentation, which is mostly sequential (kitchen, 2 threads: ORB ~5 ms and the
+  // pyramid ~4 ms beside the segmentation's ~11); the keypoints are tied to the segments
+  // afterwards (attach). Declared before their future: a throwing segmenter waits for the pass
+  // (std::async's shared state joins) before `orb_cur` and `pyramid` go away.
   motion::OrbFeatures orb_cur;
+  std::unique_ptr<track::FramePyramid> pyramid;
+  double pyramid_ms = 0.0;
+  auto buildPyramid = [&] {
+    const auto t = Clock::now();
+    pyramid = std::make_unique<track::FramePyramid>(
+        track::FramePyramid::build(grey, depth, K_, options_.track));
+    pyramid_ms = msSince(t);
+  };
   const bool parallel = cv::getNumThreads() > 1;
   auto orbPass = [&] { orb_cur = s.extractor->detect(grey, depth); };
-  std::future<void> orb_done;
-  if (s.extractor && parallel) orb_done = std::async(std::launch::async, orbPass);
+  // Both chains below wait for it (the features need the keypoints, the other the pyramid).
+  std::shared_future<void> orb_done;
+  if (s.extractor && parallel) {
+    orb_done = std::async(std::launch::async, [&] {
+                 orbPass();
+                 buildPyramid();
+               }).share();
+  }
   auto t0 = Clock::now();
   if (s.segmenter) {
     s.segmenter->segment(in.bgr, depth, K_, s.seg_cur);
@@ -442,9 +457,8 @@ FrameResult System::track(const FrameInput& in) {
   motion::RelativeMotionHistory motion_history_cur;  // this pair's, for the next pair
   std::vector<motion::KeypointMatch> matches;
   std::optional<motion::PlaneAssociation> assoc;
-  std::unique_ptr<track::FramePyramid> pyramid;
   // Two independent chains after the segmentation: (features -> matching) and (association,
-  // pyramid). With more than one OpenCV thread the first runs on a second thread; each chain
+  // exposure). With more than one OpenCV thread the first runs on a second thread; each chain
   // reads only this frame's inputs and the reference, so the result does not depend on it.
   auto featureChain = [&] {
     if (!s.extractor) return;
@@ -476,14 +490,17 @@ FrameResult System::track(const FrameInput& in) {
                                       s.depth_ref);
       r.timings.association = msSince(t);
     }
+    if (orb_done.valid()) {
+      orb_done.get();  // the pyramid (built after the ORB pass); rethrows its exception
+    } else {
+      buildPyramid();
+    }
     t = Clock::now();
-    pyramid = std::make_unique<track::FramePyramid>(
-        track::FramePyramid::build(grey, depth, K_, options_.track));
     if (can_estimate) {
       r.exposure_gain = track::compensateExposure(s.pyramid_ref.get(), *pyramid,
                                                   prior_T.value_or(velocity_T), options_.track);
     }
-    r.timings.pyramid = msSince(t);
+    r.timings.pyramid = pyramid_ms + msSince(t);
   };
   if (s.extractor && parallel) {
     std::future<void> features_done = std::async(std::launch::async, featureChain);
