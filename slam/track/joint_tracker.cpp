@@ -28,11 +28,12 @@ struct EvidenceSums {
         seg_cnt(segments),
         sum_t(ratio_planes),
         sum_b(ratio_planes),
+        sum_d(ratio_planes),
         cnt_b(ratio_planes) {}
   void reset() {
     F_sum = F_w = E_sum = 0.0;
     E_n = 0;
-    for (std::vector<double>* v : {&seg_sum, &seg_cnt, &sum_t, &sum_b, &cnt_b}) {
+    for (std::vector<double>* v : {&seg_sum, &seg_cnt, &sum_t, &sum_b, &sum_d, &cnt_b}) {
       std::fill(v->begin(), v->end(), 0.0);
     }
   }
@@ -41,14 +42,17 @@ struct EvidenceSums {
     for (size_t k = 0; k < seg_sum.size(); ++k)
       seg_sum[k] += o.seg_sum[k], seg_cnt[k] += o.seg_cnt[k];
     for (size_t k = 0; k < sum_t.size(); ++k) {
-      sum_t[k] += o.sum_t[k], sum_b[k] += o.sum_b[k], cnt_b[k] += o.cnt_b[k];
+      sum_t[k] += o.sum_t[k], sum_b[k] += o.sum_b[k], sum_d[k] += o.sum_d[k],
+          cnt_b[k] += o.cnt_b[k];
     }
     return *this;
   }
   double F_sum = 0, F_w = 0, E_sum = 0;  // static-weighted R costs, evidence costs
   int E_n = 0;
   std::vector<double> seg_sum, seg_cnt;     // evidence per segment
-  std::vector<double> sum_t, sum_b, cnt_b;  // the ratio's two sides per plane
+  // The ratio's two sides per plane, the evidence of their per-pixel difference (how well the
+  // plane's pixels tell the two motions apart) and the pixels counted.
+  std::vector<double> sum_t, sum_b, sum_d, cnt_b;
 };
 
 std::string sizeText(const cv::Size& s) {
@@ -338,6 +342,7 @@ TrackResult trackOnce(const TrackInput& in, const TrackOptions& o, core::SE3& st
     }
   }
   const bool use_ratio = !body_T.empty();
+  const bool discrimination = use_ratio && o.ratio_min_discrimination > 0.0;
   const size_t PR = use_ratio ? static_cast<size_t>(P) : 0;
   // Per stripe, and their sum in stripe order (the alternation's evidence).
   std::vector<EvidenceSums> stripe_sums(static_cast<size_t>(kStripes),
@@ -348,6 +353,7 @@ TrackResult trackOnce(const TrackInput& in, const TrackOptions& o, core::SE3& st
   const std::vector<double>& seg_sum_t = sums.sum_t;
   const std::vector<double>& seg_sum_b = sums.sum_b;
   const std::vector<double>& seg_cnt_b = sums.cnt_b;
+  const std::vector<double>& seg_sum_d = sums.sum_d;
   core::SE3 T = start;
   std::vector<double>& gamma = res.gamma;
   double alpha_s = 1.0, Fhat = 0.0;
@@ -475,6 +481,10 @@ TrackResult trackOnce(const TrackInput& in, const TrackOptions& o, core::SE3& st
               st.sum_t[si] += same ? E : cauchyPair(useI ? aI : nan, useD ? bD : nan, c_e);
               st.sum_b[si] += cauchyPair(useI ? ab * px.evidence_I[q] : nan,
                                          useD ? bb * px.evidence_D[q] : nan, c_e);
+              if (discrimination) {
+                st.sum_d[si] += cauchyPair(useI ? (a - ab) * px.evidence_I[q] : nan,
+                                           useD ? (b - bb) * px.evidence_D[q] : nan, c_e);
+              }
               st.cnt_b[si] += 1.0;
             }
           }
@@ -574,7 +584,11 @@ TrackResult trackOnce(const TrackInput& in, const TrackOptions& o, core::SE3& st
             // is the keypoints' bias (real data: corners, unregistered depth) and is dropped.
             // (Only the disagreement log(1 + d^2 / chi2): agreement rewards and the plane's
             // history stay.)
-            if (!std::isnan(ratio) && !(ratio > 0.0)) rho_drop = rho_disagree[k];
+            // (Only where its pixels can tell the two motions apart: ratio_min_discrimination.)
+            const bool discriminates =
+                !discrimination || !(seg_cnt_b[k] > 0) ||
+                !(seg_sum_d[k] / seg_cnt_b[k] / Ehat < o.ratio_min_discrimination);
+            if (!std::isnan(ratio) && !(ratio > 0.0) && discriminates) rho_drop = rho_disagree[k];
             gp.linear[k] = lin + (i < P ? o.lambda_p * (rho_p[k] - rho_drop) : 0.0);
             if (o.temporal_decay > 0 && k < in.priors.carried_evidence.size() &&
                 std::isfinite(in.priors.carried_evidence[k])) {

@@ -61,6 +61,7 @@ namespace tessera::track {
   X(double, reliable_agreement_reward)        \
   X(double, reliable_plane_residual_weight)   \
   X(bool, ratio_gates_rho)                    \
+  X(double, ratio_min_discrimination)         \
   X(bool, initial_from_bodies)                \
   X(bool, initial_from_dense_bodies)          \
   X(int, initial_select_level)                \
@@ -172,6 +173,8 @@ void TrackOptions::validate() const {
   require(nonNegative(reliable_agreement_reward), "reliable_agreement_reward",
           "must be non-negative");
   require(nonNegative(reliable_plane_residual_weight), "reliable_plane_residual_weight",
+          "must be non-negative");
+  require(nonNegative(ratio_min_discrimination), "ratio_min_discrimination",
           "must be non-negative");
   require(initial_select_level >= 0, "initial_select_level", "must be >= 0");
   require(positive(initial_prior_gate), "initial_prior_gate", "must be positive");

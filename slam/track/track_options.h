@@ -229,6 +229,12 @@ struct TrackOptions {
   /// temporal_decay in docs/track.md ("Defaults since session 4"); using the ratio as the gamma
   /// step's data term instead of the kb test was measured there too and lost the boxes.
   bool ratio_gates_rho = true;
+  /// The check above only where the plane's pixels can tell the two motions apart: the mean
+  /// robust cost of the per-pixel difference of the residuals under xi_c and under T_b, in E^
+  /// units, must reach this. A box face sliding along itself (a stack's side seen by a robot
+  /// driving beside it) has the same residuals under both motions, so its pixels say nothing
+  /// and the keypoints, which do see the slide, keep G_p's disagreement. 0 = always check.
+  double ratio_min_discrimination = 0.0;
   // --- start of the solve ---------------------------------------------------------------------
   /// Start the coarse-to-fine solve at the candidate with the lowest robust cost on level
   /// `initial_select_level`, among TrackInput::initial and the measured body priors (with an

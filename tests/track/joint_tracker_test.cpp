@@ -481,6 +481,39 @@ TEST(JointTracker, RatioGateDropsAStaticBodysBiasedPriorButKeepsTheBox) {
   expectBoxDynamicRoomStatic(b, box);
 }
 
+// ratio_min_discrimination: the largest plane of the static room gets a body of its own whose
+// prior is 1 cm off (3 sigma with the covariance floor), either along the plane (its depth sees
+// the two motions alike, only its texture differs: discrimination 0.26 E^) or along its normal
+// (its depth refutes the prior: 0.88). The gate drops both claims; with the check at 0.3 it
+// keeps the one the pixels cannot judge and still drops the refuted one.
+TEST(JointTracker, RatioGateKeepsAClaimThePlanesPixelsCannotJudge) {
+  const testing::TrackCase& c = staticCase();
+  size_t big = 0;
+  for (size_t i = 0; i < c.seg.planes.size(); ++i) {
+    if (c.seg.planes[i].pixels > c.seg.planes[big].pixels) big = i;
+  }
+  const core::Vec3 n = c.seg.planes[big].normal;
+  const core::Vec3 along = n.unitOrthogonal();
+  auto gammaOfBig = [&](const core::Vec3& offset, double min_discrimination) {
+    TrackInput in = c.input();
+    in.priors = c.priors(0.0, 0.0, 0.001, 0.3);
+    in.odometry = c.pair.cameraMotion();
+    SegmentPriors::Body own = in.priors.bodies[0];
+    own.T = SE3(Eigen::Matrix3d::Identity(), 0.01 * offset) * c.pair.cameraMotion();
+    in.priors.bodies.push_back(own);
+    in.priors.body_of_plane[big] = static_cast<int>(in.priors.bodies.size()) - 1;
+    TrackOptions o = tuned();
+    o.ratio_min_discrimination = min_discrimination;
+    const TrackResult r = JointTracker(o).track(in);
+    EXPECT_TRUE(r.valid) << r.message;
+    return r.gamma[big];
+  };
+  EXPECT_GE(gammaOfBig(along, 0.0), 0.5);
+  EXPECT_GE(gammaOfBig(n, 0.0), 0.5);
+  EXPECT_LT(gammaOfBig(along, 0.3), 0.5);
+  EXPECT_GE(gammaOfBig(n, 0.3), 0.5);
+}
+
 TEST(JointTracker, NullOrMismatchedInputThrows) {
   const testing::TrackCase& c = staticCase();
   JointTracker tracker;
