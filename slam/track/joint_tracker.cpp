@@ -11,6 +11,7 @@
 #include "slam/track/dense_residuals.h"
 #include "slam/track/gamma_step.h"
 #include "slam/track/prior_terms.h"
+#include "slam/track/ratio_gate.h"
 
 namespace tessera::track {
 
@@ -49,7 +50,7 @@ struct EvidenceSums {
   }
   double F_sum = 0, F_w = 0, E_sum = 0;  // static-weighted R costs, evidence costs
   int E_n = 0;
-  std::vector<double> seg_sum, seg_cnt;     // evidence per segment
+  std::vector<double> seg_sum, seg_cnt;  // evidence per segment
   // The ratio's two sides per plane, the evidence of their per-pixel difference (how well the
   // plane's pixels tell the two motions apart) and the pixels counted.
   std::vector<double> sum_t, sum_b, sum_d, cnt_b;
@@ -342,7 +343,11 @@ TrackResult trackOnce(const TrackInput& in, const TrackOptions& o, core::SE3& st
     }
   }
   const bool use_ratio = !body_T.empty();
-  const bool discrimination = use_ratio && o.ratio_min_discrimination > 0.0;
+  // The discrimination check (ratio_min_discrimination) at the finest level only: on the
+  // coarser ones every plane's pixels are too few and too blurred to discriminate (0.13-0.3 E^
+  // on the rendered room of RatioGateDropsAStaticBodysBiasedPrior...), and judging them all by
+  // their bodies from the start lets a biased static body's G_p pull xi_c through the pyramid.
+  const bool discrimination_on = use_ratio && o.ratio_min_discrimination > 0.0;
   const size_t PR = use_ratio ? static_cast<size_t>(P) : 0;
   // Per stripe, and their sum in stripe order (the alternation's evidence).
   std::vector<EvidenceSums> stripe_sums(static_cast<size_t>(kStripes),
@@ -374,6 +379,7 @@ TrackResult trackOnce(const TrackInput& in, const TrackOptions& o, core::SE3& st
     core::Stopwatch level_clock;
     const PyramidLevel& Lp = prev.level(l);
     const PyramidLevel& Lc = cur.level(l);
+    const bool discrimination = discrimination_on && l == 0;
     const LevelPixels px = collectPixels(Lp, Lc, labels[static_cast<size_t>(l)], G, o);
     if (l == 0) finest_pixels = 0;
     if (px.size() < kMinLevelPixels) {
@@ -541,6 +547,8 @@ TrackResult trackOnce(const TrackInput& in, const TrackOptions& o, core::SE3& st
         std::vector<double> rho_p(static_cast<size_t>(P), 0.0);
         std::vector<double> rho_disagree(static_cast<size_t>(P), 0.0);  // log(1 + d^2 / chi2)
         std::vector<double> residual_w(static_cast<size_t>(P), 1.0);
+        std::vector<double> body_ratio(discrimination ? static_cast<size_t>(P) : 0,
+                                       std::numeric_limits<double>::quiet_NaN());
         for (const BodyTerm& b : bodies) {
           const core::Vec6 e = twistDifference(T, b.T);
           // Minus the agreement reward: a body that moves like the camera (within sqrt(chi2)
@@ -551,7 +559,21 @@ TrackResult trackOnce(const TrackInput& in, const TrackOptions& o, core::SE3& st
           if (b.measured && o.reliable_agreement_reward > 0) {
             rp -= o.reliable_agreement_reward * std::exp(-d2 / o.prior_chi2);
           }
+          // The body's own verdict on its motion prior, for planes whose pixels cannot judge
+          // it (ratio_min_discrimination): the ratio pooled over all of its planes' pixels.
+          double pooled = 0.0, pooled_n = 0.0;
+          if (discrimination) {
+            for (int i : b.planes) {
+              pooled += seg_sum_t[static_cast<size_t>(i)] - seg_sum_b[static_cast<size_t>(i)];
+              pooled_n += seg_cnt_b[static_cast<size_t>(i)];
+            }
+          }
           for (int i : b.planes) {
+            if (discrimination) {
+              body_ratio[static_cast<size_t>(i)] = pooled_n > 0
+                                                       ? pooled / pooled_n / Ehat
+                                                       : std::numeric_limits<double>::quiet_NaN();
+            }
             rho_p[static_cast<size_t>(i)] = rp;
             rho_disagree[static_cast<size_t>(i)] = std::log1p(d2 / o.prior_chi2);
             if (b.measured) residual_w[static_cast<size_t>(i)] = o.reliable_plane_residual_weight;
@@ -584,11 +606,15 @@ TrackResult trackOnce(const TrackInput& in, const TrackOptions& o, core::SE3& st
             // is the keypoints' bias (real data: corners, unregistered depth) and is dropped.
             // (Only the disagreement log(1 + d^2 / chi2): agreement rewards and the plane's
             // history stay.)
-            // (Only where its pixels can tell the two motions apart: ratio_min_discrimination.)
-            const bool discriminates =
-                !discrimination || !(seg_cnt_b[k] > 0) ||
-                !(seg_sum_d[k] / seg_cnt_b[k] / Ehat < o.ratio_min_discrimination);
-            if (!std::isnan(ratio) && !(ratio > 0.0) && discriminates) rho_drop = rho_disagree[k];
+            // Where the plane's pixels cannot tell the two motions apart, its body's pooled
+            // ratio judges instead (ratio_gate.h).
+            const double disc = discrimination && seg_cnt_b[k] > 0
+                                    ? seg_sum_d[k] / seg_cnt_b[k] / Ehat
+                                    : std::numeric_limits<double>::infinity();
+            if (!ratioGateKeepsClaim(ratio, disc, discrimination ? body_ratio[k] : 0.0,
+                                     discrimination ? o.ratio_min_discrimination : 0.0)) {
+              rho_drop = rho_disagree[k];
+            }
             gp.linear[k] = lin + (i < P ? o.lambda_p * (rho_p[k] - rho_drop) : 0.0);
             if (o.temporal_decay > 0 && k < in.priors.carried_evidence.size() &&
                 std::isfinite(in.priors.carried_evidence[k])) {

@@ -9,6 +9,7 @@
 #include "slam/core/error.h"
 #include "slam/render/look_at.h"
 #include "slam/track/dense_residuals.h"
+#include "slam/track/ratio_gate.h"
 #include "tests/track/track_scene.h"
 
 namespace tessera::track {
@@ -481,12 +482,28 @@ TEST(JointTracker, RatioGateDropsAStaticBodysBiasedPriorButKeepsTheBox) {
   expectBoxDynamicRoomStatic(b, box);
 }
 
-// ratio_min_discrimination: the largest plane of the static room gets a body of its own whose
-// prior is 1 cm off (3 sigma with the covariance floor), either along the plane (its depth sees
-// the two motions alike, only its texture differs: discrimination 0.26 E^) or along its normal
-// (its depth refutes the prior: 0.88). The gate drops both claims; with the check at 0.3 it
-// keeps the one the pixels cannot judge and still drops the refuted one.
-TEST(JointTracker, RatioGateKeepsAClaimThePlanesPixelsCannotJudge) {
+// ratioGateKeepsClaim (ratio_min_discrimination): a plane whose pixels discriminate judges
+// G_p's claim by its own ratio; one whose pixels cannot is judged by its body's pooled ratio,
+// which must be clear; no ratio leaves the claim unchecked; threshold 0 is the plain gate.
+TEST(RatioGate, APlaneThatCannotJudgeFollowsItsBodysClearVerdict) {
+  EXPECT_TRUE(ratioGateKeepsClaim(0.5, 1.0, -1.0, 0.3));    // discriminates, confirms
+  EXPECT_FALSE(ratioGateKeepsClaim(-0.5, 1.0, 2.0, 0.3));   // discriminates, refutes
+  EXPECT_TRUE(ratioGateKeepsClaim(-0.05, 0.2, 1.1, 0.3));   // a sliding side of a confirmed box
+  EXPECT_FALSE(ratioGateKeepsClaim(0.05, 0.2, 0.1, 0.3));   // chance > 0, the body is unclear
+  EXPECT_FALSE(ratioGateKeepsClaim(-0.05, 0.2, 0.3, 0.3));  // the body must exceed it
+  EXPECT_TRUE(ratioGateKeepsClaim(std::nan(""), 0.0, 0.0, 0.3));
+  EXPECT_TRUE(ratioGateKeepsClaim(0.05, 0.2, -1.0, 0.0));  // off: the plane's own sign
+  EXPECT_FALSE(ratioGateKeepsClaim(-0.05, 0.2, 1.1, 0.0));
+}
+
+// The discrimination on the rendered room: the largest plane gets a body of its own whose prior
+// is 1 cm off (3 sigma with the covariance floor), along the plane (its depth sees the two
+// motions alike, only its texture differs: discrimination 0.26 E^, below 0.3) or along its
+// normal (its depth refutes the prior: 0.88). Neither claim survives, with the check or without:
+// the refuted one by the plane's pixels, the other by its body, which has no confirming plane.
+// The big box, whose body's prior its pixels confirm (ratio 1.37), stays dynamic under the check
+// (BigMovingBoxWithPriors, default options).
+TEST(JointTracker, RatioGateWithDiscriminationKeepsTheRoomStatic) {
   const testing::TrackCase& c = staticCase();
   size_t big = 0;
   for (size_t i = 0; i < c.seg.planes.size(); ++i) {
@@ -494,7 +511,7 @@ TEST(JointTracker, RatioGateKeepsAClaimThePlanesPixelsCannotJudge) {
   }
   const core::Vec3 n = c.seg.planes[big].normal;
   const core::Vec3 along = n.unitOrthogonal();
-  auto gammaOfBig = [&](const core::Vec3& offset, double min_discrimination) {
+  auto solve = [&](const core::Vec3& offset, double min_discrimination) {
     TrackInput in = c.input();
     in.priors = c.priors(0.0, 0.0, 0.001, 0.3);
     in.odometry = c.pair.cameraMotion();
@@ -506,12 +523,15 @@ TEST(JointTracker, RatioGateKeepsAClaimThePlanesPixelsCannotJudge) {
     o.ratio_min_discrimination = min_discrimination;
     const TrackResult r = JointTracker(o).track(in);
     EXPECT_TRUE(r.valid) << r.message;
-    return r.gamma[big];
+    return r;
   };
-  EXPECT_GE(gammaOfBig(along, 0.0), 0.5);
-  EXPECT_GE(gammaOfBig(n, 0.0), 0.5);
-  EXPECT_LT(gammaOfBig(along, 0.3), 0.5);
-  EXPECT_GE(gammaOfBig(n, 0.3), 0.5);
+  for (const core::Vec3& offset : {along, n}) {
+    for (double t : {0.0, 0.3}) {
+      const TrackResult r = solve(offset, t);
+      EXPECT_GE(r.gamma[big], 0.5) << "threshold " << t << "\n" << report(c, r);
+      EXPECT_GT(r.static_share, 0.97) << report(c, r);
+    }
+  }
 }
 
 TEST(JointTracker, NullOrMismatchedInputThrows) {
