@@ -6,10 +6,11 @@
 // units: > 0 when T_b explains them better). That check is only as good as the pixels' power
 // to tell the two motions apart (`discrimination`: the mean robust cost of the per-pixel
 // difference of the two residuals): a box side sliding along itself has the same depth under
-// both motions and little texture, so its ratio is noise around 0, and on the real kitchen a
-// quarter of the static planes whose biased keypoint bodies disagree have a ratio just above 0
-// by chance. Such a plane is judged by its body instead: the ratio pooled over all of the
-// body's planes' pixels (`body_ratio`), which must then favour T_b clearly (> threshold).
+// both motions and little texture, so its ratio is noise around 0, and on the real kitchen 40 %
+// of the static planes whose biased keypoint bodies disagree have a ratio above 0, mostly just
+// above, by chance. Such a plane is judged by its body instead: the ratio pooled over all of
+// the body's planes' pixels (`body_ratio`), which must then favour T_b clearly (> threshold).
+// The tracker applies it at the finest level only (docs/track.md "Session 22").
 #include <cmath>
 
 namespace tessera::track {

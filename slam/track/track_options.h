@@ -229,16 +229,17 @@ struct TrackOptions {
   /// temporal_decay in docs/track.md ("Defaults since session 4"); using the ratio as the gamma
   /// step's data term instead of the kb test was measured there too and lost the boxes.
   bool ratio_gates_rho = true;
-  /// The check above only where the plane's pixels can tell the two motions apart: the mean
-  /// robust cost of the per-pixel difference of the residuals under xi_c and under T_b, in E^
-  /// units, must reach this; a plane below it is judged by its body's ratio pooled over all of
-  /// the body's planes, which must exceed this (track/ratio_gate.h). A box side sliding along
-  /// itself (overtake: 0.26) then keeps the verdict its back faces confirm (1.1-1.3), and a
-  /// real static plane whose ratio sits just above 0 by chance no longer keeps its biased
-  /// keypoint body's claim. 0 = the plane's own ratio alone (before session 22). 0.3 against
-  /// 0 (docs/track.md "Session 22"): 7-Scenes kitchen `ours` 6 of 7 windows better (300-599
-  /// 5.11 -> 3.87 cm), static share +0.03-0.10, augmented gm 0.93, renders gm 1.02 (long-loop
-  /// 0.75 -> 1.44); 0.2 / 0.4 measured.
+  /// At the finest level, the check above only where the plane's pixels can tell the two
+  /// motions apart: the mean robust cost of the per-pixel difference of the residuals under
+  /// xi_c and under T_b, in E^ units, must reach this; a plane below it is judged by its body's
+  /// ratio pooled over all of the body's planes, which must exceed this (track/ratio_gate.h).
+  /// A box side sliding along itself (overtake: 0.26) then keeps the verdict its back faces
+  /// confirm (1.1-1.2), and a real static plane whose ratio sits just above 0 by chance no
+  /// longer keeps its biased keypoint body's claim. 0 = the plane's own ratio alone (before
+  /// session 22). 0.3 against 0 (docs/track.md "Session 22"): `ours` on the 7-Scenes kitchen
+  /// better on 5 of 7 windows (300-599 5.11 -> 3.72 cm; 700-999 4.91 -> 5.16), static share
+  /// +0.03-0.07, augmented gm 0.97, renders gm 1.02 (overtake seed 2 5.38 -> 4.44, long-loop
+  /// 0.75 -> 1.41); 0.2 / 0.4 measured.
   double ratio_min_discrimination = 0.3;
   // --- start of the solve ---------------------------------------------------------------------
   /// Start the coarse-to-fine solve at the candidate with the lowest robust cost on level
