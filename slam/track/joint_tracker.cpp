@@ -607,13 +607,15 @@ TrackResult trackOnce(const TrackInput& in, const TrackOptions& o, core::SE3& st
             // (Only the disagreement log(1 + d^2 / chi2): agreement rewards and the plane's
             // history stay.)
             // Where the plane's pixels cannot tell the two motions apart, its body's pooled
-            // ratio judges instead (ratio_gate.h).
-            const double disc = discrimination && seg_cnt_b[k] > 0
-                                    ? seg_sum_d[k] / seg_cnt_b[k] / Ehat
-                                    : std::numeric_limits<double>::infinity();
-            if (!ratioGateKeepsClaim(ratio, disc, discrimination ? body_ratio[k] : 0.0,
-                                     discrimination ? o.ratio_min_discrimination : 0.0)) {
-              rho_drop = rho_disagree[k];
+            // ratio judges instead (ratio_gate.h; the sums exist for planes only).
+            if (i < P) {
+              const double disc = discrimination && seg_cnt_b[k] > 0
+                                      ? seg_sum_d[k] / seg_cnt_b[k] / Ehat
+                                      : std::numeric_limits<double>::infinity();
+              if (!ratioGateKeepsClaim(ratio, disc, discrimination ? body_ratio[k] : 0.0,
+                                       discrimination ? o.ratio_min_discrimination : 0.0)) {
+                rho_drop = rho_disagree[k];
+              }
             }
             gp.linear[k] = lin + (i < P ? o.lambda_p * (rho_p[k] - rho_drop) : 0.0);
             if (o.temporal_decay > 0 && k < in.priors.carried_evidence.size() &&
