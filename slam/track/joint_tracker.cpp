@@ -542,6 +542,13 @@ TrackResult trackOnce(const TrackInput& in, const TrackOptions& o, core::SE3& st
         return seg_cnt_b[k] > 0 ? (seg_sum_t[k] - seg_sum_b[k]) / seg_cnt_b[k] / Ehat
                                 : std::numeric_limits<double>::quiet_NaN();
       };
+      // How far apart the two motions put the plane's pixels, in the same units (summed only
+      // where the discrimination check runs).
+      auto planeDiscrimination = [&](int i) {
+        const size_t k = static_cast<size_t>(i);
+        return seg_cnt_b[k] > 0 ? seg_sum_d[k] / seg_cnt_b[k] / Ehat
+                                : std::numeric_limits<double>::quiet_NaN();
+      };
       if (G) {
         // Linear coefficient per segment, in units of E^ per pixel share.
         std::vector<double> rho_p(static_cast<size_t>(P), 0.0);
@@ -609,11 +616,9 @@ TrackResult trackOnce(const TrackInput& in, const TrackOptions& o, core::SE3& st
             // Where the plane's pixels cannot tell the two motions apart, its body's pooled
             // ratio judges instead (ratio_gate.h; the sums exist for planes only).
             if (i < P) {
-              const double disc = discrimination && seg_cnt_b[k] > 0
-                                      ? seg_sum_d[k] / seg_cnt_b[k] / Ehat
-                                      : std::numeric_limits<double>::infinity();
-              if (!ratioGateKeepsClaim(ratio, disc, discrimination ? body_ratio[k] : 0.0,
-                                       discrimination ? o.ratio_min_discrimination : 0.0)) {
+              const double t = discrimination ? o.ratio_min_discrimination : 0.0;
+              if (!ratioGateKeepsClaim(ratio, t > 0 ? planeDiscrimination(i) : 0.0,
+                                       t > 0 ? body_ratio[k] : 0.0, t)) {
                 rho_drop = rho_disagree[k];
               }
             }
