@@ -529,6 +529,9 @@ FrameResult System::track(const FrameInput& in) {
                                       options_.multimotion, prior_T, &dense, &s.motion_history_ref);
       motion_history_cur = std::move(mm.history);
       if (options_.multimotion.plane.dense_previous_start) dense_cur = denseMotions(mm);
+      // Each plane's own dense motion: the ratio gate's margin (TrackOptions::
+      // ratio_margin_quantile) measures the static planes' chance ratios with it.
+      if (options_.track.ratio_margin_quantile > 0) priors.plane_motions = denseMotions(mm);
       r.timings.multimotion = msSince(t0);
       body_of_plane = mm.body_of_plane;
       priors.body_of_plane = mm.body_of_plane;

@@ -24,17 +24,21 @@ constexpr int kMinLevelPixels = 60;
 
 // One stripe's share of the per-pixel robust costs of an alternation (JointTracker::track).
 struct EvidenceSums {
-  EvidenceSums(size_t segments, size_t ratio_planes)
+  EvidenceSums(size_t segments, size_t ratio_planes, size_t own_planes)
       : seg_sum(segments),
         seg_cnt(segments),
         sum_t(ratio_planes),
         sum_b(ratio_planes),
         sum_d(ratio_planes),
-        cnt_b(ratio_planes) {}
+        cnt_b(ratio_planes),
+        own_t(own_planes),
+        own_o(own_planes),
+        own_n(own_planes) {}
   void reset() {
     F_sum = F_w = E_sum = 0.0;
     E_n = 0;
-    for (std::vector<double>* v : {&seg_sum, &seg_cnt, &sum_t, &sum_b, &sum_d, &cnt_b}) {
+    for (std::vector<double>* v :
+         {&seg_sum, &seg_cnt, &sum_t, &sum_b, &sum_d, &cnt_b, &own_t, &own_o, &own_n}) {
       std::fill(v->begin(), v->end(), 0.0);
     }
   }
@@ -46,6 +50,9 @@ struct EvidenceSums {
       sum_t[k] += o.sum_t[k], sum_b[k] += o.sum_b[k], sum_d[k] += o.sum_d[k],
           cnt_b[k] += o.cnt_b[k];
     }
+    for (size_t k = 0; k < own_t.size(); ++k) {
+      own_t[k] += o.own_t[k], own_o[k] += o.own_o[k], own_n[k] += o.own_n[k];
+    }
     return *this;
   }
   double F_sum = 0, F_w = 0, E_sum = 0;  // static-weighted R costs, evidence costs
@@ -54,6 +61,9 @@ struct EvidenceSums {
   // The ratio's two sides per plane, the evidence of their per-pixel difference (how well the
   // plane's pixels tell the two motions apart) and the pixels counted.
   std::vector<double> sum_t, sum_b, sum_d, cnt_b;
+  // Each plane's residual cost under xi_c and under its own dense motion, and the pixels
+  // counted (the ratio gate's margin, TrackOptions::ratio_margin_quantile).
+  std::vector<double> own_t, own_o, own_n;
 };
 
 std::string sizeText(const cv::Size& s) {
@@ -114,6 +124,17 @@ void validateInput(const TrackInput& in, const TrackOptions& o) {
         (p.history_d2.size() != s.planes.size() || p.history_frames.size() != s.planes.size())) {
       throw core::ParameterError("JointTracker::track: priors.history_d2 / history_frames need " +
                                  std::to_string(s.planes.size()) + " entries (one per plane)");
+    }
+    if (!p.plane_motions.empty() && p.plane_motions.size() != s.planes.size()) {
+      throw core::ParameterError("JointTracker::track: priors.plane_motions has " +
+                                 std::to_string(p.plane_motions.size()) + " entries for " +
+                                 std::to_string(s.planes.size()) + " planes");
+    }
+    for (const auto& m : p.plane_motions) {
+      if (m && !m->isValid(1e-4)) {
+        throw core::ParameterError(
+            "JointTracker::track: priors.plane_motions holds a non-rigid or non-finite motion");
+      }
     }
     for (const auto& b : p.bodies) {
       if (!b.T.isValid(1e-4)) {
@@ -349,10 +370,21 @@ TrackResult trackOnce(const TrackInput& in, const TrackOptions& o, core::SE3& st
   // their bodies from the start lets a biased static body's G_p pull xi_c through the pyramid.
   const bool discrimination_on = use_ratio && o.ratio_min_discrimination > 0.0;
   const size_t PR = use_ratio ? static_cast<size_t>(P) : 0;
+  // The margin of the discrimination check (ratio_margin_quantile) from the planes' own dense
+  // motions, at the finest level.
+  std::vector<std::optional<core::SE3>> own_T;
+  if (discrimination_on && o.ratio_margin_quantile > 0.0) {
+    for (int i = 0; i < P && i < static_cast<int>(in.priors.plane_motions.size()); ++i) {
+      if (!in.priors.plane_motions[static_cast<size_t>(i)]) continue;
+      if (own_T.empty()) own_T.assign(static_cast<size_t>(nseg), std::nullopt);
+      own_T[static_cast<size_t>(i)] = in.priors.plane_motions[static_cast<size_t>(i)];
+    }
+  }
+  const size_t PO = own_T.empty() ? 0 : static_cast<size_t>(P);
   // Per stripe, and their sum in stripe order (the alternation's evidence).
   std::vector<EvidenceSums> stripe_sums(static_cast<size_t>(kStripes),
-                                        EvidenceSums(static_cast<size_t>(nseg), PR));
-  EvidenceSums sums(static_cast<size_t>(nseg), PR);
+                                        EvidenceSums(static_cast<size_t>(nseg), PR, PO));
+  EvidenceSums sums(static_cast<size_t>(nseg), PR, PO);
   const std::vector<double>& seg_sum = sums.seg_sum;
   const std::vector<double>& seg_cnt = sums.seg_cnt;
   const std::vector<double>& seg_sum_t = sums.sum_t;
@@ -380,6 +412,7 @@ TrackResult trackOnce(const TrackInput& in, const TrackOptions& o, core::SE3& st
     const PyramidLevel& Lp = prev.level(l);
     const PyramidLevel& Lc = cur.level(l);
     const bool discrimination = discrimination_on && l == 0;
+    const bool own_margin = PO > 0 && l == 0;
     const LevelPixels px = collectPixels(Lp, Lc, labels[static_cast<size_t>(l)], G, o);
     if (l == 0) finest_pixels = 0;
     if (px.size() < kMinLevelPixels) {
@@ -401,6 +434,8 @@ TrackResult trackOnce(const TrackInput& in, const TrackOptions& o, core::SE3& st
     // during the level; only the Cauchy scale does).
     Residuals body_res;
     if (use_ratio) computeSegmentResiduals(px, Lp, body_T, o, body_res);
+    Residuals own_res;
+    if (own_margin) computeSegmentResiduals(px, Lp, own_T, o, own_res);
     // Residuals of the last Gauss-Newton pass are reused when its update was negligible (the
     // pass already warped every pixel at that estimate).
     bool residuals_current = false;
@@ -473,25 +508,39 @@ TrackResult trackOnce(const TrackInput& in, const TrackOptions& o, core::SE3& st
             st.seg_sum[static_cast<size_t>(sgi)] += E;
             st.seg_cnt[static_cast<size_t>(sgi)] += 1.0;
           }
+          // The pixel's evidence under xi_c and under another motion of its plane (residuals
+          // ao, bo there), on the residual types that exist under both, so that a residual
+          // existing under one warp only (out of view, occlusion) does not decide. False when
+          // no type does.
+          const float nan = std::numeric_limits<float>::quiet_NaN();
+          bool useI = false, useD = false;
+          auto underBoth = [&](float ao, float bo, double& cost_t, double& cost_o) {
+            useI = !std::isnan(a) && !std::isnan(ao);
+            useD = !std::isnan(b) && !std::isnan(bo);
+            if (!useI && !useD) return false;
+            // (Most pixels use both types under both motions: E is then the xi_c side.)
+            const bool same = useI == !std::isnan(a) && useD == !std::isnan(b);
+            cost_t += same ? E : cauchyPair(useI ? aI : nan, useD ? bD : nan, c_e);
+            cost_o += cauchyPair(useI ? ao * px.evidence_I[q] : nan,
+                                 useD ? bo * px.evidence_D[q] : nan, c_e);
+            return true;
+          };
           if (use_ratio && sgi >= 0 && sgi < P) {
-            // Both motions on the same residual types of the same pixel, so that a residual
-            // existing under one warp only (out of view, occlusion) does not decide.
+            const size_t si = static_cast<size_t>(sgi);
             const float ab = body_res.photometric[q], bb = body_res.geometric[q];
-            const bool useI = !std::isnan(a) && !std::isnan(ab);
-            const bool useD = !std::isnan(b) && !std::isnan(bb);
-            if (useI || useD) {
-              const size_t si = static_cast<size_t>(sgi);
-              const float nan = std::numeric_limits<float>::quiet_NaN();
-              // (Most pixels use both types under both motions: E is then the xi_c side.)
-              const bool same = useI == !std::isnan(a) && useD == !std::isnan(b);
-              st.sum_t[si] += same ? E : cauchyPair(useI ? aI : nan, useD ? bD : nan, c_e);
-              st.sum_b[si] += cauchyPair(useI ? ab * px.evidence_I[q] : nan,
-                                         useD ? bb * px.evidence_D[q] : nan, c_e);
+            if (underBoth(ab, bb, st.sum_t[si], st.sum_b[si])) {
               if (discrimination) {
                 st.sum_d[si] += cauchyPair(useI ? (a - ab) * px.evidence_I[q] : nan,
                                            useD ? (b - bb) * px.evidence_D[q] : nan, c_e);
               }
               st.cnt_b[si] += 1.0;
+            }
+          }
+          if (own_margin && sgi >= 0 && sgi < P) {
+            const size_t si = static_cast<size_t>(sgi);
+            if (underBoth(own_res.photometric[q], own_res.geometric[q], st.own_t[si],
+                          st.own_o[si])) {
+              st.own_n[si] += 1.0;
             }
           }
         }
@@ -549,6 +598,19 @@ TrackResult trackOnce(const TrackInput& in, const TrackOptions& o, core::SE3& st
         return seg_cnt_b[k] > 0 ? seg_sum_d[k] / seg_cnt_b[k] / Ehat
                                 : std::numeric_limits<double>::quiet_NaN();
       };
+      // The discrimination check's margin: how much better than xi_c the frame's static planes
+      // are explained by their own dense motions, a pixel-weighted quantile over the planes
+      // labelled static so far (ratio_gate.h says why). 0 without own motions.
+      double ratio_margin = 0.0;
+      if (own_margin) {
+        std::vector<std::pair<double, double>> own;  // (own-motion ratio, pixels)
+        for (int i = 0; i < P; ++i) {
+          const size_t k = static_cast<size_t>(i);
+          if (sums.own_n[k] <= 0 || gamma[k] < o.static_threshold) continue;
+          own.push_back({(sums.own_t[k] - sums.own_o[k]) / sums.own_n[k] / Ehat, sums.own_n[k]});
+        }
+        ratio_margin = ownMotionMargin(std::move(own), o.ratio_margin_quantile);
+      }
       if (G) {
         // Linear coefficient per segment, in units of E^ per pixel share.
         std::vector<double> rho_p(static_cast<size_t>(P), 0.0);
@@ -618,7 +680,8 @@ TrackResult trackOnce(const TrackInput& in, const TrackOptions& o, core::SE3& st
             if (i < P) {
               const double t = discrimination ? o.ratio_min_discrimination : 0.0;
               if (!ratioGateKeepsClaim(ratio, t > 0 ? planeDiscrimination(i) : 0.0,
-                                       t > 0 ? body_ratio[k] : 0.0, t)) {
+                                       t > 0 ? body_ratio[k] : 0.0, t,
+                                       discrimination ? ratio_margin : 0.0)) {
                 rho_drop = rho_disagree[k];
               }
             }

@@ -57,6 +57,10 @@ struct SegmentPriors {
   /// frame with, NaN = none. Empty = none. Added x TrackOptions::temporal_decay to this frame's
   /// evidence (a decaying sum of per-frame log-odds).
   std::vector<double> carried_evidence;
+  /// Per plane: its own dense motion T_prev_cur from stage 3 (motion::PlaneObservation::dense,
+  /// the plane's pixels alone), nullopt = none. Empty = none; else one entry per plane. Only the
+  /// ratio gate's margin (TrackOptions::ratio_margin_quantile) reads it.
+  std::vector<std::optional<core::SE3>> plane_motions;
 };
 
 struct TrackInput {

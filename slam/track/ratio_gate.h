@@ -10,19 +10,48 @@
 // of the static planes whose biased keypoint bodies disagree have a ratio above 0, mostly just
 // above, by chance. Such a plane is judged by its body instead: the ratio pooled over all of
 // the body's planes' pixels (`body_ratio`), which must then favour T_b clearly (> threshold).
-// The tracker applies it at the finest level only (docs/track.md "Session 22").
+// A plane that can judge keeps the claim only when its ratio exceeds `margin`: on real data no
+// single motion is the truth for every surface (depth distortion, unregistered depth), so a
+// static plane's pixels prefer some other motion than xi_c by a little, and a biased keypoint
+// body can sit there by chance. How much is measured in the frame itself (ownMotionMargin): the
+// static planes' own dense motions (stage 3) against xi_c on their pixels, 0.06 E^ at the median
+// on the 7-Scenes kitchen, <= 0.01 on the renders; a moving box's body explains its confirming
+// faces by ~1 E^. The tracker applies the check and the margin at the finest level only
+// (docs/track.md "Session 22", "Session 23").
+#include <algorithm>
 #include <cmath>
+#include <utility>
+#include <vector>
 
 namespace tessera::track {
 
 /// True when G_p's disagreement stays on the plane. NaN ratio (no body prior or no residual
 /// under one of the motions): the claim stands unchecked. threshold <= 0: the plane's own ratio
-/// alone decides (ratio > 0), as before the discrimination check.
+/// alone decides (ratio > margin; the tracker passes margin 0 then, the gate before session 22).
 inline bool ratioGateKeepsClaim(double ratio, double discrimination, double body_ratio,
-                                double threshold) {
+                                double threshold, double margin = 0.0) {
   if (std::isnan(ratio)) return true;
   if (threshold > 0.0 && discrimination < threshold) return body_ratio > threshold;
-  return ratio > 0.0;
+  return ratio > margin;
+}
+
+/// The margin above: the pixel-weighted `quantile` (in [0, 1]) of `samples`, the own-motion
+/// ratios (value, pixels) of the planes labelled static, floored at 0 (an own motion explains its
+/// plane at least as well as xi_c up to noise). 0 without samples; NaN values are left out.
+inline double ownMotionMargin(std::vector<std::pair<double, double>> samples, double quantile) {
+  samples.erase(
+      std::remove_if(samples.begin(), samples.end(),
+                     [](const auto& s) { return std::isnan(s.first) || !(s.second > 0); }),
+      samples.end());
+  std::sort(samples.begin(), samples.end());
+  double total = 0.0;
+  for (const auto& s : samples) total += s.second;
+  double acc = 0.0;
+  for (const auto& [value, pixels] : samples) {
+    acc += pixels;
+    if (acc >= quantile * total) return std::max(0.0, value);
+  }
+  return 0.0;
 }
 
 }  // namespace tessera::track

@@ -74,6 +74,7 @@ namespace tessera::track {
   X(double, temporal_clamp)                   \
   X(bool, temporal_static_only)               \
   X(double, superpixel_kb)                    \
+  X(double, ratio_margin_quantile)            \
   X(double, history_weight)                   \
   X(double, history_chi2)                     \
   X(double, history_reward)                   \
@@ -176,6 +177,8 @@ void TrackOptions::validate() const {
           "must be non-negative");
   require(nonNegative(ratio_min_discrimination), "ratio_min_discrimination",
           "must be non-negative");
+  require(ratio_margin_quantile >= 0.0 && ratio_margin_quantile <= 1.0, "ratio_margin_quantile",
+          "must be in [0, 1] (0: off)");
   require(initial_select_level >= 0, "initial_select_level", "must be >= 0");
   require(positive(initial_prior_gate), "initial_prior_gate", "must be positive");
   require(restart_static_share >= 0.0 && restart_static_share <= 1.0, "restart_static_share",

@@ -241,6 +241,19 @@ struct TrackOptions {
   /// +0.03-0.07, augmented gm 0.97, renders gm 1.02 (overtake seed 2 5.38 -> 4.44, long-loop
   /// 0.75 -> 1.41); 0.2 / 0.4 measured.
   double ratio_min_discrimination = 0.3;
+  /// The margin of that check: a plane that can judge keeps G_p's claim only when its ratio
+  /// exceeds this pixel-weighted quantile of the own-motion ratios of the planes labelled static
+  /// (each plane's own dense motion from stage 3, SegmentPriors::plane_motions, against xi_c on
+  /// its pixels, E^ units; floored at 0; track/ratio_gate.h). On real data no single motion fits
+  /// every static surface (7-Scenes kitchen: own-motion ratio 0.06 median, 0.26 at 90 %), and a
+  /// biased keypoint body explains a static plane better than xi_c by as much by chance; on the
+  /// renders the margin is ~0 (static planes <= 0.01 at the median). 0.75 against off (docs/
+  /// track.md "Session 23"): augmented kitchen gm 0.872 (seed 1 4.88 -> 4.00, seed 2 7.67 ->
+  /// 7.07, control 6.51 -> 5.71 cm), real static share +0.01-0.07, `ours` on the kitchen windows
+  /// gm 0.98 (300-599 3.72 -> 5.03, 600-899 4.22 -> 3.62), renders unchanged but overtake seed
+  /// 2 4.44 -> 4.57. A fixed margin of 0.1 helped the real windows more (gm 0.93) but lost
+  /// long-loop's slow stacks on three seeds (1.41 -> 1.87, 2.49 -> 3.56, 1.68 -> 3.31). 0 = off.
+  double ratio_margin_quantile = 0.75;
   // --- start of the solve ---------------------------------------------------------------------
   /// Start the coarse-to-fine solve at the candidate with the lowest robust cost on level
   /// `initial_select_level`, among TrackInput::initial and the measured body priors (with an

@@ -10,6 +10,7 @@
 #include "slam/render/look_at.h"
 #include "slam/track/dense_residuals.h"
 #include "slam/track/ratio_gate.h"
+#include "slam/track/segment_motion.h"
 #include "tests/track/track_scene.h"
 
 namespace tessera::track {
@@ -494,6 +495,30 @@ TEST(RatioGate, APlaneThatCannotJudgeFollowsItsBodysClearVerdict) {
   EXPECT_TRUE(ratioGateKeepsClaim(std::nan(""), 0.0, 0.0, 0.3));
   EXPECT_TRUE(ratioGateKeepsClaim(0.05, 0.2, -1.0, 0.0));  // off: the plane's own sign
   EXPECT_FALSE(ratioGateKeepsClaim(-0.05, 0.2, 1.1, 0.0));
+  // The margin (ratio_margin_quantile): a judging plane's ratio must exceed it; a plane that
+  // cannot judge is still judged by its body.
+  EXPECT_FALSE(ratioGateKeepsClaim(0.05, 1.0, 2.0, 0.3, 0.06));  // within the frame's chance
+  EXPECT_TRUE(ratioGateKeepsClaim(0.5, 1.0, -1.0, 0.3, 0.06));
+  EXPECT_TRUE(ratioGateKeepsClaim(-0.05, 0.2, 1.1, 0.3, 0.5));
+  EXPECT_TRUE(ratioGateKeepsClaim(std::nan(""), 1.0, 0.0, 0.3, 0.5));
+}
+
+// ownMotionMargin: the pixel-weighted quantile of the static planes' own-motion ratios, never
+// below 0, 0 without samples; NaN values and empty planes do not count.
+TEST(RatioGate, TheMarginIsAPixelWeightedQuantileOfTheStaticPlanesOwnRatios) {
+  EXPECT_EQ(ownMotionMargin({}, 0.5), 0.0);
+  EXPECT_EQ(ownMotionMargin({{-0.02, 100.0}, {-0.01, 50.0}}, 0.5), 0.0);
+  const std::vector<std::pair<double, double>> s = {{0.3, 300.0}, {0.1, 100.0}, {0.2, 100.0}};
+  EXPECT_EQ(ownMotionMargin(s, 0.0), 0.1);
+  EXPECT_EQ(ownMotionMargin(s, 0.2), 0.1);  // 100 of 500 px at or below 0.1
+  EXPECT_EQ(ownMotionMargin(s, 0.3), 0.2);
+  EXPECT_EQ(ownMotionMargin(s, 0.5), 0.3);  // the large plane decides, not the plane count
+  EXPECT_EQ(ownMotionMargin(s, 1.0), 0.3);
+  std::vector<std::pair<double, double>> with_nan = s;
+  with_nan.push_back({std::nan(""), 1000.0});
+  with_nan.push_back({5.0, 0.0});
+  EXPECT_EQ(ownMotionMargin(with_nan, 0.5), 0.3);
+  EXPECT_EQ(ownMotionMargin(with_nan, 1.0), 0.3);
 }
 
 // The discrimination on the rendered room: the largest plane gets a body of its own whose prior
@@ -534,6 +559,47 @@ TEST(JointTracker, RatioGateWithDiscriminationKeepsTheRoomStatic) {
   }
 }
 
+// Every plane's own dense motion on the pair (the system's stage 3 does the same), from `start`.
+std::vector<std::optional<SE3>> planeMotions(const testing::TrackCase& c, const SE3& start) {
+  const int P = static_cast<int>(c.seg.planes.size());
+  const std::vector<SegmentMotion> m =
+      estimateSegmentMotions(c.prev, c.cur, c.seg.segment_labels, P,
+                             std::vector<SE3>(static_cast<size_t>(P), start), TrackOptions{});
+  std::vector<std::optional<SE3>> out(static_cast<size_t>(P));
+  for (int i = 0; i < P; ++i) {
+    if (m[static_cast<size_t>(i)].valid) out[static_cast<size_t>(i)] = m[static_cast<size_t>(i)].T;
+  }
+  return out;
+}
+
+// The margin measured from the planes' own motions on the renders: the room's own motions are
+// xi_c's up to noise, so the margin is ~0 and changes nothing. The big box (its body's prior
+// confirmed by its faces at 1.37) stays dynamic and the room static, with the biased static body
+// of RatioGateDropsAStaticBodysBiasedPrior too.
+TEST(JointTracker, RatioMarginFromOwnMotionsKeepsTheBoxAndTheRoom) {
+  TrackOptions o = tuned();
+  o.ratio_margin_quantile = 0.5;
+  const testing::TrackCase& b = bigBoxCase();
+  TrackInput bin = inputWithTruePrior(b);
+  bin.priors.plane_motions = planeMotions(b, b.pair.cameraMotion());
+  const TrackResult box = JointTracker(o).track(bin);
+  ASSERT_TRUE(box.valid) << box.message;
+  expectBoxDynamicRoomStatic(b, box);
+  o.ratio_margin_quantile = 0.0;
+  const TrackResult off = JointTracker(o).track(bin);
+  EXPECT_TRUE(off.T_prev_cur.matrix() == box.T_prev_cur.matrix());
+
+  const testing::TrackCase& c = staticCase();
+  TrackInput in = c.input();
+  in.priors = c.priors(0.02, 0.3, 0.005, 0.3);
+  in.odometry = c.pair.cameraMotion();
+  in.priors.plane_motions = planeMotions(c, c.pair.cameraMotion());
+  o.ratio_margin_quantile = 0.5;
+  const TrackResult room = JointTracker(o).track(in);
+  ASSERT_TRUE(room.valid) << room.message;
+  EXPECT_GT(room.static_share, 0.97) << report(c, room);
+}
+
 TEST(JointTracker, NullOrMismatchedInputThrows) {
   const testing::TrackCase& c = staticCase();
   JointTracker tracker;
@@ -563,6 +629,14 @@ TEST(JointTracker, NullOrMismatchedInputThrows) {
   in = c.input();
   in.priors.history_d2.assign(c.seg.planes.size() + 1, 0.0);
   in.priors.history_frames.assign(c.seg.planes.size() + 1, 1);
+  EXPECT_THROW(tracker.track(in), core::ParameterError);
+  in = c.input();
+  in.priors.plane_motions.assign(c.seg.planes.size() - 1, SE3());
+  EXPECT_THROW(tracker.track(in), core::ParameterError);
+  in = c.input();
+  in.priors.plane_motions.assign(c.seg.planes.size(), std::nullopt);
+  in.priors.plane_motions[0] =
+      SE3(2.0 * core::Mat3::Identity(), core::Vec3::Zero());  // no rotation
   EXPECT_THROW(tracker.track(in), core::ParameterError);
 }
 

@@ -112,7 +112,9 @@ TEST(TrackOptions, ValidateNamesTheField) {
                    +[](TrackOptions& t) { t.restart_static_share = 1.5; },
                    +[](TrackOptions& t) { t.restart_min_static_share = -0.1; },
                    +[](TrackOptions& t) { t.restart_gate = 0.0; },
-                   +[](TrackOptions& t) { t.restart_max_solves = -1; }}) {
+                   +[](TrackOptions& t) { t.restart_max_solves = -1; },
+                   +[](TrackOptions& t) { t.ratio_margin_quantile = 1.5; },
+                   +[](TrackOptions& t) { t.ratio_margin_quantile = std::nan(""); }}) {
     o = TrackOptions();
     bad(o);
     try {
@@ -124,7 +126,8 @@ TEST(TrackOptions, ValidateNamesTheField) {
                   w.find("exposure_gain") != std::string::npos ||
                   w.find("noise_reference_block") != std::string::npos ||
                   w.find("noise_scale_exponent") != std::string::npos ||
-                  w.find("restart_") != std::string::npos)
+                  w.find("restart_") != std::string::npos ||
+                  w.find("ratio_margin_quantile") != std::string::npos)
           << w;
     }
   }
