@@ -528,10 +528,14 @@ FrameResult System::track(const FrameInput& in) {
           segmentMultimotionWithDense(s.seg_ref, seg, s.feat_ref, feat_cur, matches, *assoc,
                                       options_.multimotion, prior_T, &dense, &s.motion_history_ref);
       motion_history_cur = std::move(mm.history);
-      if (options_.multimotion.plane.dense_previous_start) dense_cur = denseMotions(mm);
-      // Each plane's own dense motion: the ratio gate's margin (TrackOptions::
-      // ratio_margin_quantile) measures the static planes' chance ratios with it.
-      if (options_.track.ratio_margin_quantile > 0) priors.plane_motions = denseMotions(mm);
+      // Each plane's own dense motion: the next pair's starts (dense_previous_start) and the
+      // ratio gate's margin (TrackOptions::ratio_margin_quantile).
+      const bool margin = options_.track.ratio_margin_quantile > 0;
+      if (options_.multimotion.plane.dense_previous_start || margin) {
+        std::vector<std::optional<core::SE3>> dense_now = denseMotions(mm);
+        if (margin) priors.plane_motions = dense_now;
+        if (options_.multimotion.plane.dense_previous_start) dense_cur = std::move(dense_now);
+      }
       r.timings.multimotion = msSince(t0);
       body_of_plane = mm.body_of_plane;
       priors.body_of_plane = mm.body_of_plane;

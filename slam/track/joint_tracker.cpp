@@ -8,6 +8,7 @@
 
 #include "slam/core/error.h"
 #include "slam/core/stopwatch.h"
+#include "slam/core/weighted_quantile.h"
 #include "slam/track/dense_residuals.h"
 #include "slam/track/gamma_step.h"
 #include "slam/track/prior_terms.h"
@@ -371,16 +372,13 @@ TrackResult trackOnce(const TrackInput& in, const TrackOptions& o, core::SE3& st
   const bool discrimination_on = use_ratio && o.ratio_min_discrimination > 0.0;
   const size_t PR = use_ratio ? static_cast<size_t>(P) : 0;
   // The margin of the discrimination check (ratio_margin_quantile) from the planes' own dense
-  // motions, at the finest level.
-  std::vector<std::optional<core::SE3>> own_T;
-  if (discrimination_on && o.ratio_margin_quantile > 0.0) {
-    for (int i = 0; i < P && i < static_cast<int>(in.priors.plane_motions.size()); ++i) {
-      if (!in.priors.plane_motions[static_cast<size_t>(i)]) continue;
-      if (own_T.empty()) own_T.assign(static_cast<size_t>(nseg), std::nullopt);
-      own_T[static_cast<size_t>(i)] = in.priors.plane_motions[static_cast<size_t>(i)];
-    }
-  }
-  const size_t PO = own_T.empty() ? 0 : static_cast<size_t>(P);
+  // motions (indexed like the planes, the first segments), at the finest level.
+  const std::vector<std::optional<core::SE3>>& own_T = in.priors.plane_motions;
+  const bool have_own =
+      discrimination_on && o.ratio_margin_quantile > 0.0 &&
+      std::any_of(own_T.begin(), own_T.end(),
+                  [](const std::optional<core::SE3>& m) { return m.has_value(); });
+  const size_t PO = have_own ? static_cast<size_t>(P) : 0;
   // Per stripe, and their sum in stripe order (the alternation's evidence).
   std::vector<EvidenceSums> stripe_sums(static_cast<size_t>(kStripes),
                                         EvidenceSums(static_cast<size_t>(nseg), PR, PO));
@@ -564,23 +562,11 @@ TrackResult trackOnce(const TrackInput& in, const TrackOptions& o, core::SE3& st
         // Pixel-weighted median of the segments' mean evidence: unlike the mean it is not
         // raised by the moving segments themselves while they cover less than half the pixels.
         std::vector<std::pair<double, double>> m;  // (mean evidence, pixels)
-        double total_px = 0;
         for (int i = 0; i < nseg; ++i) {
           const size_t k = static_cast<size_t>(i);
-          if (seg_cnt[k] > 0) {
-            m.push_back({seg_sum[k] / seg_cnt[k], seg_cnt[k]});
-            total_px += seg_cnt[k];
-          }
+          if (seg_cnt[k] > 0) m.push_back({seg_sum[k] / seg_cnt[k], seg_cnt[k]});
         }
-        std::sort(m.begin(), m.end());
-        double acc = 0;
-        for (const auto& [e, n] : m) {
-          acc += n;
-          if (acc >= 0.5 * total_px) {
-            Eref = e;
-            break;
-          }
-        }
+        Eref = core::weightedQuantile(std::move(m), 0.5).value_or(Eref);
       }
       const double Ehat = std::max({Eref, Enoise, floorF});
 
@@ -600,7 +586,8 @@ TrackResult trackOnce(const TrackInput& in, const TrackOptions& o, core::SE3& st
       };
       // The discrimination check's margin: how much better than xi_c the frame's static planes
       // are explained by their own dense motions, a pixel-weighted quantile over the planes
-      // labelled static so far (ratio_gate.h says why). 0 without own motions.
+      // labelled static so far (ratio_gate.h says why). 0 without own motions, and off the
+      // finest level, where the discrimination check does not run.
       double ratio_margin = 0.0;
       if (own_margin) {
         std::vector<std::pair<double, double>> own;  // (own-motion ratio, pixels)
@@ -680,8 +667,7 @@ TrackResult trackOnce(const TrackInput& in, const TrackOptions& o, core::SE3& st
             if (i < P) {
               const double t = discrimination ? o.ratio_min_discrimination : 0.0;
               if (!ratioGateKeepsClaim(ratio, t > 0 ? planeDiscrimination(i) : 0.0,
-                                       t > 0 ? body_ratio[k] : 0.0, t,
-                                       discrimination ? ratio_margin : 0.0)) {
+                                       t > 0 ? body_ratio[k] : 0.0, t, ratio_margin)) {
                 rho_drop = rho_disagree[k];
               }
             }

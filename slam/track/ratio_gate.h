@@ -23,6 +23,8 @@
 #include <utility>
 #include <vector>
 
+#include "slam/core/weighted_quantile.h"
+
 namespace tessera::track {
 
 /// True when G_p's disagreement stays on the plane. NaN ratio (no body prior or no residual
@@ -39,19 +41,7 @@ inline bool ratioGateKeepsClaim(double ratio, double discrimination, double body
 /// ratios (value, pixels) of the planes labelled static, floored at 0 (an own motion explains its
 /// plane at least as well as xi_c up to noise). 0 without samples; NaN values are left out.
 inline double ownMotionMargin(std::vector<std::pair<double, double>> samples, double quantile) {
-  samples.erase(
-      std::remove_if(samples.begin(), samples.end(),
-                     [](const auto& s) { return std::isnan(s.first) || !(s.second > 0); }),
-      samples.end());
-  std::sort(samples.begin(), samples.end());
-  double total = 0.0;
-  for (const auto& s : samples) total += s.second;
-  double acc = 0.0;
-  for (const auto& [value, pixels] : samples) {
-    acc += pixels;
-    if (acc >= quantile * total) return std::max(0.0, value);
-  }
-  return 0.0;
+  return std::max(0.0, core::weightedQuantile(std::move(samples), quantile).value_or(0.0));
 }
 
 }  // namespace tessera::track

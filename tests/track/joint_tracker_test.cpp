@@ -503,22 +503,12 @@ TEST(RatioGate, APlaneThatCannotJudgeFollowsItsBodysClearVerdict) {
   EXPECT_TRUE(ratioGateKeepsClaim(std::nan(""), 1.0, 0.0, 0.3, 0.5));
 }
 
-// ownMotionMargin: the pixel-weighted quantile of the static planes' own-motion ratios, never
-// below 0, 0 without samples; NaN values and empty planes do not count.
-TEST(RatioGate, TheMarginIsAPixelWeightedQuantileOfTheStaticPlanesOwnRatios) {
-  EXPECT_EQ(ownMotionMargin({}, 0.5), 0.0);
-  EXPECT_EQ(ownMotionMargin({{-0.02, 100.0}, {-0.01, 50.0}}, 0.5), 0.0);
-  const std::vector<std::pair<double, double>> s = {{0.3, 300.0}, {0.1, 100.0}, {0.2, 100.0}};
-  EXPECT_EQ(ownMotionMargin(s, 0.0), 0.1);
-  EXPECT_EQ(ownMotionMargin(s, 0.2), 0.1);  // 100 of 500 px at or below 0.1
-  EXPECT_EQ(ownMotionMargin(s, 0.3), 0.2);
-  EXPECT_EQ(ownMotionMargin(s, 0.5), 0.3);  // the large plane decides, not the plane count
-  EXPECT_EQ(ownMotionMargin(s, 1.0), 0.3);
-  std::vector<std::pair<double, double>> with_nan = s;
-  with_nan.push_back({std::nan(""), 1000.0});
-  with_nan.push_back({5.0, 0.0});
-  EXPECT_EQ(ownMotionMargin(with_nan, 0.5), 0.3);
-  EXPECT_EQ(ownMotionMargin(with_nan, 1.0), 0.3);
+// ownMotionMargin (core::weightedQuantile has its own test): floored at 0, 0 without samples.
+TEST(RatioGate, TheMarginIsTheStaticPlanesOwnRatioQuantileFlooredAtZero) {
+  EXPECT_EQ(ownMotionMargin({}, 0.75), 0.0);
+  EXPECT_EQ(ownMotionMargin({{std::nan(""), 100.0}}, 0.75), 0.0);
+  EXPECT_EQ(ownMotionMargin({{-0.02, 100.0}, {-0.01, 50.0}}, 0.75), 0.0);
+  EXPECT_EQ(ownMotionMargin({{-0.02, 100.0}, {0.06, 300.0}, {0.3, 100.0}}, 0.75), 0.06);
 }
 
 // The discrimination on the rendered room: the largest plane gets a body of its own whose prior
@@ -573,9 +563,11 @@ std::vector<std::optional<SE3>> planeMotions(const testing::TrackCase& c, const 
 }
 
 // The margin measured from the planes' own motions on the renders: the room's own motions are
-// xi_c's up to noise, so the margin is ~0 and changes nothing. The big box (its body's prior
-// confirmed by its faces at 1.37) stays dynamic and the room static, with the biased static body
-// of RatioGateDropsAStaticBodysBiasedPrior too.
+// xi_c's up to noise, so the margin is ~0 and the big box (its body's prior confirmed by its
+// faces at 1.37) keeps its labels and the very same motion. The room with the biased static body
+// of RatioGateDropsAStaticBodysBiasedPrior stays static (a guard only: the margin can drop
+// claims, not add them). Where the margin changes a label (the real kitchen's chance ratios) is
+// measured in docs/track.md "Session 23", not here: the renders have no sensor model error.
 TEST(JointTracker, RatioMarginFromOwnMotionsKeepsTheBoxAndTheRoom) {
   TrackOptions o = tuned();
   o.ratio_margin_quantile = 0.5;
