@@ -258,6 +258,7 @@ void runRun(const RunArgs& a) {
       per_frame.back()["map_gain"] = r.map_gain;
       per_frame.back()["map_correction_m"] = r.map_correction_m;
       per_frame.back()["map_correction_deg"] = r.map_correction_deg;
+      if (mo.keyframe_veto_ratio > 0) per_frame.back()["keyframe_cleared"] = r.keyframe_cleared;
     }
     repeated += !r.repeated.empty();
     if (r.tracked) {

@@ -36,6 +36,7 @@ void MapOptions::validate() const {
            veto_min_inliers <= 1.0 && veto_sigmas > 0.0,
        "veto_min_coverage and veto_min_inliers must be in [0, 1], veto_sigmas > 0");
   need(veto_confidence == -1.0 || veto_confidence >= 0.0, "veto_confidence must be -1 or >= 0");
+  need(keyframe_veto_ratio >= 0.0, "keyframe_veto_ratio must be >= 0");
   need(dynamic_kb >= 0.0 && dynamic_min_sigmas >= 0.0,
        "dynamic_kb and dynamic_min_sigmas must be >= 0");
   need(max_splat_pixels >= 0 && max_splat_pixels <= 8, "max_splat_pixels must be in [0, 8]");

@@ -105,6 +105,15 @@ struct MapOptions {
   /// 0 = off. Measured in docs/map.md.
   double dynamic_kb = 0.0;
   double dynamic_min_sigmas = 2.0;
+  /// Keyframe veto (labels and the carried evidence; needs keyframe_max_frames > 0): after the
+  /// keyframe refinement, a segment stage 5 calls dynamic is labelled static, and its carried
+  /// evidence for dynamic is dropped, when at least veto_min_coverage of its pixels land on the
+  /// keyframe and both its mean |depth| and mean |intensity| residual against it (in sigmas of
+  /// the sensor noise) are below keyframe_veto_ratio x the pixel-weighted median of the
+  /// segments labelled static (map::applyKeyframeVeto). It breaks the loop that holds real
+  /// static planes dynamic (docs/track.md "Session 23"), but also clears stacks at rest and
+  /// slow starters. 0 = off (default); 1.5 measured in docs/track.md "Session 24".
+  double keyframe_veto_ratio = 0.0;
   /// Splats: a surfel covers its projected radius, clamped to this many pixels around its centre.
   int max_splat_pixels = 2;
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "slam/core/weighted_quantile.h"
 #include "slam/track/dense_residuals.h"
 
 namespace tessera::map {
@@ -17,7 +18,11 @@ std::vector<SegmentAgreement> segmentAgreement(const track::PyramidLevel& model,
   track::Residuals r;
   track::computeResiduals(px, model, T_prev_cur, o, r);
   std::vector<int> covered(out.size(), 0), inlier(out.size(), 0);
-  std::vector<double> abs_sum(out.size(), 0.0);
+  std::vector<double> abs_sum(out.size(), 0.0), photo_sum(out.size(), 0.0);
+  std::vector<int> photo_n(out.size(), 0);
+  // The photometric residual carries alpha_I (TrackOptions::photometric_weight); in sigmas
+  // without it.
+  const double alpha = o.photometric_weight > 0 ? o.photometric_weight : 1.0;
   for (int k = 0; k < px.size(); ++k) {
     const int s = px.segment[static_cast<size_t>(k)];
     if (s < 0 || s >= segments) continue;
@@ -30,6 +35,12 @@ std::vector<SegmentAgreement> segmentAgreement(const track::PyramidLevel& model,
     const double a = std::abs(g * px.evidence_D[static_cast<size_t>(k)]);
     if (a < gate_sigmas) ++inlier[i];
     abs_sum[i] += a;
+    const float p = r.photometric[static_cast<size_t>(k)];
+    if (!std::isnan(p)) {
+      const double e = std::abs(static_cast<double>(p) * px.evidence_I[static_cast<size_t>(k)]);
+      photo_sum[i] += std::min(kPhotometricCapSigmas, e / alpha);
+      ++photo_n[i];
+    }
   }
   for (size_t i = 0; i < out.size(); ++i) {
     if (out[i].pixels > 0) out[i].coverage = static_cast<double>(covered[i]) / out[i].pixels;
@@ -37,6 +48,7 @@ std::vector<SegmentAgreement> segmentAgreement(const track::PyramidLevel& model,
       out[i].inliers = static_cast<double>(inlier[i]) / covered[i];
       out[i].mean_sigmas = abs_sum[i] / covered[i];
     }
+    if (photo_n[i] > 0) out[i].mean_photometric_sigmas = photo_sum[i] / photo_n[i];
   }
   return out;
 }
@@ -73,6 +85,35 @@ bool applyDynamicVeto(const std::vector<SegmentAgreement>& agree, const MapOptio
       gamma[i] = 0.0;
       changed = true;
     }
+  }
+  return changed;
+}
+
+std::vector<int> applyKeyframeVeto(const std::vector<SegmentAgreement>& agree, const MapOptions& o,
+                                   double thr, std::vector<double>& gamma) {
+  std::vector<int> changed;
+  if (!(o.keyframe_veto_ratio > 0.0)) return changed;
+  const std::size_t n = std::min(gamma.size(), agree.size());
+  auto judged = [&](std::size_t i) { return agree[i].coverage >= o.veto_min_coverage; };
+  // The static background's own agreement: a keyframe several frames back, at a refined pose,
+  // disagrees with real static surfaces by the sensor's model error (Kinect v1: ~1 sigma), far
+  // more than with rendered ones, so the level is measured in the frame, not fixed.
+  std::vector<std::pair<double, double>> depth_ref, photo_ref;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (gamma[i] < thr || !judged(i)) continue;
+    const double w = agree[i].coverage * agree[i].pixels;
+    depth_ref.push_back({agree[i].mean_sigmas, w});
+    photo_ref.push_back({agree[i].mean_photometric_sigmas, w});
+  }
+  const double d_ref = core::weightedQuantile(depth_ref, 0.5).value_or(0.0);
+  const double p_ref = core::weightedQuantile(photo_ref, 0.5).value_or(0.0);
+  if (!(d_ref > 0.0) && !(p_ref > 0.0)) return changed;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (gamma[i] >= thr || !judged(i)) continue;
+    if (d_ref > 0.0 && agree[i].mean_sigmas >= o.keyframe_veto_ratio * d_ref) continue;
+    if (p_ref > 0.0 && agree[i].mean_photometric_sigmas >= o.keyframe_veto_ratio * p_ref) continue;
+    gamma[i] = thr;
+    changed.push_back(static_cast<int>(i));
   }
   return changed;
 }

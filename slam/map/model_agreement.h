@@ -4,7 +4,9 @@
 // residual is within the sensor noise. Stage 5 judges a segment against the previous frame
 // only; a surface that agrees with a map fused over many frames is static whatever one frame's
 // residual says (MapOptions::static_veto), while a box that moved since it was fused no longer
-// agrees with its old surfels.
+// agrees with its old surfels. Against a keyframe (a real frame up to keyframe_max_frames back)
+// the same numbers say whether a segment stage 5 calls dynamic sits where the static
+// background says it should (MapOptions::keyframe_veto_ratio).
 #include <opencv2/core.hpp>
 #include <vector>
 
@@ -20,7 +22,11 @@ struct SegmentAgreement {
   double coverage = 0.0;     ///< share of them with a model depth where they land
   double inliers = 0.0;      ///< share of the covered ones with |depth residual| < gate sigmas
   double mean_sigmas = 0.0;  ///< mean |depth residual| of the covered ones, in sigmas
+  /// Mean |intensity residual| of the covered ones with an intensity residual, in sigmas,
+  /// each capped at kPhotometricCapSigmas (one occluded pixel must not decide the mean).
+  double mean_photometric_sigmas = 0.0;
 };
+inline constexpr double kPhotometricCapSigmas = 5.0;
 
 /// `labels`: CV_32SC1 segment index per level pixel (-1 none), `segments` their count;
 /// `gate_sigmas` in units of the depth noise (pre-weights without their temporal part).
@@ -43,5 +49,15 @@ bool applyStaticVeto(const std::vector<SegmentAgreement>& agree, const MapOption
 /// changed. Does nothing with dynamic_kb 0.
 bool applyDynamicVeto(const std::vector<SegmentAgreement>& agree, const MapOptions& o, double thr,
                       std::vector<double>& gamma);
+
+/// MapOptions::keyframe_veto_ratio, with `agree` measured against the keyframe: gamma := thr for
+/// the segments with gamma < thr of which at least veto_min_coverage land on the keyframe and
+/// whose mean |depth| and mean |intensity| residuals are both below keyframe_veto_ratio x the
+/// reference, the pixel-weighted (covered pixels) median over the segments with gamma >= thr
+/// and that coverage. A channel whose reference is not positive (no such segment, no intensity
+/// residuals) is not judged; with neither, nothing is. Returns the segments changed, ascending.
+/// Does nothing with keyframe_veto_ratio 0.
+std::vector<int> applyKeyframeVeto(const std::vector<SegmentAgreement>& agree, const MapOptions& o,
+                                   double thr, std::vector<double>& gamma);
 
 }  // namespace tessera::map

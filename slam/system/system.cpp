@@ -565,6 +565,9 @@ FrameResult System::track(const FrameInput& in) {
   bool measured = false;
   double last_prior_weight = 0.0;  // H's weight in this frame's solve (stage 6 reuses it)
   std::vector<double> gamma(seg.numSegments(), 1.0);
+  // This frame's gamma evidence, carried to the next (track.temporal_decay > 0; empty = none);
+  // stage 6's keyframe veto may still drop parts of it.
+  std::vector<double> evidence_now;
   const std::vector<int>& plane_id_now = s.plane_ids.ids();
   // Multi-frame motion evidence of every plane's track, from the frames before this one; the
   // centroid is placed in the world by the warm start (the solver has not run yet).
@@ -621,15 +624,7 @@ FrameResult System::track(const FrameInput& in) {
         gamma = tr.gamma;
         r.static_share = tr.static_share;
       }
-      if (options_.track.temporal_decay > 0) {
-        // (Plane track ids exist only with the plane extractor; without it the list is empty.)
-        for (std::size_t i = 0; i < seg.planes.size() && i < plane_id_now.size(); ++i) {
-          if (i < tr.evidence.size() && std::isfinite(tr.evidence[i])) {
-            s.evidence_by_id[plane_id_now[i]] = tr.evidence[i];
-          }
-        }
-        s.evidence_image = track::segmentValueImage(seg.segment_labels, tr.evidence);
-      }
+      if (options_.track.temporal_decay > 0) evidence_now = tr.evidence;
     } else {
       r.tracked = false;
       r.fallback = "solver not valid (" + tr.message +
@@ -670,10 +665,36 @@ FrameResult System::track(const FrameInput& in) {
           s.keyframe->refine(ri, s.reference_pose, T, options_.map, options_.track);
       recordRefinement(rr, before, T, r);
       refined = rr.applied;
+      if (rr.applied && options_.map.keyframe_veto_ratio > 0 && options_.track.estimate_gamma) {
+        // The keyframe judges stage 5's dynamic segments at the refined pose
+        // (MapOptions::keyframe_veto_ratio); a cleared segment carries no evidence for dynamic.
+        const double thr = options_.track.static_threshold;
+        const std::vector<map::SegmentAgreement> agree =
+            map::segmentAgreement(s.keyframe->level(), L0, lab, static_cast<int>(gamma.size()),
+                                  s.keyframe->pose().inverse() * s.reference_pose * T,
+                                  options_.map.veto_sigmas, options_.track);
+        const std::vector<int> cleared = map::applyKeyframeVeto(agree, options_.map, thr, gamma);
+        for (int i : cleared) {
+          const std::size_t k = static_cast<std::size_t>(i);
+          if (k < evidence_now.size() && evidence_now[k] > 0) evidence_now[k] = 0.0;
+        }
+        if (!cleared.empty()) r.static_share = staticShare(lab, L0.depth, gamma, thr);
+        r.keyframe_cleared = static_cast<int>(cleared.size());
+      }
     }
     s.keyframe->advance(L0, s.has_reference ? s.reference_pose * T : s.start_pose, measured,
                         refined);
     r.timings.map = msSince(t0);
+  }
+
+  if (!evidence_now.empty()) {
+    // (Plane track ids exist only with the plane extractor; without it the list is empty.)
+    for (std::size_t i = 0; i < seg.planes.size() && i < plane_id_now.size(); ++i) {
+      if (i < evidence_now.size() && std::isfinite(evidence_now[i])) {
+        s.evidence_by_id[plane_id_now[i]] = evidence_now[i];
+      }
+    }
+    s.evidence_image = track::segmentValueImage(seg.segment_labels, evidence_now);
   }
 
   // ---- stage 6: refine against the map's prediction, fuse the static pixels ----------------

@@ -106,6 +106,9 @@ struct FrameResult {
   double map_correction_deg = 0.0;
   double map_coverage = 0.0;
   double map_gain = 1.0;
+  /// Segments stage 5 called dynamic that the keyframe veto labelled static
+  /// (map.keyframe_veto_ratio; 0 when off).
+  int keyframe_cleared = 0;
   /// Exposure gain of this frame against the reference (track::estimateExposureGain; 1 when
   /// not estimated).
   double exposure_gain = 1.0;

@@ -174,6 +174,7 @@ const std::vector<Field<map::MapOptions>>& mapFields() {
       field("veto_sigmas", &F::veto_sigmas),
       field("veto_confidence", &F::veto_confidence),
       field("dynamic_kb", &F::dynamic_kb),
+      field("keyframe_veto_ratio", &F::keyframe_veto_ratio),
       field("dynamic_min_sigmas", &F::dynamic_min_sigmas),
       field("max_splat_pixels", &F::max_splat_pixels)};
   return f;

@@ -313,6 +313,71 @@ TEST(SurfelMap, TheVetoesNeedCoverageAndTheDynamicOneAFloorAndAWeight) {
   EXPECT_EQ(gamma, (std::vector<double>{0.5, 0.2, 0.2}));
 }
 
+TEST(SurfelMap, TheIntensityAgreementIsInSigmasAndCapped) {
+  // The current view is the model itself, except that the right half is brighter by a full
+  // grey range: at the identity every residual of the left half is 0 (to float rounding), the
+  // right half's are far beyond the cap except along the seam, where the step itself is in
+  // the gradient that widens the intensity noise.
+  const track::PyramidLevel& L = views().pyramids[5].level(0);
+  const track::TrackOptions o;
+  cv::Mat grey = L.grey.clone();
+  cv::Mat labels(L.depth.size(), CV_32SC1, cv::Scalar(0));
+  for (int v = 0; v < grey.rows; ++v) {
+    for (int u = grey.cols / 2; u < grey.cols; ++u) {
+      labels.at<int>(v, u) = 1;
+      grey.at<float>(v, u) += 1.0f;
+    }
+  }
+  const track::PyramidLevel model = track::buildLevel(L.grey, L.depth, L.K, o);
+  const track::PyramidLevel cur = track::buildLevel(grey, L.depth, L.K, o);
+  const std::vector<SegmentAgreement> a = segmentAgreement(model, cur, labels, 2, SE3(), 2.5, o);
+  ASSERT_EQ(a.size(), 2u);
+  EXPECT_GT(a[0].coverage, 0.9);
+  EXPECT_LT(a[0].mean_photometric_sigmas, 1e-4);
+  EXPECT_LT(a[1].mean_sigmas, 1e-4);  // the depth agrees on both halves
+  EXPECT_GT(a[1].mean_photometric_sigmas, 0.99 * kPhotometricCapSigmas);
+  EXPECT_LE(a[1].mean_photometric_sigmas, kPhotometricCapSigmas);
+}
+
+TEST(SurfelMap, TheKeyframeVetoJudgesAgainstTheStaticSegmentsMedian) {
+  auto seg = [](double coverage, int pixels, double d, double p) {
+    SegmentAgreement a;
+    a.pixels = pixels;
+    a.coverage = coverage;
+    a.mean_sigmas = d;
+    a.mean_photometric_sigmas = p;
+    return a;
+  };
+  // Segments 0-2 static (gamma 0.9), 3-6 dynamic (0.1). Static: the reference is the
+  // covered-pixel-weighted median, depth 2.0 (900 against 2700 covered pixels) and intensity 1.0;
+  // the uncovered static segment 2 does not count. Dynamic: 3 clears (2.9 < 1.5 x 2.0, 1.4 < 1.5
+  // x 1.0), 4 fails on depth, 5 on intensity, 6 is not covered enough to be judged.
+  const std::vector<SegmentAgreement> a = {seg(0.9, 1000, 1.0, 0.5), seg(0.9, 3000, 2.0, 1.0),
+                                           seg(0.5, 9000, 90, 90),   seg(0.9, 1000, 2.9, 1.4),
+                                           seg(0.9, 1000, 3.1, 0.1), seg(0.9, 1000, 0.5, 1.6),
+                                           seg(0.5, 1000, 0.0, 0.0)};
+  const std::vector<double> before = {0.9, 0.9, 0.9, 0.1, 0.1, 0.1, 0.1};
+  MapOptions o;
+  std::vector<double> gamma = before;
+  EXPECT_TRUE(applyKeyframeVeto(a, o, 0.5, gamma).empty());  // keyframe_veto_ratio 0: off
+  EXPECT_EQ(gamma, before);
+  o.keyframe_veto_ratio = 1.5;
+  EXPECT_EQ(applyKeyframeVeto(a, o, 0.5, gamma), std::vector<int>{3});
+  EXPECT_EQ(gamma, (std::vector<double>{0.9, 0.9, 0.9, 0.5, 0.1, 0.1, 0.1}));
+  // Without intensity residuals (reference 0) the depth alone judges: 5 clears too.
+  std::vector<SegmentAgreement> depth_only = a;
+  for (SegmentAgreement& s : depth_only) s.mean_photometric_sigmas = 0.0;
+  gamma = before;
+  EXPECT_EQ(applyKeyframeVeto(depth_only, o, 0.5, gamma), (std::vector<int>{3, 5}));
+  // Nothing static and covered: no reference, nothing judged.
+  gamma = {0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1};
+  EXPECT_TRUE(applyKeyframeVeto(a, o, 0.5, gamma).empty());
+  o.keyframe_veto_ratio = -1.0;
+  EXPECT_THROW(o.validate(), core::ParameterError);
+  o.keyframe_veto_ratio = std::nan("");
+  EXPECT_THROW(o.validate(), core::ParameterError);
+}
+
 TEST(SurfelMap, AYoungMapRendersOnlyBelowTheStableConfidence) {
   // One fused view: nothing is stable yet (default: ~9 observations), every surfel has the
   // confidence of one observation (at most 1).

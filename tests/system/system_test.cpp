@@ -327,6 +327,52 @@ TEST(System, TheKeyframeRefinesEveryFrameAfterItsOwnAndIsTheSameForAnyThreadCoun
   EXPECT_THROW(map::KeyframeReference(0), core::ParameterError);
 }
 
+// map.keyframe_veto_ratio: push-clear's tall stack never moves in these frames, and stage 5
+// calls much of it dynamic (docs/track.md "Session 23"); against the keyframe it agrees like
+// the background, so the veto gives segments back to the static side.
+TEST(System, TheKeyframeVetoClearsWhatTheKeyframeExplainsAndIsTheSameForAnyThreadCount) {
+  const SyntheticSequence& s = pushClearSequence();
+  const int n = 20;
+  const std::vector<FrameResult> off = runVariant(Variant::kOursPrior, s, n);
+  map::MapOptions mo;  // ours-prior's keyframe (-1: 10 frames)
+  mo.keyframe_veto_ratio = 1.5;
+  const int saved = cv::getNumThreads();
+  cv::setNumThreads(1);
+  const std::vector<FrameResult> one = runVariant(Variant::kOursPrior, s, n, {}, &mo);
+  cv::setNumThreads(2);
+  const std::vector<FrameResult> two = runVariant(Variant::kOursPrior, s, n, {}, &mo);
+  cv::setNumThreads(saved);
+  int cleared = 0, first = -1;
+  double share_on = 0, share_off = 0;
+  for (int i = 0; i < n; ++i) {
+    const std::size_t k = static_cast<std::size_t>(i);
+    EXPECT_TRUE(one[k].pose.matrix() == two[k].pose.matrix()) << i;
+    EXPECT_EQ(cv::norm(one[k].labels, two[k].labels, cv::NORM_INF), 0.0) << i;
+    EXPECT_EQ(one[k].keyframe_cleared, two[k].keyframe_cleared) << i;
+    EXPECT_EQ(off[k].keyframe_cleared, 0) << i;
+    if (one[k].keyframe_cleared > 0 && first < 0) first = i;
+    // Until the first cleared segment nothing differs from the run without the veto.
+    if (first < 0) {
+      EXPECT_TRUE(one[k].pose.matrix() == off[k].pose.matrix()) << i;
+      EXPECT_EQ(cv::norm(one[k].labels, off[k].labels, cv::NORM_INF), 0.0) << i;
+    }
+    cleared += one[k].keyframe_cleared;
+    share_on += one[k].static_share;
+    share_off += off[k].static_share;
+  }
+  EXPECT_GT(cleared, 0);
+  EXPECT_GE(first, 1);  // frame 0 has no keyframe to be judged against
+  EXPECT_GT(share_on, share_off);
+  // A ratio no segment can pass clears nothing, and the run is the one without the veto.
+  mo.keyframe_veto_ratio = 1e-9;
+  const std::vector<FrameResult> none = runVariant(Variant::kOursPrior, s, n, {}, &mo);
+  for (int i = 0; i < n; ++i) {
+    const std::size_t k = static_cast<std::size_t>(i);
+    EXPECT_EQ(none[k].keyframe_cleared, 0) << i;
+    EXPECT_TRUE(none[k].pose.matrix() == off[k].pose.matrix()) << i;
+  }
+}
+
 TEST(System, OursPriorBeatsThePriorOnTheDynamicSequence) {
   const SyntheticSequence& s = pushClearSequence();
   const int n = static_cast<int>(s.frames.size());
