@@ -27,10 +27,9 @@ class KeyframeReference {
   explicit KeyframeReference(int max_frames);
 
   bool valid() const { return valid_; }
-  /// The keyframe's level and pose (camera-to-world) and how many frames it has served.
+  /// The keyframe's level and pose (camera-to-world): what the keyframe veto judges against.
   const track::PyramidLevel& level() const { return level_; }
   const core::SE3& pose() const { return pose_; }
-  int age() const { return age_; }
 
   /// Refines `T_prev_cur` (stage 5's motion from the previous frame, whose pose is
   /// `reference_pose`) against the keyframe. `in` as for refineAgainstModel with T_prev_cur
