@@ -17,8 +17,7 @@ RefinementResult KeyframeReference::refine(RefinementInput in, const core::SE3& 
     none.message = "no keyframe";
     return none;
   }
-  // T_kf_prev; re-orthonormalised, since the poses are products of many frames' motions.
-  const core::SE3 chain = core::SE3::fromMatrix((pose_.inverse() * reference_pose).matrix());
+  const core::SE3 chain = chainTo(reference_pose);
   in.model = &level_;
   in.initial = chain * T_prev_cur;
   if (in.odometry) in.odometry = chain * *in.odometry;
@@ -27,6 +26,10 @@ RefinementResult KeyframeReference::refine(RefinementInput in, const core::SE3& 
   if (r.applied) T_prev_cur = core::SE3::fromMatrix((chain.inverse() * r.T_prev_cur).matrix());
   r.T_prev_cur = T_prev_cur;
   return r;
+}
+
+core::SE3 KeyframeReference::chainTo(const core::SE3& reference_pose) const {
+  return core::SE3::fromMatrix((pose_.inverse() * reference_pose).matrix());
 }
 
 void KeyframeReference::advance(const track::PyramidLevel& cur, const core::SE3& pose,

@@ -27,9 +27,11 @@ class KeyframeReference {
   explicit KeyframeReference(int max_frames);
 
   bool valid() const { return valid_; }
-  /// The keyframe's level and pose (camera-to-world): what the keyframe veto judges against.
+  /// The keyframe's level: what the keyframe veto judges against.
   const track::PyramidLevel& level() const { return level_; }
-  const core::SE3& pose() const { return pose_; }
+  /// T_kf_prev for the previous frame at `reference_pose`, re-orthonormalised (the poses are
+  /// products of many frames' motions); T_kf_cur = chainTo(reference_pose) * T_prev_cur.
+  core::SE3 chainTo(const core::SE3& reference_pose) const;
 
   /// Refines `T_prev_cur` (stage 5's motion from the previous frame, whose pose is
   /// `reference_pose`) against the keyframe. `in` as for refineAgainstModel with T_prev_cur

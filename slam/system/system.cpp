@@ -669,10 +669,9 @@ FrameResult System::track(const FrameInput& in) {
         // The keyframe judges stage 5's dynamic segments at the refined pose
         // (MapOptions::keyframe_veto_ratio); a cleared segment carries no evidence for dynamic.
         const double thr = options_.track.static_threshold;
-        const std::vector<map::SegmentAgreement> agree =
-            map::segmentAgreement(s.keyframe->level(), L0, lab, static_cast<int>(gamma.size()),
-                                  s.keyframe->pose().inverse() * s.reference_pose * T,
-                                  options_.map.veto_sigmas, options_.track);
+        const std::vector<map::SegmentAgreement> agree = map::segmentAgreement(
+            s.keyframe->level(), L0, lab, static_cast<int>(gamma.size()),
+            s.keyframe->chainTo(s.reference_pose) * T, options_.map.veto_sigmas, options_.track);
         const std::vector<int> cleared = map::applyKeyframeVeto(agree, options_.map, thr, gamma);
         for (int i : cleared) {
           const std::size_t k = static_cast<std::size_t>(i);

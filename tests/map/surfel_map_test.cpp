@@ -25,6 +25,17 @@ using core::Vec6;
 using testing::rotationErrorDeg;
 using testing::translationError;
 
+// The right half of an image (the segment agreement tests' segment 1), and segment labels 0 on
+// the left half, 1 on it.
+cv::Rect rightHalf(cv::Size size) {
+  return cv::Rect(size.width / 2, 0, size.width - size.width / 2, size.height);
+}
+cv::Mat halfLabels(cv::Size size) {
+  cv::Mat labels(size, CV_32SC1, cv::Scalar(0));
+  labels(rightHalf(size)).setTo(1);
+  return labels;
+}
+
 // A scene seen from a camera path: frame k at camera_prev exp(k step).
 struct Views {
   std::vector<track::FramePyramid> pyramids;
@@ -247,13 +258,9 @@ TEST(SurfelMap, SegmentsThatMovedSinceTheyWereFusedNoLongerAgreeWithTheMap) {
   // Segment 0 the left half as rendered; segment 1 the right half pushed 15 cm away from the
   // camera (a surface that moved); segment 2 has no pixels.
   cv::Mat depth = L.depth.clone();
-  cv::Mat labels(L.depth.size(), CV_32SC1, cv::Scalar(0));
-  for (int v = 0; v < depth.rows; ++v) {
-    for (int u = depth.cols / 2; u < depth.cols; ++u) {
-      labels.at<int>(v, u) = 1;
-      if (depth.at<float>(v, u) > 0) depth.at<float>(v, u) += 0.15f;
-    }
-  }
+  const cv::Mat labels = halfLabels(depth.size());
+  cv::Mat right = depth(rightHalf(depth.size()));
+  cv::add(right, cv::Scalar(0.15), right, right > 0);  // holes stay holes
   const track::PyramidLevel cur = track::buildLevel(L.grey, depth, L.K, o);
   const Prediction p = m.render(views().poses[4], L.K);
   const track::PyramidLevel model = track::buildLevel(p.grey, p.depth, L.K, o);
@@ -321,13 +328,8 @@ TEST(SurfelMap, TheIntensityAgreementIsInSigmasAndCapped) {
   const track::PyramidLevel& L = views().pyramids[5].level(0);
   const track::TrackOptions o;
   cv::Mat grey = L.grey.clone();
-  cv::Mat labels(L.depth.size(), CV_32SC1, cv::Scalar(0));
-  for (int v = 0; v < grey.rows; ++v) {
-    for (int u = grey.cols / 2; u < grey.cols; ++u) {
-      labels.at<int>(v, u) = 1;
-      grey.at<float>(v, u) += 1.0f;
-    }
-  }
+  const cv::Mat labels = halfLabels(grey.size());
+  grey(rightHalf(grey.size())) += 1.0f;
   const track::PyramidLevel model = track::buildLevel(L.grey, L.depth, L.K, o);
   const track::PyramidLevel cur = track::buildLevel(grey, L.depth, L.K, o);
   const std::vector<SegmentAgreement> a = segmentAgreement(model, cur, labels, 2, SE3(), 2.5, o);
