@@ -24,6 +24,7 @@
 #include "slam/motion/feature_matching.h"
 #include "slam/motion/multimotion.h"
 #include "slam/motion/plane_association.h"
+#include "slam/motion/plane_baseline.h"
 #include "slam/motion/plane_features.h"
 #include "slam/segment/frame_segmenter.h"
 #include "slam/segment/segmentation_overlay.h"
@@ -259,6 +260,10 @@ void runSegment(const SegmentArgs& a) {
   core::SE3 velocity;
   std::vector<std::optional<core::SE3>> dense_prev;  // the previous pair's dense motions
   motion::RelativeMotionHistory history_prev;        // stage 4's pairwise history (history_decay)
+  // Stage 4's long baseline (baseline_frames); no poses here, so its whitening rotation is the
+  // identity (a few percent on the covariances over the ring's rotation).
+  std::optional<motion::PlaneBaseline> baseline;
+  if (mm_options.baseline_frames > 0) baseline.emplace(mm_options.baseline_frames);
   system::RepeatedFrameDetector repeats;
   int repeated_frames = 0;
   for (std::size_t i = first; i < last; ++i) {
@@ -295,14 +300,27 @@ void runSegment(const SegmentArgs& a) {
         assoc = motion::associatePlanes(s_prev, s, seq.intrinsics().K, sys.association);
         const system::DenseEvidence dense{pyramid_prev.get(), pyramid.get(), velocity,
                                           &track_options, &dense_prev};
+        ids.update(&*assoc, s.planes.size());
+        motion::RelativeMotionHistory baseline_pairs;
+        if (baseline) {
+          baseline_pairs = baseline
+                               ->compare(s, f_cur, ids.ids(), std::nullopt, sys.matching,
+                                         mm_options.plane, mm_options.parallel)
+                               .pairs;
+        }
         mm = system::segmentMultimotionWithDense(s_prev, s, f_prev, f_cur, matches, *assoc,
-                                                 mm_options, std::nullopt, &dense, &history_prev);
+                                                 mm_options, std::nullopt, &dense, &history_prev,
+                                                 &baseline_pairs);
         history_prev = mm->history;
         velocity = mm->bodies.empty() ? core::SE3() : mm->bodies[0].prior.T;
         if (mm_options.plane.dense_previous_start) dense_prev = system::denseMotions(*mm);
       }
       pyramid_prev = std::move(pyramid);
-      ids.update(assoc ? &*assoc : nullptr, s.planes.size());
+      if (!assoc) {
+        ids.update(nullptr, s.planes.size());
+        if (baseline) baseline->clear();
+      }
+      if (baseline) baseline->push(s, f_cur, ids.ids(), core::SE3());
     }
     const std::string stem = fmt::format("{}/{:06d}", a.out, i);
     nlohmann::ordered_json fj = frameJson(i, seq.frame(i), s);

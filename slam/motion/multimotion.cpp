@@ -16,16 +16,33 @@ namespace tessera::motion {
 
 namespace {
 
+// The multi-frame pair tests that raise a per-frame f: the history's sums
+// (relative_motion_history.h) and the long baseline's direct comparison (plane_baseline.h);
+// either may be absent. A pair's statistic is the larger of the two.
+struct PairTests {
+  const RelativeMotionHistory* history = nullptr;
+  const RelativeMotionHistory* baseline = nullptr;
+  bool any() const {
+    return (history && history->planes() > 0) || (baseline && baseline->planes() > 0);
+  }
+  double statistic(int i, int j) const {
+    double f = 0.0;
+    if (history) f = history->statistic(i, j);
+    if (baseline) f = std::max(f, baseline->statistic(i, j));
+    return f;
+  }
+};
+
 // The f of two groups of measured planes (a union of components, two disconnected bodies):
-// groupDiscrepancy, raised to the history's statistic of the groups' anchors where that is
+// groupDiscrepancy, raised to the pair tests' statistic of the groups' anchors where that is
 // larger. An anchor is the plane of its group whose own motion fixes translation best (largest
 // trace of the translation block of its information; ties: lower index): one pair per test, so
 // a union of two large groups is not refused by the largest of many chi-square draws.
 double groupF(const std::vector<int>& a, const std::vector<int>& b,
               const std::vector<PlaneObservation>& obs, const std::vector<PlaneMotion>& motions,
-              const PlaneMotionOptions& opt, const RelativeMotionHistory* h) {
+              const PlaneMotionOptions& opt, const PairTests& tests) {
   const double f = groupDiscrepancy(a, b, obs, motions, opt);
-  if (!h || h->planes() == 0 || a.empty() || b.empty()) return f;
+  if (!tests.any() || a.empty() || b.empty()) return f;
   auto anchor = [&](const std::vector<int>& planes) {
     int best = planes.front();
     for (int i : planes) {
@@ -36,7 +53,7 @@ double groupF(const std::vector<int>& a, const std::vector<int>& b,
     }
     return best;
   };
-  return std::max(f, h->statistic(anchor(a), anchor(b)));
+  return std::max(f, tests.statistic(anchor(a), anchor(b)));
 }
 
 // MultimotionOptions::merge_disconnected: greedy, lowest group f first, until no pair of bodies
@@ -44,7 +61,7 @@ double groupF(const std::vector<int>& a, const std::vector<int>& b,
 // plane index (the grouping's convention). Deterministic (ties: lower body indices).
 void mergeDisconnectedBodies(PlaneGrouping& g, const std::vector<PlaneObservation>& obs,
                              const std::vector<PlaneMotion>& motions, const MultimotionOptions& opt,
-                             const RelativeMotionHistory* history) {
+                             const PairTests& tests) {
   auto measuredOf = [&](const std::vector<int>& planes) {
     std::vector<int> m;
     for (int i : planes) {
@@ -83,7 +100,7 @@ void mergeDisconnectedBodies(PlaneGrouping& g, const std::vector<PlaneObservatio
       if (measured[a].empty()) continue;
       for (int b = a + 1; b < M; ++b) {
         if (measured[b].empty()) continue;
-        const double f = groupF(measured[a], measured[b], obs, motions, opt.plane, history);
+        const double f = groupF(measured[a], measured[b], obs, motions, opt.plane, tests);
         if (f < best_f) best_f = f, best_a = a, best_b = b;
       }
     }
@@ -129,7 +146,8 @@ MultimotionResult segmentMultimotion(const std::vector<PlaneObservation>& obs,
                                      const segment::RegionGraph& graph,
                                      const MultimotionOptions& opt,
                                      const std::optional<core::SE3>& motion_prior,
-                                     const RelativeMotionHistory* previous_history) {
+                                     const RelativeMotionHistory* previous_history,
+                                     const RelativeMotionHistory* baseline) {
   opt.validate();
   Stopwatch total, watch;
   const int P = static_cast<int>(obs.size());
@@ -161,6 +179,12 @@ MultimotionResult segmentMultimotion(const std::vector<PlaneObservation>& obs,
         motion_prior ? motion_prior->rotation() : core::Mat3::Identity(), opt.plane, opt.parallel);
     history = &out.history;
   }
+  const PairTests tests{history, baseline};
+  if (baseline && baseline->planes() > 0 && baseline->planes() != P) {
+    throw core::ParameterError(
+        fmt::format("segmentMultimotion: the baseline has {} planes for {} observations",
+                    baseline->planes(), P));
+  }
   out.timings.plane_motion_ms = watch.lap();
 
   out.edges.resize(E);
@@ -169,11 +193,11 @@ MultimotionResult segmentMultimotion(const std::vector<PlaneObservation>& obs,
     out.edges[e].b = graph.edges[e].b;
     out.edges[e].border = graph.edges[e].border;
   }
-  // The history's statistic of every edge: fixed for the frame (own motions), so once, not in
-  // every b-step.
+  // The pair tests' statistic of every edge: fixed for the frame (own motions), so once, not
+  // in every b-step.
   std::vector<double> history_f(E, 0.0);
-  if (history) {
-    for (int e = 0; e < E; ++e) history_f[e] = history->statistic(out.edges[e].a, out.edges[e].b);
+  if (tests.any()) {
+    for (int e = 0; e < E; ++e) history_f[e] = tests.statistic(out.edges[e].a, out.edges[e].b);
   }
   const MotionPrior prior = weakMotionPrior(opt.plane, motion_prior.value_or(core::SE3()));
   std::vector<double> b_used(E, 0.0);  // the b of the last T-step
@@ -183,7 +207,7 @@ MultimotionResult segmentMultimotion(const std::vector<PlaneObservation>& obs,
     for (int e = 0; e < E; ++e) {
       PlaneEdgeScore& s = out.edges[e];
       s.f = motionDiscrepancy(obs[s.a], out.planes[s.a], obs[s.b], out.planes[s.b], opt.plane).f;
-      if (history) s.f = std::max(s.f, history_f[e]);
+      if (tests.any()) s.f = std::max(s.f, history_f[e]);
       s.score = mergeScore(s.f, opt);
     }
     for (int e = 0; e < E; ++e)
@@ -218,13 +242,12 @@ MultimotionResult segmentMultimotion(const std::vector<PlaneObservation>& obs,
   MergeCheck check;
   if (opt.check_unions) {
     check = [&](const std::vector<int>& a, const std::vector<int>& b) {
-      return mergeScore(groupF(a, b, obs, out.planes, opt.plane, history), opt) >
-             opt.merge_threshold;
+      return mergeScore(groupF(a, b, obs, out.planes, opt.plane, tests), opt) > opt.merge_threshold;
     };
   }
   PlaneGrouping grouping =
       groupPlanes(P, out.edges, measured, opt.merge_threshold, opt.weak_plane_margin, check);
-  if (opt.merge_disconnected) mergeDisconnectedBodies(grouping, obs, out.planes, opt, history);
+  if (opt.merge_disconnected) mergeDisconnectedBodies(grouping, obs, out.planes, opt, tests);
   out.body_of_plane = std::move(grouping.body_of_plane);
   const int M = static_cast<int>(grouping.bodies.size());
   out.bodies.resize(M);
@@ -252,14 +275,16 @@ MultimotionResult segmentMultimotion(
     const FrameFeatures& prev_features, const FrameFeatures& cur_features,
     const std::vector<KeypointMatch>& matches, const PlaneAssociation& association,
     const MultimotionOptions& opt, const std::optional<core::SE3>& motion_prior,
-    const ObservationHook& add_evidence, const RelativeMotionHistory* history) {
+    const ObservationHook& add_evidence, const RelativeMotionHistory* history,
+    const RelativeMotionHistory* baseline) {
   Stopwatch watch;
   const core::Mat3 R = motion_prior ? motion_prior->rotation() : core::Mat3::Identity();
   std::vector<PlaneObservation> obs = buildPlaneObservations(prev, cur, prev_features, cur_features,
                                                              matches, association, opt.plane, R);
   if (add_evidence) add_evidence(obs);
   const double build_ms = watch.lap();
-  MultimotionResult r = segmentMultimotion(obs, cur.plane_graph, opt, motion_prior, history);
+  MultimotionResult r =
+      segmentMultimotion(obs, cur.plane_graph, opt, motion_prior, history, baseline);
   r.timings.observations_ms = build_ms;
   r.timings.total_ms += build_ms;
   return r;

@@ -76,13 +76,16 @@ struct MultimotionResult {
 /// T_{C_t-1 C_t} if the caller has one (odometry); it is the mean of the weak prior of planes
 /// whose motion is not measured. `history`: the previous frame's MultimotionResult::history
 /// (its planes are this frame's PlaneObservation::prev_plane), or null for a fresh start; used
-/// only with MultimotionOptions::history_decay > 0. Throws core::ParameterError for invalid
-/// options or a graph that does not match the observations. Deterministic for any thread count.
+/// only with MultimotionOptions::history_decay > 0. `baseline`: this frame's long-baseline pairs
+/// (PlaneBaseline::compare, over the same planes), or null. Throws core::ParameterError for
+/// invalid options or a graph (or baseline) that does not match the observations.
+/// Deterministic for any thread count.
 MultimotionResult segmentMultimotion(const std::vector<PlaneObservation>& observations,
                                      const segment::RegionGraph& plane_graph,
                                      const MultimotionOptions& options = {},
                                      const std::optional<core::SE3>& motion_prior = {},
-                                     const RelativeMotionHistory* history = nullptr);
+                                     const RelativeMotionHistory* history = nullptr,
+                                     const RelativeMotionHistory* baseline = nullptr);
 
 /// Extra evidence a caller adds to the observations before the solve (e.g. each plane's own
 /// dense motion, system/dense_plane_terms.h, which the motion library cannot compute itself).
@@ -96,6 +99,7 @@ MultimotionResult segmentMultimotion(
     const FrameFeatures& prev_features, const FrameFeatures& cur_features,
     const std::vector<KeypointMatch>& matches, const PlaneAssociation& association,
     const MultimotionOptions& options = {}, const std::optional<core::SE3>& motion_prior = {},
-    const ObservationHook& add_evidence = {}, const RelativeMotionHistory* history = nullptr);
+    const ObservationHook& add_evidence = {}, const RelativeMotionHistory* history = nullptr,
+    const RelativeMotionHistory* baseline = nullptr);
 
 }  // namespace tessera::motion

@@ -66,6 +66,8 @@ void MultimotionOptions::validate() const {
           "must be non-negative");
   require(std::isfinite(history_decay) && history_decay >= 0.0 && history_decay < 1.0,
           "history_decay", "must be in [0, 1) (0 = off)");
+  require(baseline_frames == 0 || baseline_frames >= 2, "baseline_frames",
+          "must be 0 (off) or >= 2");
   require(nonNegative(min_coupling), "min_coupling", "must be non-negative");
 }
 

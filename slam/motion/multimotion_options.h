@@ -179,6 +179,14 @@ struct MultimotionOptions {
   /// the spread of single real runs); purity overtake 0.774 -> 0.822 (0.783 / 0.884); the
   /// kitchen's static-body share 0.538 -> 0.506 (0.518 / 0.500).
   double history_decay = 0.9;
+  /// Frames k of stage 4's long baseline (plane_baseline.h): every pair of measured planes also
+  /// gets the chi-square of its relative motion measured directly against a frame k back
+  /// (keypoints matched against that frame, planes associated by persistent id), and an edge's
+  /// f, a union's and a disconnected merge's group f are raised to it where it is larger, as
+  /// with the history. The history sums per-frame relative motions, whose noise grows with the
+  /// window; a direct match has the noise of one pair, so a stack that starts slowly separates
+  /// sooner. 0 = off (the default).
+  int baseline_frames = 0;
   /// T-steps of the alternation (the first with b = 0 is the per-plane solve of eq. 2). It stops
   /// earlier when no b changes by more than `b_tolerance`. 4: b settles in 2-3 in the tests.
   int max_iterations = 4;

@@ -56,7 +56,8 @@ motion::MultimotionResult segmentMultimotionWithDense(
     const motion::FrameFeatures& prev_features, const motion::FrameFeatures& cur_features,
     const std::vector<motion::KeypointMatch>& matches, const motion::PlaneAssociation& association,
     const motion::MultimotionOptions& options, const std::optional<core::SE3>& motion_prior,
-    const DenseEvidence* dense, const motion::RelativeMotionHistory* history) {
+    const DenseEvidence* dense, const motion::RelativeMotionHistory* history,
+    const motion::RelativeMotionHistory* baseline) {
   motion::ObservationHook hook;
   if (dense && dense->prev && dense->cur && dense->track_options) {
     hook = [&](std::vector<motion::PlaneObservation>& obs) {
@@ -65,7 +66,7 @@ motion::MultimotionResult segmentMultimotionWithDense(
     };
   }
   return motion::segmentMultimotion(prev, cur, prev_features, cur_features, matches, association,
-                                    options, motion_prior, hook, history);
+                                    options, motion_prior, hook, history, baseline);
 }
 
 }  // namespace tessera::system

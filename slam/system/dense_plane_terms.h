@@ -52,6 +52,7 @@ motion::MultimotionResult segmentMultimotionWithDense(
     const motion::FrameFeatures& prev_features, const motion::FrameFeatures& cur_features,
     const std::vector<motion::KeypointMatch>& matches, const motion::PlaneAssociation& association,
     const motion::MultimotionOptions& options, const std::optional<core::SE3>& motion_prior,
-    const DenseEvidence* dense, const motion::RelativeMotionHistory* history = nullptr);
+    const DenseEvidence* dense, const motion::RelativeMotionHistory* history = nullptr,
+    const motion::RelativeMotionHistory* baseline = nullptr);
 
 }  // namespace tessera::system

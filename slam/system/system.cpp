@@ -19,6 +19,7 @@
 #include "slam/motion/merge_scores.h"
 #include "slam/motion/multimotion.h"
 #include "slam/motion/plane_association.h"
+#include "slam/motion/plane_baseline.h"
 #include "slam/motion/plane_features.h"
 #include "slam/segment/frame_segmenter.h"
 #include "slam/system/body_tracks.h"
@@ -221,6 +222,8 @@ struct System::State {
   std::vector<std::optional<core::SE3>> dense_ref;
   // Stage 4's pairwise relative-motion history over seg_ref's planes (multimotion.history_decay).
   motion::RelativeMotionHistory motion_history_ref;
+  // Stage 4's long baseline: the last frames' planes and features (multimotion.baseline_frames).
+  std::optional<motion::PlaneBaseline> baseline;
   std::unique_ptr<map::SurfelMap> map;             // stage 6 (map.enabled)
   std::optional<map::KeyframeReference> keyframe;  // map.keyframe_max_frames without the map
 };
@@ -235,6 +238,9 @@ System::System(const SystemOptions& options, const core::Intrinsics& K, const co
     state_->segmenter = std::make_unique<segment::FrameSegmenter>(options_.segment);
   if (variantUsesMultimotion(v)) {
     state_->extractor = std::make_unique<motion::FeatureExtractor>(options_.features);
+    if (options_.multimotion.baseline_frames > 0) {
+      state_->baseline.emplace(options_.multimotion.baseline_frames);
+    }
   }
   state_->history = PlaneMotionHistory(
       PlaneMotionHistoryOptions{options_.track.history_window, options_.track.history_sigma_floor});
@@ -524,9 +530,20 @@ FrameResult System::track(const FrameInput& in) {
       t0 = Clock::now();
       const DenseEvidence dense{s.pyramid_ref.get(), pyramid.get(), prior_T.value_or(velocity_T),
                                 &options_.track, &s.dense_ref};
-      motion::MultimotionResult mm =
-          segmentMultimotionWithDense(s.seg_ref, seg, s.feat_ref, feat_cur, matches, *assoc,
-                                      options_.multimotion, prior_T, &dense, &s.motion_history_ref);
+      // The long baseline: the reference's motion guess chains the tracked poses to the
+      // previous frame with this step's prior.
+      motion::RelativeMotionHistory baseline_pairs;
+      if (s.baseline && s.baseline->referencePose()) {
+        const core::SE3 guess = s.baseline->referencePose()->inverse() * s.reference_pose *
+                                prior_T.value_or(velocity_T);
+        baseline_pairs = s.baseline
+                             ->compare(seg, feat_cur, s.plane_ids.ids(), guess, options_.matching,
+                                       options_.multimotion.plane, options_.multimotion.parallel)
+                             .pairs;
+      }
+      motion::MultimotionResult mm = segmentMultimotionWithDense(
+          s.seg_ref, seg, s.feat_ref, feat_cur, matches, *assoc, options_.multimotion, prior_T,
+          &dense, &s.motion_history_ref, &baseline_pairs);
       motion_history_cur = std::move(mm.history);
       // Each plane's own dense motion: the next pair's starts (dense_previous_start) and the
       // ratio gate's margin (TrackOptions::ratio_margin_quantile).
@@ -558,6 +575,7 @@ FrameResult System::track(const FrameInput& in) {
       r.bodies = static_cast<int>(mm.bodies.size());
     } else {
       s.plane_ids.update(nullptr, seg.planes.size());
+      if (s.baseline) s.baseline->clear();  // new plane ids: the ring's cannot be followed
     }
   }
 
@@ -790,6 +808,10 @@ FrameResult System::track(const FrameInput& in) {
   r.timings.labels = msSince(t0);
 
   // ---- frame t becomes the reference of t+1 -------------------------------------------------
+  if (s.baseline) {
+    s.baseline->push(seg, feat_cur, s.plane_ids.ids(),
+                     s.has_reference ? s.reference_pose * T : s.start_pose);
+  }
   std::swap(s.seg_ref, s.seg_cur);
   s.feat_ref = std::move(feat_cur);
   s.depth_ref = depth.clone();

@@ -125,6 +125,7 @@ const std::vector<Field<motion::MultimotionOptions>>& multimotionFields() {
       field("merge_disconnected_max_sigma", &F::merge_disconnected_max_sigma),
       field("weak_plane_margin", &F::weak_plane_margin),
       field("history_decay", &F::history_decay),
+      field("baseline_frames", &F::baseline_frames),
       field("max_iterations", &F::max_iterations),
       field("b_tolerance", &F::b_tolerance),
       field("min_coupling", &F::min_coupling),

@@ -21,13 +21,10 @@ namespace {
 using testing::pushClearSequence;
 using testing::SyntheticSequence;
 
-std::vector<FrameResult> runVariant(Variant v, const SyntheticSequence& s, int frames,
+std::vector<FrameResult> runOptions(const SystemOptions& o, const SyntheticSequence& s, int frames,
                                     const std::vector<int>& no_depth = {},
                                     const map::MapOptions* map = nullptr,
                                     const std::string& map_path = "") {
-  SystemOptions o;
-  o.variant = v;
-  if (map) o.map = *map;
   System slam(o, s.K, s.groundtruth[0].pose);
   std::vector<FrameResult> out;
   for (int i = 0; i < frames; ++i) {
@@ -45,6 +42,16 @@ std::vector<FrameResult> runVariant(Variant v, const SyntheticSequence& s, int f
     EXPECT_EQ(slam.writeMap(map_path), map != nullptr && map->enabled);
   }
   return out;
+}
+
+std::vector<FrameResult> runVariant(Variant v, const SyntheticSequence& s, int frames,
+                                    const std::vector<int>& no_depth = {},
+                                    const map::MapOptions* map = nullptr,
+                                    const std::string& map_path = "") {
+  SystemOptions o;
+  o.variant = v;
+  if (map) o.map = *map;
+  return runOptions(o, s, frames, no_depth, map, map_path);
 }
 
 double ate(const SyntheticSequence& s, const std::vector<FrameResult>& r) {
@@ -371,6 +378,39 @@ TEST(System, TheKeyframeVetoClearsWhatTheKeyframeExplainsAndIsTheSameForAnyThrea
     EXPECT_EQ(none[k].keyframe_cleared, 0) << i;
     EXPECT_TRUE(none[k].pose.matrix() == off[k].pose.matrix()) << i;
   }
+}
+
+// Stage 4's long baseline (multimotion.baseline_frames) keeps the last frames' planes and
+// features; a frame without depth breaks the persistent plane ids and empties it.
+TEST(System, TheLongBaselineIsTheSameForAnyThreadCountAndWaitsForItsReference) {
+  const SyntheticSequence& s = pushClearSequence();
+  const int n = 16;
+  const std::vector<int> no_depth = {9};
+  SystemOptions o;
+  o.variant = Variant::kOursPrior;
+  const std::vector<FrameResult> off = runOptions(o, s, n, no_depth);
+  o.multimotion.baseline_frames = 4;
+  const int saved = cv::getNumThreads();
+  cv::setNumThreads(1);
+  const std::vector<FrameResult> one = runOptions(o, s, n, no_depth);
+  cv::setNumThreads(2);
+  const std::vector<FrameResult> two = runOptions(o, s, n, no_depth);
+  cv::setNumThreads(saved);
+  for (int i = 0; i < n; ++i) {
+    const std::size_t k = static_cast<std::size_t>(i);
+    EXPECT_TRUE(one[k].pose.matrix() == two[k].pose.matrix()) << i;
+    EXPECT_EQ(cv::norm(one[k].labels, two[k].labels, cv::NORM_INF), 0.0) << i;
+    EXPECT_EQ(one[k].bodies, two[k].bodies) << i;
+  }
+  // Frames 0 and 1 have no reference two frames back: the same as without the baseline.
+  for (int i = 0; i < 2; ++i) {
+    const std::size_t k = static_cast<std::size_t>(i);
+    EXPECT_TRUE(one[k].pose.matrix() == off[k].pose.matrix()) << i;
+    EXPECT_EQ(cv::norm(one[k].labels, off[k].labels, cv::NORM_INF), 0.0) << i;
+  }
+  EXPECT_FALSE(one[9].tracked);
+  o.multimotion.baseline_frames = 1;
+  EXPECT_THROW(System(o, s.K), core::ParameterError);
 }
 
 TEST(System, OursPriorBeatsThePriorOnTheDynamicSequence) {
