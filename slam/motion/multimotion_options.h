@@ -185,8 +185,9 @@ struct MultimotionOptions {
   /// f, a union's and a disconnected merge's group f are raised to it where it is larger, as
   /// with the history. The history sums per-frame relative motions, whose noise grows with the
   /// window; a direct match has the noise of one pair, so a stack that starts slowly separates
-  /// sooner. 0 = off (the default).
-  int baseline_frames = 0;
+  /// sooner (long-loop: frame 72 instead of 83). 0 = off. 10 (1/3 s at 30 Hz, the history's
+  /// window), measured in session 25 (docs/motion.md) against off, 6 and 15: see there.
+  int baseline_frames = 10;
   /// T-steps of the alternation (the first with b = 0 is the per-plane solve of eq. 2). It stops
   /// earlier when no b changes by more than `b_tolerance`. 4: b settles in 2-3 in the tests.
   int max_iterations = 4;

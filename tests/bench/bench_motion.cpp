@@ -18,6 +18,7 @@
 #include "slam/motion/feature_matching.h"
 #include "slam/motion/multimotion.h"
 #include "slam/motion/plane_association.h"
+#include "slam/motion/plane_baseline.h"
 #include "slam/motion/plane_features.h"
 #include "slam/render/look_at.h"
 #include "tests/motion/multibody_scene.h"
@@ -228,6 +229,30 @@ void BM_MultimotionSynthetic(benchmark::State& state) {
   state.counters["ms_priors"] = r.timings.priors_ms;
 }
 
+// The long baseline (plane_baseline.h) of the current frame against the previous one standing
+// in as the reference two frames back (pushed twice): per-plane matching, the keypoint solves
+// and the pair statistics, what MultimotionOptions::baseline_frames adds to a frame.
+void BM_PlaneBaseline(benchmark::State& state) {
+  const Frame& f = frameWith(static_cast<int>(state.range(0)));
+  const bool parallel = state.range(1) != 0;
+  std::vector<int> ids_prev(f.seg_prev.planes.size()), ids_cur(f.seg_cur.planes.size());
+  for (std::size_t j = 0; j < ids_prev.size(); ++j) ids_prev[j] = static_cast<int>(j);
+  for (std::size_t i = 0; i < ids_cur.size(); ++i) {
+    const int p = f.association.prev_of_cur[i];
+    ids_cur[i] = p >= 0 ? p : static_cast<int>(ids_prev.size() + i);  // unmatched: a new id
+  }
+  motion::PlaneBaseline baseline(10);
+  baseline.push(f.seg_prev, f.f_prev, ids_prev, SE3());
+  baseline.push(f.seg_prev, f.f_prev, ids_prev, SE3());
+  motion::PlaneBaseline::Comparison c;
+  for (auto _ : state) {
+    c = baseline.compare(f.seg_cur, f.f_cur, ids_cur, f.pair.cameraMotion(), {}, {}, parallel);
+    benchmark::DoNotOptimize(c.pairs.planes());
+  }
+  sceneCounters(state, f);
+  state.counters["baseline_matches"] = c.matches;
+}
+
 // Args: scene (boxes), parallel (0/1).
 BENCHMARK(BM_PlaneMotions)
     ->Args({0, 1})
@@ -237,6 +262,13 @@ BENCHMARK(BM_PlaneMotions)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 BENCHMARK(BM_Multimotion)
+    ->Args({0, 1})
+    ->Args({3, 1})
+    ->Args({6, 1})
+    ->Args({6, 0})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_PlaneBaseline)
     ->Args({0, 1})
     ->Args({3, 1})
     ->Args({6, 1})

@@ -1,8 +1,9 @@
 // Stage 4's long baseline (plane_baseline.h, MultimotionOptions::baseline_frames) on synthetic
 // frames: a floor and a box face whose keypoints carry fixed descriptors, seen by a moving
 // camera with the depth-noise model's noise. Its statistic stays chi-square for planes that move
-// together, grows with the baseline for a slow mover, follows the persistent plane ids, needs a
-// reference two frames back, and is the same with and without threads.
+// together, grows with the baseline for a slow mover, follows the persistent plane ids (each
+// plane's keypoints are matched against its own reference plane's), needs a reference two
+// frames back, and is the same with and without threads.
 #include "slam/motion/plane_baseline.h"
 
 #include <gtest/gtest.h>
@@ -185,10 +186,18 @@ TEST(PlaneBaseline, NeedsAReferenceTwoFramesBackAndFollowsThePlaneIds) {
       baseline.compare(swapped.seg, swapped.features, {2, 1}, guess, {}, {}, false)
           .pairs.statistic(1, 0);
   EXPECT_NEAR(d2_swapped, d2, 1e-6 * d2);
-  // Ids the reference never had: no plane term, the keypoints alone (still one test per pair).
+  // Ids the reference never had: no reference plane, so no keypoints to match (each plane is
+  // matched against its own reference plane only) and no evidence.
   const PlaneBaseline::Comparison fresh =
       baseline.compare(f2.seg, f2.features, {5, 6}, guess, {}, {}, false);
   EXPECT_EQ(fresh.pairs.planes(), 2);
+  EXPECT_EQ(fresh.matches, 0);
+  EXPECT_EQ(fresh.pairs.statistic(0, 1), 0.0);
+  // One plane kept: its keypoints are matched, the other's are not.
+  const PlaneBaseline::Comparison half =
+      baseline.compare(f2.seg, f2.features, {1, 6}, guess, {}, {}, false);
+  EXPECT_EQ(half.matches, 150);
+  EXPECT_EQ(half.pairs.statistic(0, 1), 0.0);
   baseline.clear();
   EXPECT_EQ(baseline.size(), 0);
   EXPECT_EQ(baseline.compare(f2.seg, f2.features, {1, 2}, guess, {}, {}, false).pairs.planes(), 0);

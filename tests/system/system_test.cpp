@@ -388,6 +388,7 @@ TEST(System, TheLongBaselineIsTheSameForAnyThreadCountAndWaitsForItsReference) {
   const std::vector<int> no_depth = {9};
   SystemOptions o;
   o.variant = Variant::kOursPrior;
+  o.multimotion.baseline_frames = 0;
   const std::vector<FrameResult> off = runOptions(o, s, n, no_depth);
   o.multimotion.baseline_frames = 4;
   const int saved = cv::getNumThreads();
