@@ -253,28 +253,14 @@ void BM_PlaneBaseline(benchmark::State& state) {
   state.counters["baseline_matches"] = c.matches;
 }
 
-// Args: scene (boxes), parallel (0/1).
-BENCHMARK(BM_PlaneMotions)
-    ->Args({0, 1})
-    ->Args({3, 1})
-    ->Args({6, 1})
-    ->Args({6, 0})
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
-BENCHMARK(BM_Multimotion)
-    ->Args({0, 1})
-    ->Args({3, 1})
-    ->Args({6, 1})
-    ->Args({6, 0})
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
-BENCHMARK(BM_PlaneBaseline)
-    ->Args({0, 1})
-    ->Args({3, 1})
-    ->Args({6, 1})
-    ->Args({6, 0})
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
+// Args: scene (boxes), parallel (0/1): the three scenes in parallel, the largest also serial.
+void sceneArgs(benchmark::internal::Benchmark* b) {
+  b->Args({0, 1})->Args({3, 1})->Args({6, 1})->Args({6, 0});
+  b->Unit(benchmark::kMillisecond)->UseRealTime();
+}
+BENCHMARK(BM_PlaneMotions)->Apply(sceneArgs);
+BENCHMARK(BM_Multimotion)->Apply(sceneArgs);
+BENCHMARK(BM_PlaneBaseline)->Apply(sceneArgs);
 BENCHMARK(BM_RigidBodyPriors)->Arg(0)->Arg(3)->Arg(6)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MultimotionSynthetic)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime();
 

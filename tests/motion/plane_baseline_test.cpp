@@ -15,6 +15,7 @@
 #include "slam/core/error.h"
 #include "slam/core/intrinsics.h"
 #include "slam/motion/multimotion.h"
+#include "tests/motion/chi_square.h"
 #include "tests/motion/synthetic_planes.h"
 
 namespace tessera::motion {
@@ -120,21 +121,14 @@ double lastStatistic(int k, double speed, int seed, bool parallel = false,
 }
 
 TEST(PlaneBaseline, StaysChiSquareForPlanesThatMoveTogether) {
-  double sum = 0.0;
-  int above = 0;
-  const int kRuns = 30;
-  for (int run = 0; run < kRuns; ++run) {
+  std::vector<double> d2;
+  for (int run = 0; run < 30; ++run) {
     PlaneBaseline::Comparison c;
-    const double d2 = lastStatistic(10, 0.0, 200 + run, false, &c);
+    d2.push_back(lastStatistic(10, 0.0, 200 + run, false, &c));
     ASSERT_EQ(c.age, 10);
     ASSERT_EQ(c.matches, 190);  // every keypoint found again by its descriptor
-    sum += d2;
-    above += d2 > 23.4;  // b < 0.9 at the default lambda_2 and tau
   }
-  // chi-square with 6 dof: mean 6, P(> 23.4) = 7e-4.
-  EXPECT_GT(sum / kRuns, 4.0);
-  EXPECT_LT(sum / kRuns, 8.5);
-  EXPECT_LE(above, 1);
+  testing::expectChiSquare6(d2);
 }
 
 TEST(PlaneBaseline, GrowsWithTheBaselineForASlowMover) {

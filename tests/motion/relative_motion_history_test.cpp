@@ -12,6 +12,7 @@
 #include "slam/motion/multimotion.h"
 #include "slam/motion/plane_motion.h"
 #include "slam/motion/plane_motion_cost.h"
+#include "tests/motion/chi_square.h"
 #include "tests/motion/synthetic_planes.h"
 
 namespace tessera::motion {
@@ -66,10 +67,8 @@ SE3 slidingBox(const SE3& Tc, double step) {
 
 TEST(RelativeMotionHistory, StaysChiSquareForPlanesThatMoveTogether) {
   const PlaneMotionOptions po;
-  double sum = 0.0;
-  int above = 0;
-  const int kRuns = 40;
-  for (int run = 0; run < kRuns; ++run) {
+  std::vector<double> d2;
+  for (int run = 0; run < 40; ++run) {
     std::mt19937 rng(100 + run);
     RelativeMotionHistory h;
     for (int t = 0; t < 25; ++t) {
@@ -80,14 +79,9 @@ TEST(RelativeMotionHistory, StaysChiSquareForPlanesThatMoveTogether) {
     }
     ASSERT_NE(h.pair(0, 1), nullptr);
     EXPECT_EQ(h.pair(0, 1)->frames, 25);
-    const double d2 = h.statistic(0, 1);
-    sum += d2;
-    above += d2 > 23.4;  // b < 0.9 at the default lambda_2 and tau
+    d2.push_back(h.statistic(0, 1));
   }
-  // chi-square with 6 dof: mean 6, P(> 23.4) = 7e-4.
-  EXPECT_GT(sum / kRuns, 4.0);
-  EXPECT_LT(sum / kRuns, 8.5);
-  EXPECT_LE(above, 1);
+  testing::expectChiSquare6(d2);
 }
 
 TEST(RelativeMotionHistory, SeparatesASlowMoverThatOneFramePairCannot) {
