@@ -14,11 +14,11 @@
 // least 2) is the baseline reference: a current plane is associated with the reference plane
 // of the same persistent id (motion::PlaneIdTracker: the chain of consecutive associations),
 // its keypoints are matched against that plane's keypoints only (the consecutive frames'
-// matcher, per plane: a tenth of the comparisons of all against all, and no match across
+// matcher, per plane: far fewer comparisons than all against all, and no match across
 // surfaces), and every plane's own keypoint motion over the baseline is solved as in eq. 2
-// (without the plane term, see compare()). The pairs' statistic is RelativeMotionHistory's with a
-// single step: the chi-square (6 dof) of delta = log(T_j T_i^-1) under cov_i + cov_j, compared with
-// the same lambda_2 as the per-frame f.
+// (without the plane term, see compare()). The pairs' statistic is RelativeMotionHistory's
+// with a single step: the chi-square (6 dof) of delta = log(T_j T_i^-1) under cov_i + cov_j,
+// compared with the same lambda_2 as the per-frame f.
 #include <deque>
 #include <optional>
 #include <vector>
