@@ -35,7 +35,8 @@ __attribute__((always_inline)) inline void bestMatchesImpl(const cv::Mat& a, con
   of_b.assign(b.rows, Best{});
   if (a.cols == 32) {
     std::vector<std::uint64_t> wb(static_cast<std::size_t>(b.rows) * 4);
-    for (int j = 0; j < b.rows; ++j) std::memcpy(&wb[static_cast<std::size_t>(j) * 4], b.ptr<uchar>(j), 32);
+    for (int j = 0; j < b.rows; ++j)
+      std::memcpy(&wb[static_cast<std::size_t>(j) * 4], b.ptr<uchar>(j), 32);
     for (int i = 0; i < a.rows; ++i) {
       std::uint64_t wa[4];
       std::memcpy(wa, a.ptr<uchar>(i), 32);
@@ -68,7 +69,8 @@ __attribute__((target("popcnt"))) void bestMatchesPopcnt(const cv::Mat& a, const
 }
 #endif
 
-void bestMatches(const cv::Mat& a, const cv::Mat& b, std::vector<Best>& of_a, std::vector<Best>& of_b) {
+void bestMatches(const cv::Mat& a, const cv::Mat& b, std::vector<Best>& of_a,
+                 std::vector<Best>& of_b) {
 #if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
   static const bool has_popcnt = __builtin_cpu_supports("popcnt");
   if (has_popcnt) {
@@ -83,10 +85,15 @@ void bestMatches(const cv::Mat& a, const cv::Mat& b, std::vector<Best>& of_a, st
 
 std::vector<KeypointMatch> matchFeatures(const FrameFeatures& prev, const FrameFeatures& cur,
                                          const MatchOptions& opt) {
+  return matchDescriptors(prev.descriptors, cur.descriptors, opt);
+}
+
+std::vector<KeypointMatch> matchDescriptors(const cv::Mat& prev, const cv::Mat& cur,
+                                            const MatchOptions& opt) {
   std::vector<KeypointMatch> matches;
-  if (prev.descriptors.empty() || cur.descriptors.empty()) return matches;
+  if (prev.empty() || cur.empty()) return matches;
   std::vector<Best> fwd, bwd;
-  bestMatches(cur.descriptors, prev.descriptors, fwd, bwd);
+  bestMatches(cur, prev, fwd, bwd);
   for (int i = 0; i < static_cast<int>(fwd.size()); ++i) {
     const Best& b = fwd[i];
     if (b.index < 0 || b.d1 > opt.max_hamming) continue;

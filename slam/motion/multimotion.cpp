@@ -166,6 +166,11 @@ MultimotionResult segmentMultimotion(const std::vector<PlaneObservation>& obs,
     incident[g.a].push_back({g.b, e});
     incident[g.b].push_back({g.a, e});
   }
+  if (baseline && baseline->planes() > 0 && baseline->planes() != P) {
+    throw core::ParameterError(
+        fmt::format("segmentMultimotion: the baseline has {} planes for {} observations",
+                    baseline->planes(), P));
+  }
 
   MultimotionResult out;
   out.merge_threshold = opt.merge_threshold;
@@ -180,11 +185,6 @@ MultimotionResult segmentMultimotion(const std::vector<PlaneObservation>& obs,
     history = &out.history;
   }
   const PairTests tests{history, baseline};
-  if (baseline && baseline->planes() > 0 && baseline->planes() != P) {
-    throw core::ParameterError(
-        fmt::format("segmentMultimotion: the baseline has {} planes for {} observations",
-                    baseline->planes(), P));
-  }
   out.timings.plane_motion_ms = watch.lap();
 
   out.edges.resize(E);
@@ -195,9 +195,9 @@ MultimotionResult segmentMultimotion(const std::vector<PlaneObservation>& obs,
   }
   // The pair tests' statistic of every edge: fixed for the frame (own motions), so once, not
   // in every b-step.
-  std::vector<double> history_f(E, 0.0);
+  std::vector<double> pair_f(E, 0.0);
   if (tests.any()) {
-    for (int e = 0; e < E; ++e) history_f[e] = tests.statistic(out.edges[e].a, out.edges[e].b);
+    for (int e = 0; e < E; ++e) pair_f[e] = tests.statistic(out.edges[e].a, out.edges[e].b);
   }
   const MotionPrior prior = weakMotionPrior(opt.plane, motion_prior.value_or(core::SE3()));
   std::vector<double> b_used(E, 0.0);  // the b of the last T-step
@@ -207,7 +207,7 @@ MultimotionResult segmentMultimotion(const std::vector<PlaneObservation>& obs,
     for (int e = 0; e < E; ++e) {
       PlaneEdgeScore& s = out.edges[e];
       s.f = motionDiscrepancy(obs[s.a], out.planes[s.a], obs[s.b], out.planes[s.b], opt.plane).f;
-      if (tests.any()) s.f = std::max(s.f, history_f[e]);
+      if (tests.any()) s.f = std::max(s.f, pair_f[e]);
       s.score = mergeScore(s.f, opt);
     }
     for (int e = 0; e < E; ++e)

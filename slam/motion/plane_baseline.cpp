@@ -5,7 +5,6 @@
 #include <unordered_map>
 
 #include "slam/core/error.h"
-#include "slam/core/stopwatch.h"
 #include "slam/motion/feature_matching.h"
 #include "slam/motion/plane_association.h"
 #include "slam/motion/plane_motion.h"
@@ -15,38 +14,39 @@ namespace tessera::motion {
 
 namespace {
 
-// The given rows of a descriptor matrix, in that order (a byte copy per row: Mat::row headers
-// cost more than the 32 bytes they copy).
-cv::Mat rowsOf(const cv::Mat& descriptors, const std::vector<int>& rows) {
-  cv::Mat out(static_cast<int>(rows.size()), descriptors.cols, descriptors.type());
-  const std::size_t bytes = descriptors.cols * descriptors.elemSize();
-  for (std::size_t r = 0; r < rows.size(); ++r) {
-    std::memcpy(out.ptr(static_cast<int>(r)), descriptors.ptr(rows[r]), bytes);
+// The keypoints on planes (the baseline compares planes only; half of a kitchen frame's
+// keypoints are on super-pixels), grouped by plane in FrameFeatures::per_plane's order: each
+// plane's descriptors are then one contiguous row range, matched without copying.
+FrameFeatures planarFeatures(const FrameFeatures& f, std::size_t planes) {
+  if (f.per_plane.size() != planes) {
+    throw core::ParameterError("PlaneBaseline: features list keypoints for " +
+                               std::to_string(f.per_plane.size()) + " planes, the frame has " +
+                               std::to_string(planes));
+  }
+  std::size_t n = 0;
+  for (const std::vector<int>& list : f.per_plane) n += list.size();
+  FrameFeatures out;
+  out.descriptors.create(static_cast<int>(n), f.descriptors.cols, f.descriptors.type());
+  out.per_plane.resize(planes);
+  const std::size_t bytes = f.descriptors.cols * f.descriptors.elemSize();
+  for (std::size_t p = 0; p < planes; ++p) {
+    for (int k : f.per_plane[p]) {
+      const std::size_t q = static_cast<std::size_t>(k);
+      const int r = static_cast<int>(out.keypoints.size());
+      std::memcpy(out.descriptors.ptr(r), f.descriptors.ptr(k), bytes);
+      out.keypoints.push_back(f.keypoints[q]);
+      out.points.push_back(f.points[q]);
+      out.covariances.push_back(f.covariances[q]);
+      out.segment.push_back(static_cast<int>(p));
+      out.per_plane[p].push_back(r);
+    }
   }
   return out;
 }
 
-// The keypoints on planes (the baseline compares planes only; half of a kitchen frame's
-// keypoints are on super-pixels), with their per-plane lists.
-FrameFeatures planarFeatures(const FrameFeatures& f, std::size_t planes) {
-  FrameFeatures out;
-  std::vector<int> keep;
-  for (std::size_t k = 0; k < f.size(); ++k) {
-    if (f.segment[k] >= 0 && static_cast<std::size_t>(f.segment[k]) < planes) {
-      keep.push_back(static_cast<int>(k));
-    }
-  }
-  out.descriptors = rowsOf(f.descriptors, keep);
-  out.per_plane.resize(planes);
-  for (std::size_t r = 0; r < keep.size(); ++r) {
-    const std::size_t k = static_cast<std::size_t>(keep[r]);
-    out.keypoints.push_back(f.keypoints[k]);
-    out.points.push_back(f.points[k]);
-    out.covariances.push_back(f.covariances[k]);
-    out.segment.push_back(f.segment[k]);
-    out.per_plane[static_cast<std::size_t>(f.segment[k])].push_back(static_cast<int>(r));
-  }
-  return out;
+// The descriptor rows of one plane's keypoints (contiguous, see planarFeatures).
+cv::Mat planeRows(const FrameFeatures& f, const std::vector<int>& list) {
+  return f.descriptors.rowRange(list.front(), list.back() + 1);
 }
 
 }  // namespace
@@ -80,7 +80,6 @@ PlaneBaseline::Comparison PlaneBaseline::compare(
     const segment::FrameSegmentation& cur, const FrameFeatures& cur_features,
     const std::vector<int>& plane_ids, const std::optional<core::SE3>& T_ref_cur,
     const MatchOptions& matching, const PlaneMotionOptions& options, bool parallel) const {
-  core::Stopwatch watch;
   Comparison out;
   if (plane_ids.size() != cur.planes.size()) {
     throw core::ParameterError("PlaneBaseline::compare: " + std::to_string(plane_ids.size()) +
@@ -91,41 +90,41 @@ PlaneBaseline::Comparison PlaneBaseline::compare(
   const Frame& ref = ring_.front();
   out.age = static_cast<int>(ring_.size());
   const FrameFeatures planar = planarFeatures(cur_features, cur.planes.size());
-  // The reference plane of every current plane: the one with the same persistent id.
+  // The reference plane of every current plane: the one with the same persistent id; each
+  // plane's keypoints are matched against that plane's only.
   std::unordered_map<int, int> ref_of_id;
   for (std::size_t j = 0; j < ref.ids.size(); ++j) ref_of_id[ref.ids[j]] = static_cast<int>(j);
   PlaneAssociation assoc;
   assoc.prev_of_cur.assign(cur.planes.size(), -1);
-  assoc.jaccard.assign(cur.planes.size(), 0.0);
   std::vector<KeypointMatch> matches;
   for (std::size_t i = 0; i < cur.planes.size(); ++i) {
     const auto it = ref_of_id.find(plane_ids[i]);
     if (it == ref_of_id.end()) continue;
-    // Keypoints only, no plane term: over k frames a segment's extent changes (it grows,
-    // shrinks, fuses with a neighbour for some frames), and the plane parameters of a fused
-    // segment are not its surface's (the reason of PlaneMotionOptions::min_plane_term_jaccard
-    // between consecutive frames). Measured with the plane term (session 25, docs/motion.md):
-    // the same separation of the slow starter, lower completeness and static share.
     assoc.prev_of_cur[i] = it->second;
-    assoc.jaccard[i] = 0.0;
     const std::vector<int>& mine = planar.per_plane[i];
     const std::vector<int>& theirs = ref.features.per_plane[static_cast<std::size_t>(it->second)];
     if (mine.empty() || theirs.empty()) continue;
-    FrameFeatures a, b;  // descriptors only: all the matcher reads
-    a.descriptors = rowsOf(ref.features.descriptors, theirs);
-    b.descriptors = rowsOf(planar.descriptors, mine);
-    for (const KeypointMatch& m : matchFeatures(a, b, matching)) {
-      matches.push_back({theirs[static_cast<std::size_t>(m.prev)],
-                         mine[static_cast<std::size_t>(m.cur)], m.distance});
+    const std::vector<KeypointMatch> m =
+        matchDescriptors(planeRows(ref.features, theirs), planeRows(planar, mine), matching);
+    for (const KeypointMatch& k : m) {
+      matches.push_back({theirs.front() + k.prev, mine.front() + k.cur, k.distance});
     }
   }
   out.matches = static_cast<int>(matches.size());
   const core::Mat3 R = T_ref_cur ? T_ref_cur->rotation() : core::Mat3::Identity();
-  const std::vector<PlaneObservation> obs =
+  std::vector<PlaneObservation> obs =
       buildPlaneObservations(ref.planes, cur, ref.features, planar, matches, assoc, options, R);
+  // Keypoints only, no plane term: over k frames a segment's extent changes (it grows, shrinks,
+  // fuses with a neighbour for some frames), and the plane parameters of a fused segment are
+  // not its surface's (between consecutive frames PlaneMotionOptions::min_plane_term_jaccard
+  // guards against that). Measured with the plane term (session 25, docs/motion.md): the same
+  // separation of the slow starter, lower completeness and static share.
+  for (PlaneObservation& o : obs) {
+    o.plane_term.reset();
+    o.status = classifyObservation(o, options);
+  }
   const std::vector<PlaneMotion> motions = estimatePlaneMotions(obs, options, T_ref_cur, parallel);
   out.pairs = RelativeMotionHistory::update(nullptr, obs, motions, 0.0, R, options, parallel);
-  out.ms = watch.lap();
   return out;
 }
 

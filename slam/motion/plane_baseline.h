@@ -42,7 +42,6 @@ class PlaneBaseline {
     RelativeMotionHistory pairs;
     int age = 0;      ///< frames between the reference and the current frame (0 = none)
     int matches = 0;  ///< keypoint matches against the reference
-    double ms = 0;    ///< wall-clock time of matching and solves
   };
 
   /// The baseline pairs of the current frame (its planes, features and persistent plane ids;
@@ -55,7 +54,8 @@ class PlaneBaseline {
                      bool parallel = true) const;
 
   /// Appends a frame (after its own stage 4) with its camera-to-world pose, dropping the
-  /// oldest beyond k.
+  /// oldest beyond k. `features.per_plane` must list the keypoints of every plane of `seg`
+  /// (FeatureExtractor::attach does); only those are kept.
   void push(const segment::FrameSegmentation& seg, const FrameFeatures& features,
             const std::vector<int>& plane_ids, const core::SE3& pose);
   /// Forgets every frame (the persistent ids broke, or the frame had no data).

@@ -313,10 +313,14 @@ FrameResult System::track(const FrameInput& in) {
   };
   // `elapsed` false: the frame is the previous capture again (no frame time passed for the
   // constant-velocity model).
+  // The camera-to-world pose of this frame after motion T from the reference.
+  auto poseAfter = [&](const core::SE3& T) {
+    return s.has_reference ? s.reference_pose * T : s.start_pose;
+  };
   auto finish = [&](const core::SE3& T, bool becomes_reference, bool measured,
                     bool elapsed = true) {
     r.T_prev_cur = T;
-    r.pose = s.has_reference ? s.reference_pose * T : s.start_pose;
+    r.pose = poseAfter(T);
     if (options_.skip_repeated_frames) {
       s.last_labels = r.labels.clone();  // the caller owns r.labels
       s.last_static_share = r.static_share;
@@ -809,8 +813,7 @@ FrameResult System::track(const FrameInput& in) {
 
   // ---- frame t becomes the reference of t+1 -------------------------------------------------
   if (s.baseline) {
-    s.baseline->push(seg, feat_cur, s.plane_ids.ids(),
-                     s.has_reference ? s.reference_pose * T : s.start_pose);
+    s.baseline->push(seg, feat_cur, s.plane_ids.ids(), poseAfter(T));
   }
   std::swap(s.seg_ref, s.seg_cur);
   s.feat_ref = std::move(feat_cur);

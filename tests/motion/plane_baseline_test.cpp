@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <random>
+#include <string>
 
 #include "slam/core/depth_noise.h"
 #include "slam/core/error.h"
@@ -246,9 +247,16 @@ TEST(PlaneBaseline, RaisesTheEdgeScoresOfSegmentMultimotion) {
       EXPECT_GE(with.edges[0].f, alone.edges[0].f);
       EXPECT_EQ(alone.bodies.size(), 1u) << "f " << alone.edges[0].f;
       EXPECT_EQ(with.bodies.size(), 2u) << "f " << with.edges[0].f;
+      // A baseline over other planes than the observations is refused, before any solve.
       const std::vector<PlaneObservation> three(3);
-      EXPECT_THROW(segmentMultimotion(three, testing::graphOf(3, {}), o, {}, nullptr, &c.pairs),
-                   core::ParameterError);
+      try {
+        segmentMultimotion(three, testing::graphOf(3, {}), o, {}, nullptr, &c.pairs);
+        ADD_FAILURE() << "no error for a baseline of 2 planes and 3 observations";
+      } catch (const core::ParameterError& e) {
+        EXPECT_NE(std::string(e.what()).find("baseline has 2 planes for 3 observations"),
+                  std::string::npos)
+            << e.what();
+      }
       return;
     }
     baseline.push(f.seg, f.features, ids, camera);
