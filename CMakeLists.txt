@@ -33,6 +33,11 @@ option(TESSERA_WERROR "Treat warnings as errors" OFF)
 # through their imported targets, so they do not pollute the output).
 function(tessera_target_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow=local -Wnon-virtual-dtor)
+  # Value-preserving floating-point flags: no code reads errno or floating-point exception
+  # flags, and without these GCC will not if-convert (and so not vectorise) loops with float
+  # comparisons, nor inline sqrt. Unlike -ffast-math they change no result, so the outputs stay
+  # bit-identical (docs/DESIGN.md, "Principles").
+  target_compile_options(${target} PRIVATE -fno-trapping-math -fno-math-errno)
   if(TESSERA_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
   endif()

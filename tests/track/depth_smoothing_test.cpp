@@ -97,6 +97,58 @@ TEST(DepthSmoothing, SameBitsForAnyThreadCountAndBadInputThrows) {
   EXPECT_THROW(o.validate(), core::ParameterError);
 }
 
+// The definition, pixel by pixel: the centre plus every symmetric pair (p + d, p - d) of the
+// window, both inside the image with depth and whose mean is within the tolerance of the centre,
+// added in the window's order (rows below, then the right half of the centre row). The
+// vectorised pass must give exactly these bits.
+cv::Mat smoothDepthPairsByPixel(const cv::Mat& z, int r, float ta, float tr) {
+  cv::Mat out = z.clone();
+  auto at = [&](int v, int u) {
+    return v >= 0 && v < z.rows && u >= 0 && u < z.cols ? z.at<float>(v, u) : 0.0f;
+  };
+  for (int v = 0; v < z.rows; ++v) {
+    for (int u = 0; u < z.cols; ++u) {
+      const float c = z.at<float>(v, u);
+      if (c <= 0.0f) continue;
+      float sum = c, n = 1.0f;
+      for (int dv = 0; dv <= r; ++dv) {
+        for (int du = dv == 0 ? 1 : -r; du <= r; ++du) {
+          const float a = at(v + dv, u + du), b = at(v - dv, u - du);
+          if (a > 0.0f && b > 0.0f && std::abs(a + b - 2.0f * c) <= ta + tr * c) {
+            sum += a + b;
+            n += 2.0f;
+          }
+        }
+      }
+      out.at<float>(v, u) = sum / n;
+    }
+  }
+  return out;
+}
+
+TEST(DepthSmoothing, EqualsItsPixelByPixelDefinitionBitForBit) {
+  // Quantised noisy depth with holes and a step (pairs across it are refused), on sizes that
+  // are no multiple of a vector width, for several radii.
+  for (const cv::Size size : {cv::Size(37, 23), cv::Size(64, 48), cv::Size(101, 7)}) {
+    cv::Mat q = plane(size.width, size.height, 1.2, 0.01, 0.004);
+    cv::RNG rng(11);
+    for (int v = 0; v < q.rows; ++v) {
+      for (int u = 0; u < q.cols; ++u) {
+        float& d = q.at<float>(v, u);
+        if (u > size.width / 2) d += 0.3f;
+        d = quantise(d + static_cast<float>(rng.gaussian(0.004)));
+        if (rng.uniform(0.0, 1.0) < 0.1) d = 0.0f;
+      }
+    }
+    for (int r = 1; r <= 4; ++r) {
+      const cv::Mat fast = smoothDepthPairs(q, r, kAbs, kRel);
+      const cv::Mat ref =
+          smoothDepthPairsByPixel(q, r, static_cast<float>(kAbs), static_cast<float>(kRel));
+      EXPECT_EQ(cv::norm(fast != ref, cv::NORM_L1), 0.0) << size << " r " << r;
+    }
+  }
+}
+
 // What the smoothing is for: on disparity-quantised depth the finest level's own optimum
 // underestimates a forward motion. The rendered two-box room, the camera 1.2 cm forward, both
 // depth images quantised; dense-static solved to convergence at the finest level.
