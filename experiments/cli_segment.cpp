@@ -22,10 +22,12 @@
 #include "slam/core/atomic_file.h"
 #include "slam/core/error.h"
 #include "slam/motion/feature_matching.h"
+#include "slam/motion/merge_scores.h"
 #include "slam/motion/multimotion.h"
 #include "slam/motion/plane_association.h"
 #include "slam/motion/plane_baseline.h"
 #include "slam/motion/plane_features.h"
+#include "slam/motion/statistic_calibration.h"
 #include "slam/segment/frame_segmenter.h"
 #include "slam/segment/segmentation_overlay.h"
 #include "slam/system/dense_plane_terms.h"
@@ -146,6 +148,8 @@ nlohmann::ordered_json motionJson(const std::vector<int>& ids, const motion::Pla
     edges.push_back({{"a", e.a}, {"b", e.b}, {"f", e.f}, {"b_score", e.score}});
   }
   j["merge_scores"] = edges;
+  j["statistic_scales"] = {
+      {"frame", m->scales.frame}, {"history", m->scales.history}, {"baseline", m->scales.baseline}};
   nlohmann::ordered_json status = nlohmann::ordered_json::array();
   for (const motion::PlaneMotion& pm : m->planes) status.push_back(motion::toString(pm.status));
   j["plane_motion_status"] = status;
@@ -264,6 +268,9 @@ void runSegment(const SegmentArgs& a) {
   // identity (a few percent on the covariances over the ring's rotation).
   std::optional<motion::PlaneBaseline> baseline;
   if (mm_options.baseline_frames > 0) baseline.emplace(mm_options.baseline_frames);
+  motion::StatisticCalibration calibration(
+      mm_options.calibration_frames, mm_options.calibration_quantile,
+      mm_options.calibration_min_samples, motion::mergeLimit(mm_options));
   system::RepeatedFrameDetector repeats;
   int repeated_frames = 0;
   for (std::size_t i = first; i < last; ++i) {
@@ -310,7 +317,8 @@ void runSegment(const SegmentArgs& a) {
         }
         mm = system::segmentMultimotionWithDense(s_prev, s, f_prev, f_cur, matches, *assoc,
                                                  mm_options, std::nullopt, &dense, &history_prev,
-                                                 &baseline_pairs);
+                                                 &baseline_pairs, calibration.scales());
+        calibration.push(mm->samples);
         history_prev = mm->history;
         velocity = mm->bodies.empty() ? core::SE3() : mm->bodies[0].prior.T;
         if (mm_options.plane.dense_previous_start) dense_prev = system::denseMotions(*mm);

@@ -4,6 +4,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace tessera::motion {
 
@@ -57,6 +58,13 @@ MotionDiscrepancy motionDiscrepancy(const PlaneObservation& oi, const PlaneMotio
              planeCost(oj, d.shared_motion, opt) - mj.own_cost;
   d.f = std::min(d.cross, d.shared);
   return d;
+}
+
+double mergeLimit(const MultimotionOptions& opt) {
+  if (!(opt.lambda_1 > 0.0)) return std::numeric_limits<double>::infinity();
+  const double b = opt.merge_threshold;
+  const double logit = opt.tau > 0.0 ? opt.tau * std::log(b / (1.0 - b)) : 0.0;
+  return (opt.lambda_2 - logit) / opt.lambda_1;
 }
 
 double mergeScore(double f, const MultimotionOptions& opt) {

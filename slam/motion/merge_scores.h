@@ -91,6 +91,9 @@ double groupDiscrepancy(const std::vector<int>& a, const std::vector<int>& b,
 /// The closed-form b of one edge: sigmoid((lambda_2 - lambda_1 f) / tau); for tau = 0 the hard
 /// 1 / 0 (1/2 exactly at lambda_1 f = lambda_2).
 double mergeScore(double f, const MultimotionOptions& options);
+/// The largest f whose mergeScore exceeds options.merge_threshold: (lambda_2 - tau
+/// ln(b^ / (1 - b^))) / lambda_1 (23.4 with the defaults); infinite with lambda_1 = 0.
+double mergeLimit(const MultimotionOptions& options);
 
 /// The per-edge part of the regularised eq. 3 that mergeScore minimises over b in [0, 1]:
 /// b (lambda_1 f - lambda_2) + tau [b ln b + (1 - b) ln(1 - b)]. For tests and plots.

@@ -18,19 +18,22 @@ namespace {
 
 // The multi-frame pair tests that raise a per-frame f: the history's sums
 // (relative_motion_history.h) and the long baseline's direct comparison (plane_baseline.h);
-// either may be absent. A pair's statistic is the larger of the two.
+// either may be absent. A pair's statistic is the larger of the two, each divided by its
+// calibration scale (statistic_calibration.h); so is the per-frame f (frameF).
 struct PairTests {
   const RelativeMotionHistory* history = nullptr;
   const RelativeMotionHistory* baseline = nullptr;
+  StatisticScales scales;
   bool any() const {
     return (history && history->planes() > 0) || (baseline && baseline->planes() > 0);
   }
   double statistic(int i, int j) const {
     double f = 0.0;
-    if (history) f = history->statistic(i, j);
-    if (baseline) f = std::max(f, baseline->statistic(i, j));
+    if (history) f = history->statistic(i, j) / scales.history;
+    if (baseline) f = std::max(f, baseline->statistic(i, j) / scales.baseline);
     return f;
   }
+  double frameF(double f) const { return f / scales.frame; }
 };
 
 // The f of two groups of measured planes (a union of components, two disconnected bodies):
@@ -41,7 +44,7 @@ struct PairTests {
 double groupF(const std::vector<int>& a, const std::vector<int>& b,
               const std::vector<PlaneObservation>& obs, const std::vector<PlaneMotion>& motions,
               const PlaneMotionOptions& opt, const PairTests& tests) {
-  const double f = groupDiscrepancy(a, b, obs, motions, opt);
+  const double f = tests.frameF(groupDiscrepancy(a, b, obs, motions, opt));
   if (!tests.any() || a.empty() || b.empty()) return f;
   auto anchor = [&](const std::vector<int>& planes) {
     int best = planes.front();
@@ -147,7 +150,8 @@ MultimotionResult segmentMultimotion(const std::vector<PlaneObservation>& obs,
                                      const MultimotionOptions& opt,
                                      const std::optional<core::SE3>& motion_prior,
                                      const RelativeMotionHistory* previous_history,
-                                     const RelativeMotionHistory* baseline) {
+                                     const RelativeMotionHistory* baseline,
+                                     const StatisticScales& scales) {
   opt.validate();
   Stopwatch total, watch;
   const int P = static_cast<int>(obs.size());
@@ -174,6 +178,7 @@ MultimotionResult segmentMultimotion(const std::vector<PlaneObservation>& obs,
 
   MultimotionResult out;
   out.merge_threshold = opt.merge_threshold;
+  out.scales = scales;
   // First T-step: b = 0, every plane alone from T = I.
   out.planes = estimatePlaneMotions(obs, opt.plane, motion_prior, opt.parallel);
   out.t_steps = 1;
@@ -184,7 +189,7 @@ MultimotionResult segmentMultimotion(const std::vector<PlaneObservation>& obs,
         motion_prior ? motion_prior->rotation() : core::Mat3::Identity(), opt.plane, opt.parallel);
     history = &out.history;
   }
-  const PairTests tests{history, baseline};
+  const PairTests tests{history, baseline, scales};
   out.timings.plane_motion_ms = watch.lap();
 
   out.edges.resize(E);
@@ -199,6 +204,10 @@ MultimotionResult segmentMultimotion(const std::vector<PlaneObservation>& obs,
   if (tests.any()) {
     for (int e = 0; e < E; ++e) pair_f[e] = tests.statistic(out.edges[e].a, out.edges[e].b);
   }
+  // Every edge's raw statistics (NaN where it has none), for the calibration of the next
+  // frames: only the edges this frame merges are kept (below).
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> raw_frame(E, nan);
   const MotionPrior prior = weakMotionPrior(opt.plane, motion_prior.value_or(core::SE3()));
   std::vector<double> b_used(E, 0.0);  // the b of the last T-step
   for (;;) {
@@ -206,7 +215,12 @@ MultimotionResult segmentMultimotion(const std::vector<PlaneObservation>& obs,
     double max_change = 0.0;
     for (int e = 0; e < E; ++e) {
       PlaneEdgeScore& s = out.edges[e];
-      s.f = motionDiscrepancy(obs[s.a], out.planes[s.a], obs[s.b], out.planes[s.b], opt.plane).f;
+      const double raw =
+          motionDiscrepancy(obs[s.a], out.planes[s.a], obs[s.b], out.planes[s.b], opt.plane).f;
+      // At the planes' own motions (the first b-step): the likelihood-ratio statistic the
+      // calibration needs, where both motions are measured.
+      if (out.t_steps == 1 && obs[s.a].measured() && obs[s.b].measured()) raw_frame[e] = raw;
+      s.f = tests.frameF(raw);
       if (tests.any()) s.f = std::max(s.f, pair_f[e]);
       s.score = mergeScore(s.f, opt);
     }
@@ -236,6 +250,18 @@ MultimotionResult segmentMultimotion(const std::vector<PlaneObservation>& obs,
     ++out.t_steps;
   }
   out.timings.joint_ms = watch.lap();
+  // The calibration's samples are the edges that merge (statistic_calibration.h: pairs across
+  // bodies would bias its quantile upwards; a merged pair across bodies sits at the top of the
+  // merged values, far from the low quantile that is used).
+  for (int e = 0; e < E; ++e) {
+    if (!(out.edges[e].score > opt.merge_threshold) || std::isnan(raw_frame[e])) continue;
+    const int a = out.edges[e].a, b = out.edges[e].b;
+    out.samples.frame.push_back(raw_frame[e]);
+    if (history && history->planes() > 0) out.samples.history.push_back(history->statistic(a, b));
+    if (baseline && baseline->planes() > 0) {
+      out.samples.baseline.push_back(baseline->statistic(a, b));
+    }
+  }
 
   std::vector<bool> measured(P);
   for (int i = 0; i < P; ++i) measured[i] = obs[i].measured();
@@ -276,7 +302,7 @@ MultimotionResult segmentMultimotion(
     const std::vector<KeypointMatch>& matches, const PlaneAssociation& association,
     const MultimotionOptions& opt, const std::optional<core::SE3>& motion_prior,
     const ObservationHook& add_evidence, const RelativeMotionHistory* history,
-    const RelativeMotionHistory* baseline) {
+    const RelativeMotionHistory* baseline, const StatisticScales& scales) {
   Stopwatch watch;
   const core::Mat3 R = motion_prior ? motion_prior->rotation() : core::Mat3::Identity();
   std::vector<PlaneObservation> obs = buildPlaneObservations(prev, cur, prev_features, cur_features,
@@ -284,7 +310,7 @@ MultimotionResult segmentMultimotion(
   if (add_evidence) add_evidence(obs);
   const double build_ms = watch.lap();
   MultimotionResult r =
-      segmentMultimotion(obs, cur.plane_graph, opt, motion_prior, history, baseline);
+      segmentMultimotion(obs, cur.plane_graph, opt, motion_prior, history, baseline, scales);
   r.timings.observations_ms = build_ms;
   r.timings.total_ms += build_ms;
   return r;

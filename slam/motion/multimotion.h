@@ -30,6 +30,7 @@
 #include "slam/motion/relative_motion_history.h"
 #include "slam/motion/rigid_bodies.h"
 #include "slam/motion/rigid_body_prior.h"
+#include "slam/motion/statistic_calibration.h"
 #include "slam/segment/frame_segmentation.h"
 #include "slam/segment/region_graph.h"
 
@@ -62,6 +63,11 @@ struct MultimotionResult {
   /// The pairwise relative-motion history of this frame's planes (empty with
   /// MultimotionOptions::history_decay 0): pass it to the next frame's call.
   RelativeMotionHistory history;
+  /// This frame's raw statistics, for the caller's StatisticCalibration (push them after the
+  /// call; the next frame's scales come from them).
+  StatisticSamples samples;
+  /// The divisors this frame's statistics were given (f in `edges` is already divided).
+  StatisticScales scales;
   int t_steps = 0;               ///< T-steps run (<= options.max_iterations)
   double merge_threshold = 0.9;  ///< the options' b^, for the summary
   MultimotionTimings timings;
@@ -77,15 +83,17 @@ struct MultimotionResult {
 /// whose motion is not measured. `history`: the previous frame's MultimotionResult::history
 /// (its planes are this frame's PlaneObservation::prev_plane), or null for a fresh start; used
 /// only with MultimotionOptions::history_decay > 0. `baseline`: this frame's long-baseline pairs
-/// (PlaneBaseline::compare, over the same planes), or null. Throws core::ParameterError for
-/// invalid options or a graph (or baseline) that does not match the observations.
-/// Deterministic for any thread count.
+/// (PlaneBaseline::compare, over the same planes), or null. `scales`: the divisors of the
+/// frame's statistics (StatisticCalibration::scales; the default changes nothing). Throws
+/// core::ParameterError for invalid options or a graph (or baseline) that does not match the
+/// observations. Deterministic for any thread count.
 MultimotionResult segmentMultimotion(const std::vector<PlaneObservation>& observations,
                                      const segment::RegionGraph& plane_graph,
                                      const MultimotionOptions& options = {},
                                      const std::optional<core::SE3>& motion_prior = {},
                                      const RelativeMotionHistory* history = nullptr,
-                                     const RelativeMotionHistory* baseline = nullptr);
+                                     const RelativeMotionHistory* baseline = nullptr,
+                                     const StatisticScales& scales = {});
 
 /// Extra evidence a caller adds to the observations before the solve (e.g. each plane's own
 /// dense motion, system/dense_plane_terms.h, which the motion library cannot compute itself).
@@ -100,6 +108,6 @@ MultimotionResult segmentMultimotion(
     const std::vector<KeypointMatch>& matches, const PlaneAssociation& association,
     const MultimotionOptions& options = {}, const std::optional<core::SE3>& motion_prior = {},
     const ObservationHook& add_evidence = {}, const RelativeMotionHistory* history = nullptr,
-    const RelativeMotionHistory* baseline = nullptr);
+    const RelativeMotionHistory* baseline = nullptr, const StatisticScales& scales = {});
 
 }  // namespace tessera::motion

@@ -69,6 +69,11 @@ void MultimotionOptions::validate() const {
   require(baseline_frames == 0 || baseline_frames >= 2, "baseline_frames",
           "must be 0 (off) or >= 2");
   require(nonNegative(min_coupling), "min_coupling", "must be non-negative");
+  require(calibration_frames >= 0, "calibration_frames", "must be >= 0 (0 = off)");
+  require(std::isfinite(calibration_quantile) && calibration_quantile > 0.0 &&
+              calibration_quantile <= 0.5,
+          "calibration_quantile", "must be in (0, 0.5]");
+  require(calibration_min_samples >= 1, "calibration_min_samples", "must be >= 1");
 }
 
 }  // namespace tessera::motion

@@ -188,6 +188,16 @@ struct MultimotionOptions {
   /// sooner (long-loop: frame 72 instead of 83). 0 = off. 10 (1/3 s at 30 Hz, the history's
   /// window), measured in session 25 (docs/motion.md) against off, 6 and 15: see there.
   int baseline_frames = 10;
+  /// Frames whose statistics calibrate stage 4's tests against the sensor
+  /// (statistic_calibration.h: every f and pair statistic is divided by max(1, its
+  /// calibration_quantile over these frames / the chi-square's)). 0 = off (the model's
+  /// covariances as they are). See docs/motion.md "Session 26" for the measured choice.
+  int calibration_frames = 30;
+  /// q of the calibration: low, so that the pairs within bodies decide it even where most
+  /// pairs straddle a mover (0.1: nine in ten pairs may lie across bodies).
+  double calibration_quantile = 0.1;
+  /// Values a statistic's pool needs before its scale leaves 1 (a few frames' edges).
+  int calibration_min_samples = 50;
   /// T-steps of the alternation (the first with b = 0 is the per-plane solve of eq. 2). It stops
   /// earlier when no b changes by more than `b_tolerance`. 4: b settles in 2-3 in the tests.
   int max_iterations = 4;

@@ -57,7 +57,7 @@ motion::MultimotionResult segmentMultimotionWithDense(
     const std::vector<motion::KeypointMatch>& matches, const motion::PlaneAssociation& association,
     const motion::MultimotionOptions& options, const std::optional<core::SE3>& motion_prior,
     const DenseEvidence* dense, const motion::RelativeMotionHistory* history,
-    const motion::RelativeMotionHistory* baseline) {
+    const motion::RelativeMotionHistory* baseline, const motion::StatisticScales& scales) {
   motion::ObservationHook hook;
   if (dense && dense->prev && dense->cur && dense->track_options) {
     hook = [&](std::vector<motion::PlaneObservation>& obs) {
@@ -66,7 +66,7 @@ motion::MultimotionResult segmentMultimotionWithDense(
     };
   }
   return motion::segmentMultimotion(prev, cur, prev_features, cur_features, matches, association,
-                                    options, motion_prior, hook, history, baseline);
+                                    options, motion_prior, hook, history, baseline, scales);
 }
 
 }  // namespace tessera::system

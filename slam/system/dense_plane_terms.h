@@ -53,6 +53,7 @@ motion::MultimotionResult segmentMultimotionWithDense(
     const std::vector<motion::KeypointMatch>& matches, const motion::PlaneAssociation& association,
     const motion::MultimotionOptions& options, const std::optional<core::SE3>& motion_prior,
     const DenseEvidence* dense, const motion::RelativeMotionHistory* history = nullptr,
-    const motion::RelativeMotionHistory* baseline = nullptr);
+    const motion::RelativeMotionHistory* baseline = nullptr,
+    const motion::StatisticScales& scales = {});
 
 }  // namespace tessera::system

@@ -21,6 +21,7 @@
 #include "slam/motion/plane_association.h"
 #include "slam/motion/plane_baseline.h"
 #include "slam/motion/plane_features.h"
+#include "slam/motion/statistic_calibration.h"
 #include "slam/segment/frame_segmenter.h"
 #include "slam/system/body_tracks.h"
 #include "slam/system/dense_plane_terms.h"
@@ -224,6 +225,9 @@ struct System::State {
   motion::RelativeMotionHistory motion_history_ref;
   // Stage 4's long baseline: the last frames' planes and features (multimotion.baseline_frames).
   std::optional<motion::PlaneBaseline> baseline;
+  // Stage 4's tests calibrated against the sensor (multimotion.calibration_*): a property of
+  // the sensor, so kept over the whole sequence (also across frames without association).
+  std::optional<motion::StatisticCalibration> calibration;
   std::unique_ptr<map::SurfelMap> map;             // stage 6 (map.enabled)
   std::optional<map::KeyframeReference> keyframe;  // map.keyframe_max_frames without the map
 };
@@ -241,6 +245,9 @@ System::System(const SystemOptions& options, const core::Intrinsics& K, const co
     if (options_.multimotion.baseline_frames > 0) {
       state_->baseline.emplace(options_.multimotion.baseline_frames);
     }
+    const motion::MultimotionOptions& mo = options_.multimotion;
+    state_->calibration.emplace(mo.calibration_frames, mo.calibration_quantile,
+                                mo.calibration_min_samples, motion::mergeLimit(mo));
   }
   state_->history = PlaneMotionHistory(
       PlaneMotionHistoryOptions{options_.track.history_window, options_.track.history_sigma_floor});
@@ -547,7 +554,8 @@ FrameResult System::track(const FrameInput& in) {
       }
       motion::MultimotionResult mm = segmentMultimotionWithDense(
           s.seg_ref, seg, s.feat_ref, feat_cur, matches, *assoc, options_.multimotion, prior_T,
-          &dense, &s.motion_history_ref, &baseline_pairs);
+          &dense, &s.motion_history_ref, &baseline_pairs, s.calibration->scales());
+      s.calibration->push(std::move(mm.samples));
       motion_history_cur = std::move(mm.history);
       // Each plane's own dense motion: the next pair's starts (dense_previous_start) and the
       // ratio gate's margin (TrackOptions::ratio_margin_quantile).

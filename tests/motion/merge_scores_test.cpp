@@ -58,6 +58,19 @@ TEST(MergeScore, TendsToTheHardSolutionAsTauVanishes) {
   EXPECT_EQ(mergeScore(-1e9, soft), 1.0);
 }
 
+TEST(MergeScore, MergeLimitIsWhereTheScoreCrossesTheThreshold) {
+  MultimotionOptions o;
+  EXPECT_NEAR(mergeLimit(o), 23.41, 0.01);  // lambda_2 30, lambda_1 1, tau 3: 30 - 3 ln 9
+  EXPECT_NEAR(mergeScore(mergeLimit(o), o), o.merge_threshold, 1e-12);
+  o.lambda_1 = 2.0;
+  o.merge_threshold = 0.5;
+  EXPECT_NEAR(mergeLimit(o), o.lambda_2 / 2.0, 1e-12);
+  o.tau = 0.0;
+  EXPECT_NEAR(mergeLimit(o), o.lambda_2 / 2.0, 1e-12);
+  o.lambda_1 = 0.0;
+  EXPECT_TRUE(std::isinf(mergeLimit(o)));
+}
+
 TEST(MotionDiscrepancy, IsSmallForOneMotionAndGrowsWithTheDifference) {
   std::mt19937 rng(11);
   const PlaneMotionOptions opt;

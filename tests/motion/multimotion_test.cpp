@@ -104,6 +104,49 @@ TEST(Multimotion, IdenticalMotionsEverywhereGiveOneBody) {
   }
 }
 
+TEST(Multimotion, TestsCalibratedOnEarlierFramesStopSplittingAnOverConfidentStaticScene) {
+  // The keypoints' true noise is 3x the model's standard deviations (a real sensor's
+  // situation, statistic_calibration.h): the static scene splits. Calibrated on the statistics
+  // of earlier frames of the same sensor it is one body, and boxes moving 3 cm still separate.
+  StatisticCalibration calibration(30, 0.1, 50, mergeLimit(MultimotionOptions{}));
+  int split = 0;
+  for (unsigned seed = 1; seed <= 40; ++seed) {
+    const Scene s = boxScene(kCamera, kCamera, kCamera, seed, 40, 3.0);
+    split += segmentMultimotion(s.obs, s.graph).bodies.size() > 1;
+    // The loop of tessera run: this frame under the scales of the frames before it.
+    const MultimotionResult r =
+        segmentMultimotion(s.obs, s.graph, {}, {}, nullptr, nullptr, calibration.scales());
+    // The merged edges' raw f (every plane is measured here).
+    int merged = 0;
+    for (const PlaneEdgeScore& e : r.edges) merged += e.score > 0.9;
+    EXPECT_EQ(r.samples.frame.size(), static_cast<size_t>(merged));
+    EXPECT_EQ(r.scales.frame, calibration.scales().frame);
+    calibration.push(r.samples);
+  }
+  EXPECT_GE(split, 20);
+  const StatisticScales scales = calibration.scales();
+  // 9 = 3^2 on the keypoints; the plane terms are exact, and only merged pairs count.
+  EXPECT_GT(scales.frame, 2.0);
+  EXPECT_LT(scales.frame, 12.0);
+  const SE3 Ta = bodyMotion(kCamera, kBoxA, 0.0, Vec3(0.03, 0, 0));
+  const SE3 Tb = bodyMotion(kCamera, kBoxB, 0.0, Vec3(0, 0, -0.03));
+  int one = 0, one_uncalibrated = 0;
+  for (unsigned seed = 41; seed <= 50; ++seed) {
+    const Scene still = boxScene(kCamera, kCamera, kCamera, seed, 40, 3.0);
+    one += segmentMultimotion(still.obs, still.graph, {}, {}, nullptr, nullptr, scales)
+               .bodies.size() == 1;
+    one_uncalibrated += segmentMultimotion(still.obs, still.graph).bodies.size() == 1;
+    const Scene moving = boxScene(kCamera, Ta, Tb, seed, 40, 3.0);
+    const MultimotionResult m =
+        segmentMultimotion(moving.obs, moving.graph, {}, {}, nullptr, nullptr, scales);
+    EXPECT_EQ(bodiesByLabel(m, moving.gt), (std::vector<std::vector<int>>{{0}, {1}, {2}}))
+        << seed << "\n"
+        << m.summary();
+  }
+  EXPECT_GE(one, 8) << "uncalibrated " << one_uncalibrated;
+  EXPECT_LE(one_uncalibrated, 5);
+}
+
 TEST(Multimotion, DisconnectedPlanesWithOneMotionBecomeOneBody) {
   // The floor cut in two by a box (no E_p edge between its halves): the group test joins the
   // halves (merge_disconnected), never the moving boxes; the paper's components keep them apart.
