@@ -555,6 +555,10 @@ FrameResult System::track(const FrameInput& in) {
       motion::MultimotionResult mm = segmentMultimotionWithDense(
           s.seg_ref, seg, s.feat_ref, feat_cur, matches, *assoc, options_.multimotion, prior_T,
           &dense, &s.motion_history_ref, &baseline_pairs, s.calibration->scales());
+      r.has_statistic_scales = true;
+      r.statistic_scale_frame = mm.scales.frame;
+      r.statistic_scale_history = mm.scales.history;
+      r.statistic_scale_baseline = mm.scales.baseline;
       s.calibration->push(std::move(mm.samples));
       motion_history_cur = std::move(mm.history);
       // Each plane's own dense motion: the next pair's starts (dense_previous_start) and the

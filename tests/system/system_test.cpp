@@ -414,6 +414,50 @@ TEST(System, TheLongBaselineIsTheSameForAnyThreadCountAndWaitsForItsReference) {
   EXPECT_THROW(System(o, s.K), core::ParameterError);
 }
 
+TEST(System, StageFourIsCalibratedFromItsOwnEarlierFramesTheSameForAnyThreadCount) {
+  // A pool of a few frames' merged pairs (the default needs 50 values, more than 16 frames of
+  // this scene merge) so that the scales move; they are passed on from frame to frame, change
+  // the bodies, and are the same bits for any thread count. Off, every scale is exactly 1.
+  const SyntheticSequence& s = pushClearSequence();
+  const int n = 16;
+  SystemOptions o;
+  o.variant = Variant::kOursPrior;
+  o.multimotion.calibration_min_samples = 5;
+  const int saved = cv::getNumThreads();
+  cv::setNumThreads(1);
+  const std::vector<FrameResult> one = runOptions(o, s, n);
+  cv::setNumThreads(2);
+  const std::vector<FrameResult> two = runOptions(o, s, n);
+  cv::setNumThreads(saved);
+  o.multimotion.calibration_frames = 0;
+  const std::vector<FrameResult> off = runOptions(o, s, n);
+  double largest = 1.0;
+  bool differs = false;
+  for (int i = 0; i < n; ++i) {
+    const std::size_t k = static_cast<std::size_t>(i);
+    EXPECT_EQ(one[k].has_statistic_scales, i > 0) << i;  // frame 0 has no stage 4
+    EXPECT_EQ(one[k].statistic_scale_frame, two[k].statistic_scale_frame) << i;
+    EXPECT_EQ(one[k].statistic_scale_history, two[k].statistic_scale_history) << i;
+    EXPECT_EQ(one[k].statistic_scale_baseline, two[k].statistic_scale_baseline) << i;
+    EXPECT_TRUE(one[k].pose.matrix() == two[k].pose.matrix()) << i;
+    EXPECT_EQ(cv::norm(one[k].labels, two[k].labels, cv::NORM_INF), 0.0) << i;
+    for (double v : {one[k].statistic_scale_frame, one[k].statistic_scale_history,
+                     one[k].statistic_scale_baseline}) {
+      EXPECT_GE(v, 1.0) << i;
+    }
+    for (double v : {off[k].statistic_scale_frame, off[k].statistic_scale_history,
+                     off[k].statistic_scale_baseline}) {
+      EXPECT_EQ(v, 1.0) << i;
+    }
+    largest = std::max(largest, one[k].statistic_scale_frame);
+    differs = differs || !(one[k].pose.matrix() == off[k].pose.matrix());
+  }
+  EXPECT_EQ(one[1].statistic_scale_frame, 1.0);  // nothing measured before frame 1
+  EXPECT_GT(largest, 1.0);  // the renders' own pool: 1.7 when written, from 5-10 values
+  EXPECT_LT(largest, 3.0);
+  EXPECT_TRUE(differs);  // the scales reach stage 4
+}
+
 TEST(System, OursPriorBeatsThePriorOnTheDynamicSequence) {
   const SyntheticSequence& s = pushClearSequence();
   const int n = static_cast<int>(s.frames.size());
