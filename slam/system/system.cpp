@@ -576,6 +576,7 @@ FrameResult System::track(const FrameInput& in) {
         track::SegmentPriors::Body body;
         body.T = b.prior.T;
         body.covariance = b.prior.covariance;
+        if (options_.track.body_covariance_calibrated) body.covariance *= mm.scales.frame;
         body.reliable = b.prior.reliable;
         if (options_.track.initial_from_dense_bodies) body.start_T = b.prior.dense_T;
         priors.bodies.push_back(body);

@@ -64,6 +64,7 @@ namespace tessera::track {
   X(double, ratio_min_discrimination)         \
   X(bool, initial_from_bodies)                \
   X(bool, initial_from_dense_bodies)          \
+  X(bool, body_covariance_calibrated)         \
   X(int, initial_select_level)                \
   X(double, initial_prior_gate)               \
   X(double, restart_static_share)             \

@@ -364,6 +364,15 @@ struct TrackOptions {
   /// pass-behind 2.76 -> 3.55 cm is the one sequence that lost; docs/track.md).
   double body_sigma_floor_translation = 0.003;
   double body_sigma_floor_rotation_deg = 0.2;
+  /// Multiply each body's covariance by stage 4's calibrated frame scale
+  /// (motion::StatisticCalibration, docs/motion.md "Session 26"; applied by system::System,
+  /// which owns the calibration) before the floors: the same over-confidence that splits a real
+  /// static scene makes G_p call its bodies' planes dynamic. Off by default, measured in
+  /// session 26 (docs/track.md): `ours` on the 7-Scenes kitchen windows gm 0.922 (300-599 5.37
+  /// -> 3.85 cm, all 1000 frames 5.62 -> 5.04), augmented kitchen 0.996, but the renders 1.027,
+  /// all of it the slowly starting stacks (long-loop 1.13 / 2.23 / 0.98 -> 1.40 / 2.38 / 1.23 on
+  /// its three seeds): looser bodies let the starter pass for static longer.
+  bool body_covariance_calibrated = false;
   /// Sigmas used instead when a body has no covariance (all zero) or is not `reliable`, m / deg.
   double body_sigma_unknown_translation = 0.03;
   double body_sigma_unknown_rotation_deg = 1.5;

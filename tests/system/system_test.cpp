@@ -456,6 +456,21 @@ TEST(System, StageFourIsCalibratedFromItsOwnEarlierFramesTheSameForAnyThreadCoun
   EXPECT_GT(largest, 1.0);  // the renders' own pool: 1.7 when written, from 5-10 values
   EXPECT_LT(largest, 3.0);
   EXPECT_TRUE(differs);  // the scales reach stage 4
+  // track.body_covariance_calibrated: with every scale 1 the bodies are unchanged (the same
+  // bits as without it); with the scales it widens the bodies G_p sees.
+  o.track.body_covariance_calibrated = true;
+  const std::vector<FrameResult> off_wide = runOptions(o, s, n);
+  o.multimotion.calibration_frames = 30;
+  const std::vector<FrameResult> wide = runOptions(o, s, n);
+  bool wide_differs = false;
+  for (int i = 0; i < n; ++i) {
+    const std::size_t k = static_cast<std::size_t>(i);
+    EXPECT_TRUE(off_wide[k].pose.matrix() == off[k].pose.matrix()) << i;
+    EXPECT_EQ(cv::norm(off_wide[k].labels, off[k].labels, cv::NORM_INF), 0.0) << i;
+    wide_differs = wide_differs || !(wide[k].pose.matrix() == one[k].pose.matrix()) ||
+                   cv::norm(wide[k].labels, one[k].labels, cv::NORM_INF) > 0.0;
+  }
+  EXPECT_TRUE(wide_differs);
 }
 
 TEST(System, OursPriorBeatsThePriorOnTheDynamicSequence) {
