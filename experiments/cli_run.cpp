@@ -249,9 +249,8 @@ void runRun(const RunArgs& a) {
                          {"total_ms", r.timings.total}});
     if (options.track.estimate_exposure_gain) per_frame.back()["exposure_gain"] = r.exposure_gain;
     if (options.track.estimate_gamma) per_frame.back()["track_restarted"] = r.track_restarted;
-    if (r.has_statistic_scales) {
-      per_frame.back()["statistic_scales"] = {r.statistic_scale_frame, r.statistic_scale_history,
-                                              r.statistic_scale_baseline};
+    if (const auto& sc = r.statistic_scales) {
+      per_frame.back()["statistic_scales"] = {sc->frame, sc->history, sc->baseline};
     }
     if (!r.repeated.empty()) per_frame.back()["repeated"] = r.repeated;
     const map::MapOptions& mo = slam.options().map;  // as run (the variant's keyframe choice)

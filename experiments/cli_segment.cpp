@@ -22,7 +22,6 @@
 #include "slam/core/atomic_file.h"
 #include "slam/core/error.h"
 #include "slam/motion/feature_matching.h"
-#include "slam/motion/merge_scores.h"
 #include "slam/motion/multimotion.h"
 #include "slam/motion/plane_association.h"
 #include "slam/motion/plane_baseline.h"
@@ -268,9 +267,7 @@ void runSegment(const SegmentArgs& a) {
   // identity (a few percent on the covariances over the ring's rotation).
   std::optional<motion::PlaneBaseline> baseline;
   if (mm_options.baseline_frames > 0) baseline.emplace(mm_options.baseline_frames);
-  motion::StatisticCalibration calibration(
-      mm_options.calibration_frames, mm_options.calibration_quantile,
-      mm_options.calibration_min_samples, motion::mergeLimit(mm_options));
+  motion::StatisticCalibration calibration(mm_options);
   system::RepeatedFrameDetector repeats;
   int repeated_frames = 0;
   for (std::size_t i = first; i < last; ++i) {

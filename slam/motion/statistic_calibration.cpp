@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "slam/core/error.h"
+#include "slam/motion/merge_scores.h"
 
 namespace tessera::motion {
 
@@ -90,6 +91,10 @@ StatisticCalibration::StatisticCalibration(int frames, double quantile, int min_
   }
 }
 
+StatisticCalibration::StatisticCalibration(const MultimotionOptions& o)
+    : StatisticCalibration(o.calibration_frames, o.calibration_quantile, o.calibration_min_samples,
+                           mergeLimit(o)) {}
+
 void StatisticCalibration::push(StatisticSamples samples) {
   if (frames_ == 0) return;
   const StatisticScales limits{merge_limit_ * scales_.frame, merge_limit_ * scales_.history,
@@ -122,11 +127,6 @@ void StatisticCalibration::push(StatisticSamples samples) {
   scales_.frame = scaleOf(&StatisticSamples::frame, &StatisticScales::frame);
   scales_.history = scaleOf(&StatisticSamples::history, &StatisticScales::history);
   scales_.baseline = scaleOf(&StatisticSamples::baseline, &StatisticScales::baseline);
-}
-
-void StatisticCalibration::clear() {
-  window_.clear();
-  scales_ = StatisticScales{};
 }
 
 }  // namespace tessera::motion

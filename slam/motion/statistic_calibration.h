@@ -36,6 +36,8 @@
 #include <deque>
 #include <vector>
 
+#include "slam/motion/multimotion_options.h"
+
 namespace tessera::motion {
 
 /// The divisors of one frame's statistics (1 = as the model says).
@@ -65,13 +67,14 @@ class StatisticCalibration {
   /// `merge_limit`: the largest scaled statistic that merges (mergeLimit of the options).
   /// Throws core::ParameterError for invalid arguments.
   StatisticCalibration(int frames, double quantile, int min_samples, double merge_limit);
+  /// From the options: calibration_frames, calibration_quantile, calibration_min_samples and
+  /// their mergeLimit.
+  explicit StatisticCalibration(const MultimotionOptions& options);
 
   /// The scales for the next frame (from the frames pushed so far).
   StatisticScales scales() const { return scales_; }
   /// Adds one frame's values (the oldest frame leaves the window) and updates the scales.
   void push(StatisticSamples samples);
-  /// Forgets every frame (scales back to 1).
-  void clear();
 
  private:
   int frames_;

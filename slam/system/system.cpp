@@ -245,9 +245,7 @@ System::System(const SystemOptions& options, const core::Intrinsics& K, const co
     if (options_.multimotion.baseline_frames > 0) {
       state_->baseline.emplace(options_.multimotion.baseline_frames);
     }
-    const motion::MultimotionOptions& mo = options_.multimotion;
-    state_->calibration.emplace(mo.calibration_frames, mo.calibration_quantile,
-                                mo.calibration_min_samples, motion::mergeLimit(mo));
+    state_->calibration.emplace(options_.multimotion);
   }
   state_->history = PlaneMotionHistory(
       PlaneMotionHistoryOptions{options_.track.history_window, options_.track.history_sigma_floor});
@@ -318,12 +316,12 @@ FrameResult System::track(const FrameInput& in) {
     r.fallback = why + ": constant velocity";
     return velocity_T;
   };
-  // `elapsed` false: the frame is the previous capture again (no frame time passed for the
-  // constant-velocity model).
   // The camera-to-world pose of this frame after motion T from the reference.
   auto poseAfter = [&](const core::SE3& T) {
     return s.has_reference ? s.reference_pose * T : s.start_pose;
   };
+  // `elapsed` false: the frame is the previous capture again (no frame time passed for the
+  // constant-velocity model).
   auto finish = [&](const core::SE3& T, bool becomes_reference, bool measured,
                     bool elapsed = true) {
     r.T_prev_cur = T;
@@ -555,10 +553,7 @@ FrameResult System::track(const FrameInput& in) {
       motion::MultimotionResult mm = segmentMultimotionWithDense(
           s.seg_ref, seg, s.feat_ref, feat_cur, matches, *assoc, options_.multimotion, prior_T,
           &dense, &s.motion_history_ref, &baseline_pairs, s.calibration->scales());
-      r.has_statistic_scales = true;
-      r.statistic_scale_frame = mm.scales.frame;
-      r.statistic_scale_history = mm.scales.history;
-      r.statistic_scale_baseline = mm.scales.baseline;
+      r.statistic_scales = mm.scales;
       s.calibration->push(std::move(mm.samples));
       motion_history_cur = std::move(mm.history);
       // Each plane's own dense motion: the next pair's starts (dense_previous_start) and the

@@ -35,6 +35,7 @@
 
 #include "slam/core/intrinsics.h"
 #include "slam/core/se3.h"
+#include "slam/motion/statistic_calibration.h"
 #include "slam/system/system_options.h"
 
 namespace tessera::system {
@@ -93,10 +94,9 @@ struct FrameResult {
   /// Stage 5 collapsed from its first start and this frame's motion and labels come from a
   /// restart (track::TrackOptions::restart_static_share).
   bool track_restarted = false;
-  /// Stage 4 ran: the divisors its tests were given (motion::StatisticCalibration, the
+  /// When stage 4 ran: the divisors its tests were given (motion::StatisticCalibration, the
   /// multimotion.calibration_* options; 1 = the noise model as it is).
-  bool has_statistic_scales = false;
-  double statistic_scale_frame = 1.0, statistic_scale_history = 1.0, statistic_scale_baseline = 1.0;
+  std::optional<motion::StatisticScales> statistic_scales;
   /// "colour", "depth" or "colour+depth" when that image repeats the previous frame's bit for
   /// bit and the frame was not measured (SystemOptions::skip_repeated_frames); else empty.
   std::string repeated;

@@ -126,8 +126,6 @@ TEST(StatisticCalibration, ForgetsOldFramesWaitsForSamplesAndCanBeOff) {
   z.push({std::vector<double>(100, 0.0), std::vector<double>(100, NAN), {}});
   EXPECT_EQ(z.scales().frame, 1.0);
   EXPECT_EQ(z.scales().history, 1.0);
-  c.clear();
-  EXPECT_EQ(c.scales().frame, 1.0);
   StatisticCalibration off(0, 0.1, 50, kNoLimit);
   for (int f = 0; f < 10; ++f) off.push({draws(rng, 4.0, 40), {}, {}});
   EXPECT_EQ(off.scales().frame, 1.0);
@@ -136,6 +134,19 @@ TEST(StatisticCalibration, ForgetsOldFramesWaitsForSamplesAndCanBeOff) {
   EXPECT_THROW(StatisticCalibration(10, 0.6, 50, kLimit), core::ParameterError);
   EXPECT_THROW(StatisticCalibration(10, 0.1, 0, kLimit), core::ParameterError);
   EXPECT_THROW(StatisticCalibration(10, 0.1, 50, 0.0), core::ParameterError);
+  // From the options: their window, quantile, pool and merge limit (off with 0 frames).
+  MultimotionOptions mo;
+  mo.calibration_frames = 0;
+  StatisticCalibration from_off(mo);
+  from_off.push({draws(rng, 4.0, 100), {}, {}});
+  EXPECT_EQ(from_off.scales().frame, 1.0);
+  mo.calibration_frames = 30;
+  mo.calibration_min_samples = 200;
+  StatisticCalibration from(mo);
+  from.push({draws(rng, 4.0, 100), {}, {}});
+  EXPECT_EQ(from.scales().frame, 1.0);  // 100 < 200 values
+  from.push({draws(rng, 4.0, 100), {}, {}});
+  EXPECT_GT(from.scales().frame, 2.5);
 }
 
 }  // namespace

@@ -431,28 +431,26 @@ TEST(System, StageFourIsCalibratedFromItsOwnEarlierFramesTheSameForAnyThreadCoun
   cv::setNumThreads(saved);
   o.multimotion.calibration_frames = 0;
   const std::vector<FrameResult> off = runOptions(o, s, n);
+  auto all = [](const motion::StatisticScales& sc) {
+    return std::vector<double>{sc.frame, sc.history, sc.baseline};
+  };
   double largest = 1.0;
   bool differs = false;
   for (int i = 0; i < n; ++i) {
     const std::size_t k = static_cast<std::size_t>(i);
-    EXPECT_EQ(one[k].has_statistic_scales, i > 0) << i;  // frame 0 has no stage 4
-    EXPECT_EQ(one[k].statistic_scale_frame, two[k].statistic_scale_frame) << i;
-    EXPECT_EQ(one[k].statistic_scale_history, two[k].statistic_scale_history) << i;
-    EXPECT_EQ(one[k].statistic_scale_baseline, two[k].statistic_scale_baseline) << i;
+    // Frame 0 has no stage 4.
+    ASSERT_EQ(one[k].statistic_scales.has_value(), i > 0) << i;
+    ASSERT_EQ(off[k].statistic_scales.has_value(), i > 0) << i;
     EXPECT_TRUE(one[k].pose.matrix() == two[k].pose.matrix()) << i;
     EXPECT_EQ(cv::norm(one[k].labels, two[k].labels, cv::NORM_INF), 0.0) << i;
-    for (double v : {one[k].statistic_scale_frame, one[k].statistic_scale_history,
-                     one[k].statistic_scale_baseline}) {
-      EXPECT_GE(v, 1.0) << i;
-    }
-    for (double v : {off[k].statistic_scale_frame, off[k].statistic_scale_history,
-                     off[k].statistic_scale_baseline}) {
-      EXPECT_EQ(v, 1.0) << i;
-    }
-    largest = std::max(largest, one[k].statistic_scale_frame);
+    if (i == 0) continue;
+    EXPECT_EQ(all(*one[k].statistic_scales), all(*two[k].statistic_scales)) << i;
+    for (double v : all(*one[k].statistic_scales)) EXPECT_GE(v, 1.0) << i;
+    EXPECT_EQ(all(*off[k].statistic_scales), std::vector<double>(3, 1.0)) << i;
+    largest = std::max(largest, one[k].statistic_scales->frame);
     differs = differs || !(one[k].pose.matrix() == off[k].pose.matrix());
   }
-  EXPECT_EQ(one[1].statistic_scale_frame, 1.0);  // nothing measured before frame 1
+  EXPECT_EQ(one[1].statistic_scales->frame, 1.0);  // nothing measured before frame 1
   EXPECT_GT(largest, 1.0);  // the renders' own pool: 1.7 when written, from 5-10 values
   EXPECT_LT(largest, 3.0);
   EXPECT_TRUE(differs);  // the scales reach stage 4
