@@ -108,7 +108,7 @@ TEST(Multimotion, TestsCalibratedOnEarlierFramesStopSplittingAnOverConfidentStat
   // The keypoints' true noise is 3x the model's standard deviations (a real sensor's
   // situation, statistic_calibration.h): the static scene splits. Calibrated on the statistics
   // of earlier frames of the same sensor it is one body, and boxes moving 3 cm still separate.
-  StatisticCalibration calibration(30, 0.1, 50, mergeLimit(MultimotionOptions{}));
+  StatisticCalibration calibration{MultimotionOptions{}};  // 30 frames, q 0.1, 50 values
   int split = 0;
   for (unsigned seed = 1; seed <= 40; ++seed) {
     const Scene s = boxScene(kCamera, kCamera, kCamera, seed, 40, 3.0);
