@@ -152,51 +152,55 @@ FusionStats SurfelMap::fuse(const track::PyramidLevel& level, const core::SE3& T
   const float f = static_cast<float>(0.5 * (K.fx + K.fy));
   std::vector<std::vector<Surfel>> created(static_cast<size_t>(track::kStripes));
   std::vector<int> fused(static_cast<size_t>(track::kStripes), 0);
-  track::forEachStripe(h, [&](int stripe, int v0, int v1) {
-    std::vector<Surfel>& made = created[static_cast<size_t>(stripe)];
-    made.clear();
-    for (int v = v0; v < v1; ++v) {
-      for (int u = 0; u < w; ++u) {
-        const float g = weightAt(u, v);
-        if (g <= 0.0f) continue;
-        const float z = level.depth.at<float>(v, u);
-        if (!(z > 0.0f) || z > o.max_depth) continue;
-        Eigen::Vector3f pc, nc;
-        if (!pixelPointNormal(level, u, v, assocTol, pc, nc)) continue;
-        const double du = u - K.cx, dv = v - K.cy;
-        const double r2 = (du * du + dv * dv) / (half_diag * half_diag);
-        const float wobs = g * static_cast<float>(std::exp(-r2 * inv2s2));
-        if (!(wobs > 0.0f)) continue;
-        const float cos_view = std::abs(nc.dot(pc.normalized()));
-        const float radius = static_cast<float>(std::sqrt(2.0)) * z / f / std::max(cos_view, 0.25f);
-        const Eigen::Vector3f pw = R * pc + t, nw = R * nc;
-        const float grey = level.grey.at<float>(v, u);
-        const size_t q = static_cast<size_t>(v * w + u);
-        const int b = best[q];
-        if (b >= 0 && !remove[static_cast<size_t>(b)] &&
-            surfels_[static_cast<size_t>(b)].normal.dot(nw) >= cos_assoc) {
-          Surfel& s = surfels_[static_cast<size_t>(b)];
-          const float c = s.confidence, sum = c + wobs;
-          s.position = (c * s.position + wobs * pw) / sum;
-          const Eigen::Vector3f nn = c * s.normal + wobs * nw;
-          if (nn.norm() > 0.0f) s.normal = nn.normalized();
-          s.grey = (c * s.grey + wobs * grey) / sum;
-          s.radius = std::min(s.radius, radius);
-          s.confidence = sum;
-          ++fused[static_cast<size_t>(stripe)];
-        } else if (!covered[q]) {
-          Surfel s;
-          s.position = pw;
-          s.normal = nw;
-          s.grey = grey;
-          s.radius = radius;
-          s.confidence = wobs;
-          s.first_seen = frame;
-          made.push_back(s);
+  track::forEachStripe(
+      h,
+      [&](int stripe, int v0, int v1) {
+        std::vector<Surfel>& made = created[static_cast<size_t>(stripe)];
+        made.clear();
+        for (int v = v0; v < v1; ++v) {
+          for (int u = 0; u < w; ++u) {
+            const float g = weightAt(u, v);
+            if (g <= 0.0f) continue;
+            const float z = level.depth.at<float>(v, u);
+            if (!(z > 0.0f) || z > o.max_depth) continue;
+            Eigen::Vector3f pc, nc;
+            if (!pixelPointNormal(level, u, v, assocTol, pc, nc)) continue;
+            const double du = u - K.cx, dv = v - K.cy;
+            const double r2 = (du * du + dv * dv) / (half_diag * half_diag);
+            const float wobs = g * static_cast<float>(std::exp(-r2 * inv2s2));
+            if (!(wobs > 0.0f)) continue;
+            const float cos_view = std::abs(nc.dot(pc.normalized()));
+            const float radius =
+                static_cast<float>(std::sqrt(2.0)) * z / f / std::max(cos_view, 0.25f);
+            const Eigen::Vector3f pw = R * pc + t, nw = R * nc;
+            const float grey = level.grey.at<float>(v, u);
+            const size_t q = static_cast<size_t>(v * w + u);
+            const int b = best[q];
+            if (b >= 0 && !remove[static_cast<size_t>(b)] &&
+                surfels_[static_cast<size_t>(b)].normal.dot(nw) >= cos_assoc) {
+              Surfel& s = surfels_[static_cast<size_t>(b)];
+              const float c = s.confidence, sum = c + wobs;
+              s.position = (c * s.position + wobs * pw) / sum;
+              const Eigen::Vector3f nn = c * s.normal + wobs * nw;
+              if (nn.norm() > 0.0f) s.normal = nn.normalized();
+              s.grey = (c * s.grey + wobs * grey) / sum;
+              s.radius = std::min(s.radius, radius);
+              s.confidence = sum;
+              ++fused[static_cast<size_t>(stripe)];
+            } else if (!covered[q]) {
+              Surfel s;
+              s.position = pw;
+              s.normal = nw;
+              s.grey = grey;
+              s.radius = radius;
+              s.confidence = wobs;
+              s.first_seen = frame;
+              made.push_back(s);
+            }
+          }
         }
-      }
-    }
-  });
+      },
+      w);
   for (int k = 0; k < track::kStripes; ++k) {
     st.fused += fused[static_cast<size_t>(k)];
     st.created += static_cast<int>(created[static_cast<size_t>(k)].size());
@@ -331,55 +335,58 @@ Prediction SurfelMap::render(const core::SE3& T_world_cam, const core::Intrinsic
     int u, v;
     float z;
   };
-  track::forEachStripe(h, [&](int band, int v0, int v1) {
-    if (v0 >= v1) return;
-    const std::vector<int>& mine = in_band[static_cast<size_t>(band)];
-    // Reused by the worker thread from call to call (fresh pages every frame cost more than
-    // the pass itself); cleared, so the contents never depend on an earlier call.
-    thread_local std::vector<Hit> hits;
-    hits.clear();
-    for (int i : mine) {
-      forPixels(*splats[static_cast<size_t>(i)], v0, v1, [&](int u, int v, float z) {
-        float& m = zmin.at<float>(v, u);
-        if (m == 0.0f || z < m) m = z;
-        hits.push_back({i, u, v, z});
-      });
-    }
-    // The gate of every pixel's nearest surface, once per pixel.
-    for (int v = v0; v < v1; ++v) {
-      const float* m = zmin.ptr<float>(v);
-      float* g = gate.ptr<float>(v);
-      for (int u = 0; u < w; ++u) {
-        if (m[u] > 0.0f)
-          g[u] = static_cast<float>(
-              std::max(o.association_min, o.association_sigmas * noise_.axialSigma(m[u])));
-      }
-    }
-    for (const Hit& hit : hits) {
-      const Splat& sp = *splats[static_cast<size_t>(hit.splat)];
-      const int u = hit.u, v = hit.v;
-      const float z = hit.z;
-      if (z - zmin.at<float>(v, u) > gate.at<float>(v, u)) continue;
-      const float du = u - sp.uf, dv = v - sp.vf;
-      const float wt = std::exp(-(du * du + dv * dv) / (2.0f * 0.5f * 0.5f));
-      wsum.at<float>(v, u) += wt;
-      pr.depth.at<float>(v, u) += wt * z;
-      pr.grey.at<float>(v, u) += wt * sp.s->grey;
-    }
-    for (int v = v0; v < v1; ++v) {
-      const float* ws = wsum.ptr<float>(v);
-      float* zr = pr.depth.ptr<float>(v);
-      float* gr = pr.grey.ptr<float>(v);
-      for (int u = 0; u < w; ++u) {
-        if (ws[u] > 1e-6f) {
-          zr[u] /= ws[u];
-          gr[u] /= ws[u];
-        } else {
-          zr[u] = gr[u] = 0.0f;
+  track::forEachStripe(
+      h,
+      [&](int band, int v0, int v1) {
+        if (v0 >= v1) return;
+        const std::vector<int>& mine = in_band[static_cast<size_t>(band)];
+        // Reused by the worker thread from call to call (fresh pages every frame cost more than
+        // the pass itself); cleared, so the contents never depend on an earlier call.
+        thread_local std::vector<Hit> hits;
+        hits.clear();
+        for (int i : mine) {
+          forPixels(*splats[static_cast<size_t>(i)], v0, v1, [&](int u, int v, float z) {
+            float& m = zmin.at<float>(v, u);
+            if (m == 0.0f || z < m) m = z;
+            hits.push_back({i, u, v, z});
+          });
         }
-      }
-    }
-  });
+        // The gate of every pixel's nearest surface, once per pixel.
+        for (int v = v0; v < v1; ++v) {
+          const float* m = zmin.ptr<float>(v);
+          float* g = gate.ptr<float>(v);
+          for (int u = 0; u < w; ++u) {
+            if (m[u] > 0.0f)
+              g[u] = static_cast<float>(
+                  std::max(o.association_min, o.association_sigmas * noise_.axialSigma(m[u])));
+          }
+        }
+        for (const Hit& hit : hits) {
+          const Splat& sp = *splats[static_cast<size_t>(hit.splat)];
+          const int u = hit.u, v = hit.v;
+          const float z = hit.z;
+          if (z - zmin.at<float>(v, u) > gate.at<float>(v, u)) continue;
+          const float du = u - sp.uf, dv = v - sp.vf;
+          const float wt = std::exp(-(du * du + dv * dv) / (2.0f * 0.5f * 0.5f));
+          wsum.at<float>(v, u) += wt;
+          pr.depth.at<float>(v, u) += wt * z;
+          pr.grey.at<float>(v, u) += wt * sp.s->grey;
+        }
+        for (int v = v0; v < v1; ++v) {
+          const float* ws = wsum.ptr<float>(v);
+          float* zr = pr.depth.ptr<float>(v);
+          float* gr = pr.grey.ptr<float>(v);
+          for (int u = 0; u < w; ++u) {
+            if (ws[u] > 1e-6f) {
+              zr[u] /= ws[u];
+              gr[u] /= ws[u];
+            } else {
+              zr[u] = gr[u] = 0.0f;
+            }
+          }
+        }
+      },
+      w);
   pr.valid = cv::countNonZero(pr.depth > 0.0f);
   return pr;
 }

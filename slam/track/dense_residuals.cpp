@@ -140,15 +140,18 @@ LevelPixels collectPixels(const PyramidLevel& prev, const PyramidLevel& cur, con
   // Two passes over fixed row stripes: count, then fill each stripe's slice, so the pixel order
   // is the row-major order whatever the thread count.
   std::vector<size_t> first(static_cast<size_t>(kStripes) + 1, 0);
-  forEachStripe(h, [&](int s, int v0, int v1) {
-    size_t n = 0;
-    for (int v = v0; v < v1; ++v) {
-      const float* z = cur.depth.ptr<float>(v);
-      const int* lab = label(v);
-      for (int u = 0; u < w; ++u) n += kept(z[u], lab, u) ? 1 : 0;
-    }
-    first[static_cast<size_t>(s) + 1] = n;
-  });
+  forEachStripe(
+      h,
+      [&](int s, int v0, int v1) {
+        size_t n = 0;
+        for (int v = v0; v < v1; ++v) {
+          const float* z = cur.depth.ptr<float>(v);
+          const int* lab = label(v);
+          for (int u = 0; u < w; ++u) n += kept(z[u], lab, u) ? 1 : 0;
+        }
+        first[static_cast<size_t>(s) + 1] = n;
+      },
+      w);
   for (size_t s = 1; s < first.size(); ++s) first[s] += first[s - 1];
   const size_t total = first.back();
   LevelPixels px;
@@ -162,44 +165,47 @@ LevelPixels collectPixels(const PyramidLevel& prev, const PyramidLevel& cur, con
   const double s2I = sI * sI;
   const float gain = prev.grey_needs_depth ? 1.0f : cur.exposure_gain;
   const core::DepthNoiseModel noise = o.depthNoise();
-  forEachStripe(h, [&](int s, int v0, int v1) {
-    size_t k = first[static_cast<size_t>(s)];
-    for (int v = v0; v < v1; ++v) {
-      const float* z = cur.depth.ptr<float>(v);
-      const float* I = cur.grey.ptr<float>(v);
-      const float* gx = cur.grey_dx.ptr<float>(v);
-      const float* gy = cur.grey_dy.ptr<float>(v);
-      const float* zx = cur.depth_dx.ptr<float>(v);
-      const float* zy = cur.depth_dy.ptr<float>(v);
-      const float* Ip = prev.grey.ptr<float>(v);
-      const float* zp = prev.depth.ptr<float>(v);
-      const int* lab = label(v);
-      for (int u = 0; u < w; ++u) {
-        if (!kept(z[u], lab, u)) continue;
-        const double d = z[u];
-        const double sz = cur.noise_scale * noise.axialSigma(d);
-        const double dI = static_cast<double>(gain * I[u]) - Ip[u];
-        const double noiseI = s2I + o.intensity_grad_weight * (gx[u] * gx[u] + gy[u] * gy[u]);
-        const double varI = noiseI + o.intensity_temporal_weight * dI * dI;
-        const double noiseD = sz * sz + o.depth_grad_weight * (zx[u] * zx[u] + zy[u] * zy[u]);
-        double varD = noiseD;
-        if (zp[u] > 0.0f) {
-          const double dD = d - zp[u];
-          varD += o.depth_temporal_weight * dD * dD;
+  forEachStripe(
+      h,
+      [&](int s, int v0, int v1) {
+        size_t k = first[static_cast<size_t>(s)];
+        for (int v = v0; v < v1; ++v) {
+          const float* z = cur.depth.ptr<float>(v);
+          const float* I = cur.grey.ptr<float>(v);
+          const float* gx = cur.grey_dx.ptr<float>(v);
+          const float* gy = cur.grey_dy.ptr<float>(v);
+          const float* zx = cur.depth_dx.ptr<float>(v);
+          const float* zy = cur.depth_dy.ptr<float>(v);
+          const float* Ip = prev.grey.ptr<float>(v);
+          const float* zp = prev.depth.ptr<float>(v);
+          const int* lab = label(v);
+          for (int u = 0; u < w; ++u) {
+            if (!kept(z[u], lab, u)) continue;
+            const double d = z[u];
+            const double sz = cur.noise_scale * noise.axialSigma(d);
+            const double dI = static_cast<double>(gain * I[u]) - Ip[u];
+            const double noiseI = s2I + o.intensity_grad_weight * (gx[u] * gx[u] + gy[u] * gy[u]);
+            const double varI = noiseI + o.intensity_temporal_weight * dI * dI;
+            const double noiseD = sz * sz + o.depth_grad_weight * (zx[u] * zx[u] + zy[u] * zy[u]);
+            double varD = noiseD;
+            if (zp[u] > 0.0f) {
+              const double dD = d - zp[u];
+              varD += o.depth_temporal_weight * dD * dD;
+            }
+            px.evidence_I[k] = static_cast<float>(std::sqrt(varI / noiseI));
+            px.evidence_D[k] = static_cast<float>(std::sqrt(varD / noiseD));
+            px.x[k] = static_cast<float>((u - K.cx) * d / K.fx);
+            px.y[k] = static_cast<float>((v - K.cy) * d / K.fy);
+            px.z[k] = static_cast<float>(d);
+            px.intensity[k] = gain * I[u];
+            px.w_I[k] = static_cast<float>(1.0 / std::sqrt(varI));
+            px.w_D[k] = static_cast<float>(1.0 / std::sqrt(varD));
+            px.segment[k] = lab ? lab[u] : -1;
+            ++k;
+          }
         }
-        px.evidence_I[k] = static_cast<float>(std::sqrt(varI / noiseI));
-        px.evidence_D[k] = static_cast<float>(std::sqrt(varD / noiseD));
-        px.x[k] = static_cast<float>((u - K.cx) * d / K.fx);
-        px.y[k] = static_cast<float>((v - K.cy) * d / K.fy);
-        px.z[k] = static_cast<float>(d);
-        px.intensity[k] = gain * I[u];
-        px.w_I[k] = static_cast<float>(1.0 / std::sqrt(varI));
-        px.w_D[k] = static_cast<float>(1.0 / std::sqrt(varD));
-        px.segment[k] = lab ? lab[u] : -1;
-        ++k;
-      }
-    }
-  });
+      },
+      w);
   return px;
 }
 

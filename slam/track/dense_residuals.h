@@ -89,16 +89,28 @@ cv::Mat resampleLabels(const cv::Mat& labels, const FramePyramid& pyramid, int l
 /// with its own accumulators, reduced in stripe order: the same bits for any thread count.
 constexpr int kStripes = 16;
 
-/// body(stripe, begin, end) for the kStripes consecutive ranges of [0, n), in parallel.
+/// Passes over fewer pixels than this run their stripes on the calling thread: handing the
+/// stripes to a second thread costs a wake-up (tens of microseconds) that a few thousand pixels
+/// of work do not repay (the pyramid's two coarsest levels, 40x30 and 20x15 at QVGA).
+constexpr long long kMinParallelPixels = 4096;
+
+/// body(stripe, begin, end) for the kStripes consecutive ranges of [0, n), in parallel when the
+/// pass covers at least kMinParallelPixels (n units of `pixels_per_unit` pixels each: 1 for a
+/// pixel list, the width for image rows). The stripes are the same either way, so are the bits.
 template <typename Body>
-void forEachStripe(int n, Body body) {
-  cv::parallel_for_(cv::Range(0, kStripes), [&](const cv::Range& r) {
+void forEachStripe(int n, Body body, int pixels_per_unit = 1) {
+  auto run = [&](const cv::Range& r) {
     for (int s = r.start; s < r.end; ++s) {
       const int begin = static_cast<int>(static_cast<long long>(n) * s / kStripes);
       const int end = static_cast<int>(static_cast<long long>(n) * (s + 1) / kStripes);
       body(s, begin, end);
     }
-  });
+  };
+  if (static_cast<long long>(n) * pixels_per_unit < kMinParallelPixels) {
+    run(cv::Range(0, kStripes));
+  } else {
+    cv::parallel_for_(cv::Range(0, kStripes), run);
+  }
 }
 
 /// Floor of the Cauchy scale, in units of the weighted residuals (sigmas): exact synthetic data
@@ -116,13 +128,22 @@ inline double cauchy(double r, double c) {
 }
 
 /// F(r1) + F(r2) with one logarithm, c^2/2 log((1 + (r1/c)^2) (1 + (r2/c)^2)); a NaN residual
-/// adds nothing. The pixel loops of the solver pay for their robust costs mostly in log1p
-/// (16 % of a kitchen run's samples): one log of the product is a third of two log1p calls.
-/// log(1 + x) instead of log1p(x) errs by ~1e-16 c^2 absolute, far below the sums it feeds.
+/// adds nothing: one log of the product is a third of two log1p calls. log(1 + x) instead of
+/// log1p(x) errs by ~1e-16 c^2 absolute, far below the sums it feeds. (The solver's per-pixel
+/// sums go further: cauchyFactor below, one logarithm per segment.)
 inline double cauchyPair(double r1, double r2, double c) {
   const double q1 = std::isnan(r1) ? 0.0 : r1 / c;
   const double q2 = std::isnan(r2) ? 0.0 : r2 / c;
   return 0.5 * c * c * std::log((1.0 + q1 * q1) * (1.0 + q2 * q2));
+}
+
+/// The argument of cauchyPair's logarithm, (1 + (r1/c)^2) (1 + (r2/c)^2) with inv_c = 1/c; a
+/// NaN residual contributes 1. Sums of these costs go through a LogSum (log_sum.h): their value
+/// times c^2/2 is the sum of cauchyPair.
+inline double cauchyFactor(float r1, float r2, double inv_c) {
+  const double q1 = std::isnan(r1) ? 0.0 : r1 * inv_c;
+  const double q2 = std::isnan(r2) ? 0.0 : r2 * inv_c;
+  return (1.0 + q1 * q1) * (1.0 + q2 * q2);
 }
 
 }  // namespace tessera::track

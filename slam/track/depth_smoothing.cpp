@@ -34,38 +34,41 @@ cv::Mat smoothDepthPairs(const cv::Mat& depth, int radius, double tolerance_abs,
   // Offset by offset over a whole row (the pixel's pairs are still added in the fixed order,
   // so the sums are the same bits as pixel by pixel): the inner loop has no branch and no
   // indirection and vectorises (bench_track's BM_DepthSmoothingQvga: 2.4 -> 0.9 ms on one thread).
-  forEachStripe(h, [&](int, int v0, int v1) {
-    std::vector<float> sum(static_cast<size_t>(w)), cnt(static_cast<size_t>(w)),
-        tol(static_cast<size_t>(w)), twice(static_cast<size_t>(w));
-    for (int v = v0; v < v1; ++v) {
-      const float* row = padded.ptr<float>(v + r) + r;
-      for (int u = 0; u < w; ++u) {
-        const float c = row[u];
-        sum[static_cast<size_t>(u)] = c;
-        cnt[static_cast<size_t>(u)] = 1.0f;
-        tol[static_cast<size_t>(u)] = ta + tr * c;
-        twice[static_cast<size_t>(u)] = 2.0f * c;
-      }
-      for (const std::ptrdiff_t d : offsets) {
-        const float* pa = row + d;
-        const float* pb = row - d;
-        float* s = sum.data();
-        float* n = cnt.data();
-        const float* t = tol.data();
-        const float* t2 = twice.data();
-        for (int u = 0; u < w; ++u) {
-          const float a = pa[u], b = pb[u], ab = a + b;
-          const bool use = (a > 0.0f) & (b > 0.0f) & (std::abs(ab - t2[u]) <= t[u]);
-          s[u] += use ? ab : 0.0f;
-          n[u] += use ? 2.0f : 0.0f;
+  forEachStripe(
+      h,
+      [&](int, int v0, int v1) {
+        std::vector<float> sum(static_cast<size_t>(w)), cnt(static_cast<size_t>(w)),
+            tol(static_cast<size_t>(w)), twice(static_cast<size_t>(w));
+        for (int v = v0; v < v1; ++v) {
+          const float* row = padded.ptr<float>(v + r) + r;
+          for (int u = 0; u < w; ++u) {
+            const float c = row[u];
+            sum[static_cast<size_t>(u)] = c;
+            cnt[static_cast<size_t>(u)] = 1.0f;
+            tol[static_cast<size_t>(u)] = ta + tr * c;
+            twice[static_cast<size_t>(u)] = 2.0f * c;
+          }
+          for (const std::ptrdiff_t d : offsets) {
+            const float* pa = row + d;
+            const float* pb = row - d;
+            float* s = sum.data();
+            float* n = cnt.data();
+            const float* t = tol.data();
+            const float* t2 = twice.data();
+            for (int u = 0; u < w; ++u) {
+              const float a = pa[u], b = pb[u], ab = a + b;
+              const bool use = (a > 0.0f) & (b > 0.0f) & (std::abs(ab - t2[u]) <= t[u]);
+              s[u] += use ? ab : 0.0f;
+              n[u] += use ? 2.0f : 0.0f;
+            }
+          }
+          float* o = out.ptr<float>(v);
+          for (int u = 0; u < w; ++u) {
+            if (row[u] > 0.0f) o[u] = sum[static_cast<size_t>(u)] / cnt[static_cast<size_t>(u)];
+          }
         }
-      }
-      float* o = out.ptr<float>(v);
-      for (int u = 0; u < w; ++u) {
-        if (row[u] > 0.0f) o[u] = sum[static_cast<size_t>(u)] / cnt[static_cast<size_t>(u)];
-      }
-    }
-  });
+      },
+      w);
   return out;
 }
 

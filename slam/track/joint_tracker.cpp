@@ -11,6 +11,7 @@
 #include "slam/core/weighted_quantile.h"
 #include "slam/track/dense_residuals.h"
 #include "slam/track/gamma_step.h"
+#include "slam/track/log_sum.h"
 #include "slam/track/prior_terms.h"
 #include "slam/track/ratio_gate.h"
 
@@ -23,10 +24,13 @@ constexpr double kDegToRad = M_PI / 180.0;
 // frame): six unknowns need far more than six residuals to be anything but noise.
 constexpr int kMinLevelPixels = 60;
 
-// One stripe's share of the per-pixel robust costs of an alternation (JointTracker::track).
-struct EvidenceSums {
-  EvidenceSums(size_t segments, size_t ratio_planes, size_t own_planes)
-      : seg_sum(segments),
+// One stripe's share of the per-pixel robust costs of an alternation (JointTracker::track), as
+// sums of logarithms of Cauchy factors (cauchyFactor, LogSum: one logarithm per segment, not
+// per pixel); EvidenceSums turns them into costs.
+struct EvidenceProducts {
+  EvidenceProducts(size_t segments, size_t ratio_planes, size_t own_planes)
+      : F(segments),
+        E(segments),
         seg_cnt(segments),
         sum_t(ratio_planes),
         sum_b(ratio_planes),
@@ -36,34 +40,78 @@ struct EvidenceSums {
         own_o(own_planes),
         own_n(own_planes) {}
   void reset() {
-    F_sum = F_w = E_sum = 0.0;
+    F_other.reset(), E_other.reset();
+    F_w = 0.0;
     E_n = 0;
-    for (std::vector<double>* v :
-         {&seg_sum, &seg_cnt, &sum_t, &sum_b, &sum_d, &cnt_b, &own_t, &own_o, &own_n}) {
-      std::fill(v->begin(), v->end(), 0.0);
+    for (std::vector<LogSum>* v : {&F, &E, &sum_t, &sum_b, &sum_d, &own_t, &own_o}) {
+      for (LogSum& x : *v) x.reset();
     }
+    for (std::vector<double>* v : {&seg_cnt, &cnt_b, &own_n}) std::fill(v->begin(), v->end(), 0.0);
   }
-  EvidenceSums& operator+=(const EvidenceSums& o) {
-    F_sum += o.F_sum, F_w += o.F_w, E_sum += o.E_sum, E_n += o.E_n;
-    for (size_t k = 0; k < seg_sum.size(); ++k)
-      seg_sum[k] += o.seg_sum[k], seg_cnt[k] += o.seg_cnt[k];
+  EvidenceProducts& operator+=(const EvidenceProducts& o) {
+    F_other.add(o.F_other), E_other.add(o.E_other);
+    F_w += o.F_w, E_n += o.E_n;
+    for (size_t k = 0; k < F.size(); ++k) {
+      F[k].add(o.F[k]), E[k].add(o.E[k]);
+      seg_cnt[k] += o.seg_cnt[k];
+    }
     for (size_t k = 0; k < sum_t.size(); ++k) {
-      sum_t[k] += o.sum_t[k], sum_b[k] += o.sum_b[k], sum_d[k] += o.sum_d[k],
-          cnt_b[k] += o.cnt_b[k];
+      sum_t[k].add(o.sum_t[k]), sum_b[k].add(o.sum_b[k]), sum_d[k].add(o.sum_d[k]);
+      cnt_b[k] += o.cnt_b[k];
     }
     for (size_t k = 0; k < own_t.size(); ++k) {
-      own_t[k] += o.own_t[k], own_o[k] += o.own_o[k], own_n[k] += o.own_n[k];
+      own_t[k].add(o.own_t[k]), own_o[k].add(o.own_o[k]);
+      own_n[k] += o.own_n[k];
     }
     return *this;
+  }
+  // R's costs (scale c_raw) per segment, to be weighted by its gamma, and of the pixels without
+  // a segment (weight 1); the sum of the weights.
+  std::vector<LogSum> F;
+  LogSum F_other;
+  double F_w = 0;
+  // The evidence costs (scale c_e) per segment and of the pixels without one; pixels counted.
+  std::vector<LogSum> E;
+  LogSum E_other;
+  int E_n = 0;
+  std::vector<double> seg_cnt;
+  // The ratio's two sides per plane, the evidence of their per-pixel difference (how well the
+  // plane's pixels tell the two motions apart) and the pixels counted.
+  std::vector<LogSum> sum_t, sum_b, sum_d;
+  std::vector<double> cnt_b;
+  // Each plane's residual cost under xi_c and under its own dense motion, and the pixels
+  // counted (the ratio gate's margin, TrackOptions::ratio_margin_quantile).
+  std::vector<LogSum> own_t, own_o;
+  std::vector<double> own_n;
+};
+
+// The alternation's robust costs: EvidenceProducts' sums times c^2/2 of their scales.
+struct EvidenceSums {
+  // kF = c_raw^2 / 2, kE = c_e^2 / 2; gamma weighs R's costs per segment (null: all 1).
+  void set(const EvidenceProducts& p, double kF, double kE, const std::vector<double>* gamma) {
+    auto costs = [](const std::vector<LogSum>& v, double k, std::vector<double>& out) {
+      out.resize(v.size());
+      for (size_t i = 0; i < v.size(); ++i) out[i] = k * v[i].value();
+    };
+    costs(p.E, kE, seg_sum);
+    costs(p.sum_t, kE, sum_t);
+    costs(p.sum_b, kE, sum_b);
+    costs(p.sum_d, kE, sum_d);
+    costs(p.own_t, kE, own_t);
+    costs(p.own_o, kE, own_o);
+    seg_cnt = p.seg_cnt, cnt_b = p.cnt_b, own_n = p.own_n;
+    F_sum = kF * p.F_other.value();
+    E_sum = kE * p.E_other.value();
+    for (size_t i = 0; i < p.F.size(); ++i) {
+      F_sum += (gamma ? (*gamma)[i] : 1.0) * kF * p.F[i].value();
+      E_sum += seg_sum[i];
+    }
+    F_w = p.F_w, E_n = p.E_n;
   }
   double F_sum = 0, F_w = 0, E_sum = 0;  // static-weighted R costs, evidence costs
   int E_n = 0;
   std::vector<double> seg_sum, seg_cnt;  // evidence per segment
-  // The ratio's two sides per plane, the evidence of their per-pixel difference (how well the
-  // plane's pixels tell the two motions apart) and the pixels counted.
   std::vector<double> sum_t, sum_b, sum_d, cnt_b;
-  // Each plane's residual cost under xi_c and under its own dense motion, and the pixels
-  // counted (the ratio gate's margin, TrackOptions::ratio_margin_quantile).
   std::vector<double> own_t, own_o, own_n;
 };
 
@@ -380,9 +428,10 @@ TrackResult trackOnce(const TrackInput& in, const TrackOptions& o, core::SE3& st
                   [](const std::optional<core::SE3>& m) { return m.has_value(); });
   const size_t PO = have_own ? static_cast<size_t>(P) : 0;
   // Per stripe, and their sum in stripe order (the alternation's evidence).
-  std::vector<EvidenceSums> stripe_sums(static_cast<size_t>(kStripes),
-                                        EvidenceSums(static_cast<size_t>(nseg), PR, PO));
-  EvidenceSums sums(static_cast<size_t>(nseg), PR, PO);
+  std::vector<EvidenceProducts> stripe_sums(static_cast<size_t>(kStripes),
+                                            EvidenceProducts(static_cast<size_t>(nseg), PR, PO));
+  EvidenceProducts products(static_cast<size_t>(nseg), PR, PO);
+  EvidenceSums sums;
   const std::vector<double>& seg_sum = sums.seg_sum;
   const std::vector<double>& seg_cnt = sums.seg_cnt;
   const std::vector<double>& seg_sum_t = sums.sum_t;
@@ -486,25 +535,29 @@ TrackResult trackOnce(const TrackInput& in, const TrackOptions& o, core::SE3& st
       const double c_e =
           std::max(kMinCauchyScale, o.cauchy_c_factor * (ev_n > 0 ? ev_sum / ev_n : 0));
       // Robust costs per pixel, summed per stripe (fixed stripes: the same bits for any thread
-      // count) and reduced in stripe order.
+      // count) and reduced in stripe order; as products of Cauchy factors (EvidenceProducts).
+      const double inv_raw = 1.0 / c_raw, inv_e = 1.0 / c_e;
       forEachStripe(px.size(), [&](int s, int begin, int end) {
-        EvidenceSums& st = stripe_sums[static_cast<size_t>(s)];
+        EvidenceProducts& st = stripe_sums[static_cast<size_t>(s)];
         st.reset();
         for (int k = begin; k < end; ++k) {
           const size_t q = static_cast<size_t>(k);
           const float a = r.photometric[q], b = r.geometric[q];
           if (std::isnan(a) && std::isnan(b)) continue;
           const int sgi = px.segment[q];
-          const double gk = (G && sgi >= 0) ? gamma[static_cast<size_t>(sgi)] : 1.0;
-          st.F_sum += gk * cauchyPair(a, b, c_raw);
-          st.F_w += gk;
+          const bool in_segment = sgi >= 0 && sgi < nseg;
+          const size_t si = static_cast<size_t>(sgi);
+          st.F_w += (G && sgi >= 0) ? gamma[si] : 1.0;
           const float aI = a * px.evidence_I[q], bD = b * px.evidence_D[q];  // NaN stays NaN
-          const double E = cauchyPair(aI, bD, c_e);
-          st.E_sum += E;
+          const double fE = cauchyFactor(aI, bD, inv_e);
           ++st.E_n;
-          if (sgi >= 0 && sgi < nseg) {
-            st.seg_sum[static_cast<size_t>(sgi)] += E;
-            st.seg_cnt[static_cast<size_t>(sgi)] += 1.0;
+          if (in_segment) {
+            st.F[si].add(cauchyFactor(a, b, inv_raw));
+            st.E[si].add(fE);
+            st.seg_cnt[si] += 1.0;
+          } else {
+            st.F_other.add(cauchyFactor(a, b, inv_raw));
+            st.E_other.add(fE);
           }
           // The pixel's evidence under xi_c and under another motion of its plane (residuals
           // ao, bo there), on the residual types that exist under both, so that a residual
@@ -512,30 +565,28 @@ TrackResult trackOnce(const TrackInput& in, const TrackOptions& o, core::SE3& st
           // no type does.
           const float nan = std::numeric_limits<float>::quiet_NaN();
           bool useI = false, useD = false;
-          auto underBoth = [&](float ao, float bo, double& cost_t, double& cost_o) {
+          auto underBoth = [&](float ao, float bo, LogSum& cost_t, LogSum& cost_o) {
             useI = !std::isnan(a) && !std::isnan(ao);
             useD = !std::isnan(b) && !std::isnan(bo);
             if (!useI && !useD) return false;
-            // (Most pixels use both types under both motions: E is then the xi_c side.)
+            // (Most pixels use both types under both motions: fE is then the xi_c side.)
             const bool same = useI == !std::isnan(a) && useD == !std::isnan(b);
-            cost_t += same ? E : cauchyPair(useI ? aI : nan, useD ? bD : nan, c_e);
-            cost_o += cauchyPair(useI ? ao * px.evidence_I[q] : nan,
-                                 useD ? bo * px.evidence_D[q] : nan, c_e);
+            cost_t.add(same ? fE : cauchyFactor(useI ? aI : nan, useD ? bD : nan, inv_e));
+            cost_o.add(cauchyFactor(useI ? ao * px.evidence_I[q] : nan,
+                                    useD ? bo * px.evidence_D[q] : nan, inv_e));
             return true;
           };
           if (use_ratio && sgi >= 0 && sgi < P) {
-            const size_t si = static_cast<size_t>(sgi);
             const float ab = body_res.photometric[q], bb = body_res.geometric[q];
             if (underBoth(ab, bb, st.sum_t[si], st.sum_b[si])) {
               if (discrimination) {
-                st.sum_d[si] += cauchyPair(useI ? (a - ab) * px.evidence_I[q] : nan,
-                                           useD ? (b - bb) * px.evidence_D[q] : nan, c_e);
+                st.sum_d[si].add(cauchyFactor(useI ? (a - ab) * px.evidence_I[q] : nan,
+                                              useD ? (b - bb) * px.evidence_D[q] : nan, inv_e));
               }
               st.cnt_b[si] += 1.0;
             }
           }
           if (own_margin && sgi >= 0 && sgi < P) {
-            const size_t si = static_cast<size_t>(sgi);
             if (underBoth(own_res.photometric[q], own_res.geometric[q], st.own_t[si],
                           st.own_o[si])) {
               st.own_n[si] += 1.0;
@@ -543,8 +594,9 @@ TrackResult trackOnce(const TrackInput& in, const TrackOptions& o, core::SE3& st
           }
         }
       });
-      sums.reset();
-      for (const EvidenceSums& st : stripe_sums) sums += st;
+      products.reset();
+      for (const EvidenceProducts& st : stripe_sums) products += st;
+      sums.set(products, 0.5 * c_raw * c_raw, 0.5 * c_e * c_e, G ? &gamma : nullptr);
       const double F_sum = sums.F_sum, F_w = sums.F_w, E_sum = sums.E_sum;
       const int E_n = sums.E_n;
       // F^: the mean robust residual per static-weighted pixel, the unit of the G_p and H terms
