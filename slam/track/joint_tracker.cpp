@@ -26,7 +26,7 @@ constexpr int kMinLevelPixels = 60;
 
 // One stripe's share of the per-pixel robust costs of an alternation (JointTracker::track), as
 // sums of logarithms of Cauchy factors (cauchyFactor, LogSum: one logarithm per segment, not
-// per pixel); EvidenceSums turns them into costs.
+// per pixel); EvidenceCosts turns them into costs.
 struct EvidenceProducts {
   EvidenceProducts(size_t segments, size_t ratio_planes, size_t own_planes)
       : F(segments),
@@ -85,8 +85,9 @@ struct EvidenceProducts {
   std::vector<double> own_n;
 };
 
-// The alternation's robust costs: EvidenceProducts' sums times c^2/2 of their scales.
-struct EvidenceSums {
+// The alternation's robust costs: EvidenceProducts' sums of logarithms times c^2/2 of their
+// scales (the counts and weights stay in EvidenceProducts).
+struct EvidenceCosts {
   // kF = c_raw^2 / 2, kE = c_e^2 / 2; gamma weighs R's costs per segment (null: all 1).
   void set(const EvidenceProducts& p, double kF, double kE, const std::vector<double>* gamma) {
     auto costs = [](const std::vector<LogSum>& v, double k, std::vector<double>& out) {
@@ -99,20 +100,17 @@ struct EvidenceSums {
     costs(p.sum_d, kE, sum_d);
     costs(p.own_t, kE, own_t);
     costs(p.own_o, kE, own_o);
-    seg_cnt = p.seg_cnt, cnt_b = p.cnt_b, own_n = p.own_n;
     F_sum = kF * p.F_other.value();
     E_sum = kE * p.E_other.value();
     for (size_t i = 0; i < p.F.size(); ++i) {
       F_sum += (gamma ? (*gamma)[i] : 1.0) * kF * p.F[i].value();
       E_sum += seg_sum[i];
     }
-    F_w = p.F_w, E_n = p.E_n;
   }
-  double F_sum = 0, F_w = 0, E_sum = 0;  // static-weighted R costs, evidence costs
-  int E_n = 0;
-  std::vector<double> seg_sum, seg_cnt;  // evidence per segment
-  std::vector<double> sum_t, sum_b, sum_d, cnt_b;
-  std::vector<double> own_t, own_o, own_n;
+  double F_sum = 0, E_sum = 0;  // static-weighted R costs, evidence costs
+  std::vector<double> seg_sum;  // evidence per segment
+  std::vector<double> sum_t, sum_b, sum_d;
+  std::vector<double> own_t, own_o;
 };
 
 std::string sizeText(const cv::Size& s) {
@@ -431,12 +429,12 @@ TrackResult trackOnce(const TrackInput& in, const TrackOptions& o, core::SE3& st
   std::vector<EvidenceProducts> stripe_sums(static_cast<size_t>(kStripes),
                                             EvidenceProducts(static_cast<size_t>(nseg), PR, PO));
   EvidenceProducts products(static_cast<size_t>(nseg), PR, PO);
-  EvidenceSums sums;
+  EvidenceCosts sums;
   const std::vector<double>& seg_sum = sums.seg_sum;
-  const std::vector<double>& seg_cnt = sums.seg_cnt;
+  const std::vector<double>& seg_cnt = products.seg_cnt;
   const std::vector<double>& seg_sum_t = sums.sum_t;
   const std::vector<double>& seg_sum_b = sums.sum_b;
-  const std::vector<double>& seg_cnt_b = sums.cnt_b;
+  const std::vector<double>& seg_cnt_b = products.cnt_b;
   const std::vector<double>& seg_sum_d = sums.sum_d;
   core::SE3 T = start;
   std::vector<double>& gamma = res.gamma;
@@ -551,14 +549,9 @@ TrackResult trackOnce(const TrackInput& in, const TrackOptions& o, core::SE3& st
           const float aI = a * px.evidence_I[q], bD = b * px.evidence_D[q];  // NaN stays NaN
           const double fE = cauchyFactor(aI, bD, inv_e);
           ++st.E_n;
-          if (in_segment) {
-            st.F[si].add(cauchyFactor(a, b, inv_raw));
-            st.E[si].add(fE);
-            st.seg_cnt[si] += 1.0;
-          } else {
-            st.F_other.add(cauchyFactor(a, b, inv_raw));
-            st.E_other.add(fE);
-          }
+          (in_segment ? st.F[si] : st.F_other).add(cauchyFactor(a, b, inv_raw));
+          (in_segment ? st.E[si] : st.E_other).add(fE);
+          if (in_segment) st.seg_cnt[si] += 1.0;
           // The pixel's evidence under xi_c and under another motion of its plane (residuals
           // ao, bo there), on the residual types that exist under both, so that a residual
           // existing under one warp only (out of view, occlusion) does not decide. False when
@@ -597,8 +590,8 @@ TrackResult trackOnce(const TrackInput& in, const TrackOptions& o, core::SE3& st
       products.reset();
       for (const EvidenceProducts& st : stripe_sums) products += st;
       sums.set(products, 0.5 * c_raw * c_raw, 0.5 * c_e * c_e, G ? &gamma : nullptr);
-      const double F_sum = sums.F_sum, F_w = sums.F_w, E_sum = sums.E_sum;
-      const int E_n = sums.E_n;
+      const double F_sum = sums.F_sum, F_w = products.F_w, E_sum = sums.E_sum;
+      const int E_n = products.E_n;
       // F^: the mean robust residual per static-weighted pixel, the unit of the G_p and H terms
       // in the xi step (so they scale with R). E^: the frame's mean robust evidence per pixel
       // (all pixels, unweighted, as StaticFusion's threshold), the unit of the gamma step.
@@ -645,8 +638,9 @@ TrackResult trackOnce(const TrackInput& in, const TrackOptions& o, core::SE3& st
         std::vector<std::pair<double, double>> own;  // (own-motion ratio, pixels)
         for (int i = 0; i < P; ++i) {
           const size_t k = static_cast<size_t>(i);
-          if (sums.own_n[k] <= 0 || gamma[k] < o.static_threshold) continue;
-          own.push_back({(sums.own_t[k] - sums.own_o[k]) / sums.own_n[k] / Ehat, sums.own_n[k]});
+          const double n = products.own_n[k];
+          if (n <= 0 || gamma[k] < o.static_threshold) continue;
+          own.push_back({(sums.own_t[k] - sums.own_o[k]) / n / Ehat, n});
         }
         ratio_margin = ownMotionMargin(std::move(own), o.ratio_margin_quantile);
       }

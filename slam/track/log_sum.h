@@ -16,8 +16,9 @@ class LogSum {
   /// Multiplies in x >= 1 (a factor below 1 is allowed but never folded on its own).
   void add(double x) {
     product_ *= x;
-    // A pixel's factor stays far below 1e100 (residuals are floats, scales >= 1e-3), so the
-    // product stays finite: the fold happens before it passes 1e200.
+    // A pixel's factor stays far below 1e100 (weighted residuals of at most ~1e4 sigmas over a
+    // Cauchy scale of at least 1e-3: q^2 < 1e14), and so does a stripe's unfolded product, so
+    // the product stays finite: it is folded as soon as it passes 1e100.
     if (product_ > 1e100) fold();
   }
   /// Adds another sum (the stripes' sums, combined in stripe order).
