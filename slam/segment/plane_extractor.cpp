@@ -2,14 +2,15 @@
 
 #include <fmt/format.h>
 
+#include "slam/core/stopwatch.h"
 #include "slam/segment/block_grid.h"
 #include "slam/segment/block_merging.h"
+#include "slam/segment/crease_borders.h"
 #include "slam/segment/occluded_planes.h"
 #include "slam/segment/plane_flatness.h"
 #include "slam/segment/plane_fragments.h"
 #include "slam/segment/plane_growing.h"
 #include "slam/segment/plane_refinement.h"
-#include "slam/core/stopwatch.h"
 
 namespace tessera::segment {
 
@@ -71,6 +72,7 @@ void PlaneExtractor::extract(const OrganizedCloud& cloud, PlaneExtraction& r) {
   refined_.labels = r.labels;
   refinePlaneLabels(cloud, grid_, clustering, o, refined_);
   growPlanes(cloud, refined_, o, &growth_);
+  sweepCreaseBorders(cloud, refined_, o, &creases_);
   // Growth and speck absorption run one after the other: one per-pixel buffer serves both.
   fragments_.piece_of.swap(growth_.failed);
   absorbPlaneFragments(cloud, grid_, refined_, o.planeFragmentMaxPixelsFor(w, h), &fragments_);

@@ -20,6 +20,7 @@
 #include "slam/core/intrinsics.h"
 #include "slam/segment/block_grid.h"
 #include "slam/segment/block_merging.h"
+#include "slam/segment/crease_borders.h"
 #include "slam/segment/organized_cloud.h"
 #include "slam/segment/plane.h"
 #include "slam/segment/plane_fragments.h"
@@ -76,6 +77,7 @@ class PlaneExtractor {
   MergeScratch merge_;
   RefinedLabels refined_;
   GrowthScratch growth_;
+  CreaseSweepScratch creases_;
   FragmentScratch fragments_;
 };
 

@@ -17,6 +17,12 @@ struct PlaneMoments {
     sx += x, sy += y, sz += z;
     sxx += x * x, sxy += x * y, sxz += x * z, syy += y * y, syz += y * z, szz += z * z;
   }
+  /// Takes back one add() of the same point (a pixel that moves to another region).
+  void remove(double x, double y, double z) {
+    n -= 1;
+    sx -= x, sy -= y, sz -= z;
+    sxx -= x * x, sxy -= x * y, sxz -= x * z, syy -= y * y, syz -= y * z, szz -= z * z;
+  }
   PlaneMoments& operator+=(const PlaneMoments& o) {
     n += o.n;
     sx += o.sx, sy += o.sy, sz += o.sz;

@@ -94,6 +94,7 @@ const std::map<std::string, Field>& setters() {
       {"refine_eps", field(&SegmentOptions::refine_eps)},
       {"refine_max_angle_deg", field(&SegmentOptions::refine_max_angle_deg)},
       {"refine_crease_min_angle_deg", field(&SegmentOptions::refine_crease_min_angle_deg)},
+      {"refine_crease_sweep", field(&SegmentOptions::refine_crease_sweep)},
       {"plane_fragment_max_pixels", field(&SegmentOptions::plane_fragment_max_pixels)},
       {"refine_tangent_px_per_m", field(&SegmentOptions::refine_tangent_px_per_m)},
       {"superpixel_size", field(&SegmentOptions::superpixel_size)},

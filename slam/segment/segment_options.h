@@ -137,6 +137,14 @@ struct SegmentOptions {
   /// that meet at an edge"; stacked faces twisted by a few degrees stay with the distance test.
   /// 0 = off (PEAC: the nearest).
   double refine_crease_min_angle_deg = 20.0;
+  /// After growing, the borders of planes that meet at such a crease are walked, and a pixel
+  /// moves to the other plane when that plane's distance test passes and the pixel's ray shows
+  /// it (crease_borders.h; at a convex edge its tangents must agree too). It gives back the
+  /// strip next to a room corner whose wall had no accepted block there, which the refinement
+  /// gave to the other wall: `sitting`'s straddling planes 13 -> 0, stop-restart recall 0.552
+  /// -> 0.567; the cost is the fit of grazing wall strips that lose those pixels (sitting's
+  /// normal error 1.18 -> 1.32 deg; docs/segment.md "Session 28"). false = before session 28.
+  bool refine_crease_sweep = true;
   /// Valid non-plane specks of at most this many pixels at VGA (scaled by image area) that are
   /// enclosed by a single plane join it. 64 px is a quarter of a 16x16 super-pixel cell: smaller
   /// pieces are noise spikes or rims of dropouts, not objects worth a segment of their own.

@@ -112,5 +112,55 @@ TEST(CreaseRefinement, FewerPixelsOnTheWrongSideOfCreases) {
   EXPECT_LT(with, 0.85 * without);
 }
 
+// A room corner 4.2 m away at the image's left border (sitting's frames 107-116): the side wall
+// is a strip of ~20 columns seen at 60-70 deg, the back wall faces the camera, and at 4 m the
+// depth is disparity terraces 5-6 cm apart. Blocks across or beside the corner fail the MSE
+// test, so the back wall is no refinement candidate there, and the strip of it between the
+// corner and its first accepted block goes to the side wall's plane (within the ~7 cm distance
+// tolerance; the tangents straddle the corner). The crease sweep gives those pixels back.
+testing::Scene farCornerAtTheBorder() {
+  testing::Scene s;
+  s.name = "far corner at the border";
+  s.faces.push_back({core::Vec3(-2.4, -1.6, 4.2), core::Vec3(4.6, 0, 0), core::Vec3(0, 2.6, 0)});
+  s.faces.push_back({core::Vec3(-2.4, -1.6, 0.5), core::Vec3(0, 0, 3.7), core::Vec3(0, 2.6, 0)});
+  s.faces.push_back({core::Vec3(-2.4, 1.0, 0.5), core::Vec3(4.6, 0, 0), core::Vec3(0, 0, 3.7)});
+  s.creases = {{0, 1}, {0, 2}, {1, 2}};
+  return s;
+}
+
+// Measured (seeds 1-4): the worst share of a plane on the second face of a crease 0.035-0.040
+// -> 0.022-0.024, the side wall's IoU 0.90-0.91 -> 0.94; its normal error 3.9-4.3 -> 4.5-4.9
+// deg, because the back-wall pixels it loses had pinned the far end of a strip of disparity
+// terraces (the same cost as on sitting's grazing walls, docs/segment.md "Session 28").
+TEST(CreaseSweep, GivesAFarCornersBackWallStripBackToItsPlane) {
+  const core::Intrinsics K;  // VGA
+  for (std::uint32_t seed = 1; seed <= 4; ++seed) {
+    const testing::Scene scene = farCornerAtTheBorder();
+    testing::Rendering r = testing::render(scene, K);
+    testing::KinectNoise noise;
+    noise.seed = seed;
+    noise.holes = 0;
+    testing::degrade(r, noise);
+    SegmentOptions on, off;
+    off.refine_crease_sweep = false;
+    ASSERT_TRUE(on.refine_crease_sweep);  // the default
+    const PlaneExtraction a = extractPlanes(r.depth, K, on);
+    const PlaneExtraction b = extractPlanes(r.depth, K, off);
+    const testing::PlaneScores sa =
+        testing::scorePlanes(r, scene.creases, a.labels, a.planes, 3000);
+    const testing::PlaneScores sb =
+        testing::scorePlanes(r, scene.creases, b.labels, b.planes, 3000);
+    SCOPED_TRACE("seed " + std::to_string(seed) + ": with " + sa.describe() + "; without " +
+                 sb.describe());
+    EXPECT_EQ(sa.recall, 1.0);
+    EXPECT_EQ(sa.precision, 1.0);
+    EXPECT_LT(sa.worst_crease_share, 0.75 * sb.worst_crease_share);
+    EXPECT_LT(sa.crease_pixels, sb.crease_pixels);
+    ASSERT_EQ(sa.faces.size(), sb.faces.size());
+    for (std::size_t f = 0; f < sa.faces.size(); ++f) EXPECT_GE(sa.faces[f].iou, sb.faces[f].iou);
+    EXPECT_LT(sa.max_normal_error_deg, 6.0);
+  }
+}
+
 }  // namespace
 }  // namespace tessera::segment

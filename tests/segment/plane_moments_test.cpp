@@ -77,5 +77,26 @@ TEST(PlaneMoments, CovarianceOfKnownPoints) {
   EXPECT_EQ(m.normal(0.0), core::Vec3(0, 0, -1));  // the plane z = 1, normal toward the origin
 }
 
+// remove() takes back add() (the crease sweep moves pixels between regions) (exactly, for points
+// whose products are exact in binary), so a moved pixel leaves no trace in the region it left.
+TEST(PlaneMomentsRemove, TakesBackAnAdd) {
+  PlaneMoments m, before;
+  m.add(0.5, -1.25, 2.0);
+  m.add(1.0, 0.75, 3.5);
+  before = m;
+  m.add(-0.25, 2.5, 4.0);
+  m.remove(-0.25, 2.5, 4.0);
+  EXPECT_EQ(m.n, before.n);
+  EXPECT_EQ(m.sx, before.sx);
+  EXPECT_EQ(m.sy, before.sy);
+  EXPECT_EQ(m.sz, before.sz);
+  EXPECT_EQ(m.sxx, before.sxx);
+  EXPECT_EQ(m.sxy, before.sxy);
+  EXPECT_EQ(m.sxz, before.sxz);
+  EXPECT_EQ(m.syy, before.syy);
+  EXPECT_EQ(m.syz, before.syz);
+  EXPECT_EQ(m.szz, before.szz);
+}
+
 }  // namespace
 }  // namespace tessera::segment
