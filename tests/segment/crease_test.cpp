@@ -81,24 +81,35 @@ TEST(CreaseWinner, UndecidedForParallelPlanesOcclusionsAndPlanesSeenFromBehind) 
 
 // On the ray-cast scenes with Kinect-like noise the rule takes pixels off the wrong side of the
 // creases (a room corner, a box on the floor) without losing a face or a normal.
-TEST(CreaseRefinement, FewerPixelsOnTheWrongSideOfCreases) {
+// The scene rendered with Kinect-like noise (seed, holes as given), segmented with `on` and
+// with `off`, both scored against its faces and creases.
+struct OnOffScores {
+  testing::PlaneScores on, off;
+};
+OnOffScores scoreOnAndOff(const testing::Scene& scene, std::uint32_t seed, int holes,
+                          const SegmentOptions& on, const SegmentOptions& off) {
   const core::Intrinsics K;  // VGA
+  testing::Rendering r = testing::render(scene, K);
+  testing::KinectNoise noise;
+  noise.seed = seed;
+  noise.holes = holes;
+  testing::degrade(r, noise);
+  const PlaneExtraction a = extractPlanes(r.depth, K, on);
+  const PlaneExtraction b = extractPlanes(r.depth, K, off);
+  return {testing::scorePlanes(r, scene.creases, a.labels, a.planes, 3000),
+          testing::scorePlanes(r, scene.creases, b.labels, b.planes, 3000)};
+}
+
+TEST(CreaseRefinement, FewerPixelsOnTheWrongSideOfCreases) {
   int with = 0, without = 0;
   for (testing::Scene (*make)() : {testing::roomCorner, testing::boxOnFloor}) {
     for (std::uint32_t seed = 1; seed <= 4; ++seed) {
       const testing::Scene scene = make();
-      testing::Rendering r = testing::render(scene, K);
-      testing::KinectNoise noise;
-      noise.seed = seed;
-      testing::degrade(r, noise);
       SegmentOptions on, off;
       off.refine_crease_min_angle_deg = 0.0;
-      const PlaneExtraction a = extractPlanes(r.depth, K, on);
-      const PlaneExtraction b = extractPlanes(r.depth, K, off);
-      const testing::PlaneScores sa =
-          testing::scorePlanes(r, scene.creases, a.labels, a.planes, 3000);
-      const testing::PlaneScores sb =
-          testing::scorePlanes(r, scene.creases, b.labels, b.planes, 3000);
+      const OnOffScores scores = scoreOnAndOff(scene, seed, testing::KinectNoise{}.holes, on, off);
+      const testing::PlaneScores& sa = scores.on;
+      const testing::PlaneScores& sb = scores.off;
       SCOPED_TRACE(scene.name + " seed " + std::to_string(seed) + ": " + sa.describe());
       EXPECT_GE(sa.recall, sb.recall);
       EXPECT_GE(sa.precision, 0.95);
@@ -133,23 +144,13 @@ testing::Scene farCornerAtTheBorder() {
 // deg, because the back-wall pixels it loses had pinned the far end of a strip of disparity
 // terraces (the same cost as on sitting's grazing walls, docs/segment.md "Session 28").
 TEST(CreaseSweep, GivesAFarCornersBackWallStripBackToItsPlane) {
-  const core::Intrinsics K;  // VGA
   for (std::uint32_t seed = 1; seed <= 4; ++seed) {
-    const testing::Scene scene = farCornerAtTheBorder();
-    testing::Rendering r = testing::render(scene, K);
-    testing::KinectNoise noise;
-    noise.seed = seed;
-    noise.holes = 0;
-    testing::degrade(r, noise);
     SegmentOptions on, off;
     off.refine_crease_sweep = false;
     ASSERT_TRUE(on.refine_crease_sweep);  // the default
-    const PlaneExtraction a = extractPlanes(r.depth, K, on);
-    const PlaneExtraction b = extractPlanes(r.depth, K, off);
-    const testing::PlaneScores sa =
-        testing::scorePlanes(r, scene.creases, a.labels, a.planes, 3000);
-    const testing::PlaneScores sb =
-        testing::scorePlanes(r, scene.creases, b.labels, b.planes, 3000);
+    const OnOffScores scores = scoreOnAndOff(farCornerAtTheBorder(), seed, 0, on, off);
+    const testing::PlaneScores& sa = scores.on;
+    const testing::PlaneScores& sb = scores.off;
     SCOPED_TRACE("seed " + std::to_string(seed) + ": with " + sa.describe() + "; without " +
                  sb.describe());
     EXPECT_EQ(sa.recall, 1.0);
