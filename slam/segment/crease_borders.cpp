@@ -1,5 +1,6 @@
 #include "slam/segment/crease_borders.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 
@@ -21,8 +22,12 @@ int sweepCreaseBorders(const OrganizedCloud& cloud, RefinedLabels& refined, cons
   std::vector<Crease> kind(static_cast<std::size_t>(count) * count, Crease::kNone);
   std::vector<cv::Vec3f> centroid(count, cv::Vec3f(0, 0, 0));
   std::vector<bool> present(count, false);
+  // Only planes that are already planes (at least min_plane_pixels) take pixels: a region below
+  // it is dropped by finalizePlanes, and feeding it from its neighbours across creases would
+  // turn facets of people (faceted capsules, creases between them) into planes.
+  const double min_pixels = o.minPlanePixelsFor(w, h);
   for (int k = 0; k < count; ++k) {
-    if (moments[k].n < 3) continue;
+    if (moments[k].n < std::max(3.0, min_pixels)) continue;
     const core::Vec3 c = moments[k].centroid();
     centroid[k] =
         cv::Vec3f(static_cast<float>(c.x()), static_cast<float>(c.y()), static_cast<float>(c.z()));
