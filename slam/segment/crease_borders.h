@@ -25,8 +25,9 @@ struct CreaseSweepScratch {
 };
 
 /// Moves crease-border pixels of `refined` as described above, updating the labels and the
-/// moments (the reference planes stay those of the refinement). Serial and raster-ordered:
-/// deterministic. Returns the number of pixels moved.
+/// moments (the reference planes stay those of the refinement). The seeds are found in row
+/// chunks (in parallel when SegmentOptions::parallel) and walked serially in raster order: the
+/// same result for any thread count. Returns the number of pixels moved.
 int sweepCreaseBorders(const OrganizedCloud& cloud, RefinedLabels& refined, const SegmentOptions& o,
                        CreaseSweepScratch* scratch = nullptr);
 

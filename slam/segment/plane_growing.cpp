@@ -1,6 +1,5 @@
 #include "slam/segment/plane_growing.h"
 
-#include <cmath>
 #include <vector>
 
 namespace tessera::segment {
@@ -11,11 +10,7 @@ int growPlanes(const OrganizedCloud& cloud, RefinedLabels& refined, const Segmen
   GrowthScratch& sc = scratch ? *scratch : local;
   const int w = cloud.width(), h = cloud.height();
   cv::Mat& labels = refined.labels;
-  const float sigma = static_cast<float>(o.refine_sigma);
-  const float eps = static_cast<float>(o.refine_eps);
-  const float sin_max = static_cast<float>(std::sin(o.refine_max_angle_deg * M_PI / 180.0));
-  const float sin2_max = sin_max * sin_max;
-  const TangentStencil stencil = TangentStencil::from(o, w);
+  const PixelPlaneTests tests = PixelPlaneTests::from(o, w);
   // The last plane a pixel failed for: a frontier touches the same pixel from up to four sides.
   std::vector<int>& failed = sc.failed;
   failed.assign(static_cast<std::size_t>(w) * h, -1);
@@ -55,10 +50,14 @@ int growPlanes(const OrganizedCloud& cloud, RefinedLabels& refined, const Segmen
       int& f = failed[j];
       if (f == k) continue;
       const cv::Vec3f& p = xyz[j];
-      const float tol = sigma * p[2] * p[2] + eps;
-      LocalTangents t;
-      t.compute(cloud, qu, qv, stencil);
-      if (pl.distance(p) >= tol || !t.consistentWith(pl.nx, pl.ny, pl.nz, sin2_max)) {
+      // The distance first: the tangents (four stencil lookups) only for the pixels near it.
+      bool fits = tests.near(pl, p);
+      if (fits) {
+        LocalTangents t;
+        t.compute(cloud, qu, qv, tests.stencil);
+        fits = tests.agrees(t, pl);
+      }
+      if (!fits) {
         f = k;
         continue;
       }

@@ -51,6 +51,13 @@ TangentStencil TangentStencil::from(const SegmentOptions& o, int width) {
           static_cast<float>(o.discontinuity_alpha), static_cast<float>(o.discontinuity_beta)};
 }
 
+PixelPlaneTests PixelPlaneTests::from(const SegmentOptions& o, int width) {
+  const float sin_max = static_cast<float>(std::sin(o.refine_max_angle_deg * M_PI / 180.0));
+  return {static_cast<float>(o.refine_sigma), static_cast<float>(o.refine_eps), sin_max * sin_max,
+          static_cast<float>(std::cos(o.refine_crease_min_angle_deg * M_PI / 180.0)),
+          TangentStencil::from(o, width)};
+}
+
 bool LocalTangents::compute(const OrganizedCloud& cloud, int u, int v, const TangentStencil& s) {
   // Raw indexing: this runs for every pixel the refinement tests.
   const int w = cloud.width(), h = cloud.height();
@@ -122,12 +129,8 @@ void refinePlaneLabels(const OrganizedCloud& cloud, const BlockGrid& g,
                            static_cast<float>(f.centroid.z()));
   }
   const std::vector<RegionPlane>& planes = out.planes;
-  const float crease_cos =
-      static_cast<float>(std::cos(o.refine_crease_min_angle_deg * M_PI / 180.0));
   const bool use_creases = o.refine_crease_min_angle_deg > 0.0;
-  const float sin_refine = static_cast<float>(std::sin(o.refine_max_angle_deg * M_PI / 180.0));
-  const float sin2_refine = sin_refine * sin_refine;
-  const TangentStencil stencil = TangentStencil::from(o, w);
+  const PixelPlaneTests tests = PixelPlaneTests::from(o, w);
   auto regionAt = [&](int bx, int by) {
     if (bx < 0 || by < 0 || bx >= g.cols || by >= g.rows) return -2;  // outside the image
     return clustering.block_region[g.index(bx, by)];
@@ -178,8 +181,6 @@ void refinePlaneLabels(const OrganizedCloud& cloud, const BlockGrid& g,
             if (nc == 0) continue;
             out.near_plane[g.index(bx, by)] = 1;
             std::sort(cand.begin(), cand.begin() + nc);
-            const float sigma = static_cast<float>(o.refine_sigma);
-            const float eps = static_cast<float>(o.refine_eps);
             // Which candidate pairs meet at a crease: a property of the pair, so once per block.
             std::array<Crease, kMaxCandidates * kMaxCandidates> crease;
             if (use_creases && nc >= 2) {
@@ -187,7 +188,7 @@ void refinePlaneLabels(const OrganizedCloud& cloud, const BlockGrid& g,
                 for (int j = i + 1; j < nc; ++j) {
                   const Crease c =
                       creaseBetween(planes[cand[i]], planes[cand[j]], centroids[cand[i]],
-                                    centroids[cand[j]], crease_cos);
+                                    centroids[cand[j]], tests.crease_cos);
                   crease[static_cast<size_t>(i * kMaxCandidates + j)] =
                       crease[static_cast<size_t>(j * kMaxCandidates + i)] = c;
                 }
@@ -202,7 +203,7 @@ void refinePlaneLabels(const OrganizedCloud& cloud, const BlockGrid& g,
                 int* l = out.labels.ptr<int>(v);
                 for (int u = u0; u < u1; ++u) {
                   const float z = p[u][2];
-                  if (z > 0.0f && pl.distance(p[u]) < sigma * z * z + eps) {
+                  if (z > 0.0f && tests.near(pl, p[u])) {
                     l[u] = k;
                     acc[k].add(p[u][0], p[u][1], z);
                   }
@@ -216,7 +217,7 @@ void refinePlaneLabels(const OrganizedCloud& cloud, const BlockGrid& g,
               for (int u = u0; u < u1; ++u) {
                 const float z = p[u][2];
                 if (z <= 0.0f) continue;
-                const float tol = sigma * z * z + eps;
+                const float tol = tests.tolerance(z);
                 // Distances to the candidates; those beyond the tolerance are out.
                 float dist[kMaxCandidates];
                 int ncl = 0;
@@ -276,10 +277,10 @@ void refinePlaneLabels(const OrganizedCloud& cloud, const BlockGrid& g,
                   const RegionPlane& pl = planes[cand[best]];
                   const bool trusted = round == 0 && crease_first < 0 && cand[best] == k;
                   if (!trusted && !have_tangents) {
-                    t.compute(cloud, u, v, stencil);
+                    t.compute(cloud, u, v, tests.stencil);
                     have_tangents = true;
                   }
-                  if (trusted || t.consistentWith(pl.nx, pl.ny, pl.nz, sin2_refine)) {
+                  if (trusted || tests.agrees(t, pl)) {
                     l[u] = cand[best];
                     acc[cand[best]].add(p[u][0], p[u][1], z);
                     break;

@@ -89,4 +89,24 @@ struct LocalTangents {
   bool consistentWith(float nx, float ny, float nz, float sin2_max) const;
 };
 
+/// The pixel tests of the refinement, converted once per frame and shared by the refinement,
+/// region growing (plane_growing.h) and the crease sweep (crease_borders.h): a pixel is near a
+/// plane within refine_sigma z^2 + refine_eps, and its tangents agree with the plane within
+/// refine_max_angle_deg.
+struct PixelPlaneTests {
+  float sigma, eps;  ///< the distance tolerance sigma z^2 + eps, m
+  float sin2_max;    ///< sin^2 of refine_max_angle_deg
+  float crease_cos;  ///< cos of refine_crease_min_angle_deg (creaseBetween's max_cos)
+  TangentStencil stencil;
+  static PixelPlaneTests from(const SegmentOptions& o, int width);
+
+  float tolerance(float z) const { return sigma * z * z + eps; }
+  bool near(const RegionPlane& pl, const cv::Vec3f& x) const {
+    return pl.distance(x) < tolerance(x[2]);
+  }
+  bool agrees(const LocalTangents& t, const RegionPlane& pl) const {
+    return t.consistentWith(pl.nx, pl.ny, pl.nz, sin2_max);
+  }
+};
+
 }  // namespace tessera::segment

@@ -3,10 +3,13 @@
 // last), decided by geometry instead of by which plane the noisy depth happens to be nearer.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
 
+#include "slam/segment/crease_borders.h"
+#include "slam/segment/organized_cloud.h"
 #include "slam/segment/plane_extractor.h"
 #include "slam/segment/plane_refinement.h"
 #include "tests/segment/plane_metrics.h"
@@ -161,6 +164,89 @@ TEST(CreaseSweep, GivesAFarCornersBackWallStripBackToItsPlane) {
     for (std::size_t f = 0; f < sa.faces.size(); ++f) EXPECT_GE(sa.faces[f].iou, sb.faces[f].iou);
     EXPECT_LT(sa.max_normal_error_deg, 6.0);
   }
+}
+
+// The sweep alone, on exact labels: the noise-free far corner labelled by its faces, except a
+// strip of the back wall 6 px wide beside the corner, given to the side wall (what the
+// refinement does on sitting). The reference planes and moments are the faces'. Every pixel of
+// the strip goes back, nothing else moves, and the moments follow the labels; a receiving plane
+// below min_plane_pixels takes nothing.
+TEST(CreaseSweep, MovesExactlyTheMisassignedStripAndFeedsNoRegionBelowThePlaneSize) {
+  const core::Intrinsics K;  // VGA
+  const testing::Scene scene = farCornerAtTheBorder();
+  const testing::Rendering r = testing::render(scene, K);
+  const OrganizedCloud cloud = backProjectDepth(r.depth, K);
+  RefinedLabels truth;
+  truth.labels = r.face_ids.clone();
+  for (std::size_t f = 0; f < r.normals.size(); ++f) {
+    truth.planes.push_back(
+        {static_cast<float>(r.normals[f].x()), static_cast<float>(r.normals[f].y()),
+         static_cast<float>(r.normals[f].z()), static_cast<float>(r.offsets[f])});
+  }
+  auto momentsOf = [&](const cv::Mat& labels) {
+    std::vector<PlaneMoments> m(truth.planes.size());
+    for (int v = 0; v < labels.rows; ++v) {
+      for (int u = 0; u < labels.cols; ++u) {
+        const int k = labels.at<int>(v, u);
+        const cv::Vec3f& x = cloud.xyz.at<cv::Vec3f>(v, u);
+        if (k >= 0) m[static_cast<std::size_t>(k)].add(x[0], x[1], x[2]);
+      }
+    }
+    return m;
+  };
+  RefinedLabels wrong = truth;
+  wrong.labels = truth.labels.clone();
+  int strip = 0;
+  for (int v = 0; v < wrong.labels.rows; ++v) {
+    int* l = wrong.labels.ptr<int>(v);
+    for (int u = 1; u < wrong.labels.cols; ++u) {
+      if (l[u - 1] != 1 || l[u] != 0) continue;  // the corner: side wall (1), then back wall (0)
+      for (int k = u; k < std::min(u + 6, wrong.labels.cols) && l[k] == 0; ++k, ++strip) l[k] = 1;
+      break;
+    }
+  }
+  wrong.moments = momentsOf(wrong.labels);
+  ASSERT_GT(strip, 1000);
+
+  SegmentOptions o;
+  RefinedLabels fixed = wrong;
+  fixed.labels = wrong.labels.clone();
+  EXPECT_EQ(sweepCreaseBorders(cloud, fixed, o), strip);
+  // Nothing outside the strip moves, and every strip pixel leaves the side wall; all but the
+  // few at the three planes' corner go to the back wall. Those 4 (row 364, where the strip meets
+  // the floor) go to the floor: the pair test sees only the side wall and the floor there, the
+  // floor's seed reaches them before the back wall's wavefront does, and the floor is within
+  // its distance tolerance. A limitation of the pairwise rule: 4 of the strip's ~2 200 pixels.
+  int to_back = 0, to_floor = 0;
+  for (int v = 0; v < fixed.labels.rows; ++v) {
+    for (int u = 0; u < fixed.labels.cols; ++u) {
+      const int now = fixed.labels.at<int>(v, u);
+      if (wrong.labels.at<int>(v, u) == truth.labels.at<int>(v, u)) {
+        EXPECT_EQ(now, truth.labels.at<int>(v, u)) << u << ", " << v;
+        continue;
+      }
+      to_back += now == 0;
+      to_floor += now == 2;
+    }
+  }
+  EXPECT_EQ(to_back + to_floor, strip);
+  EXPECT_LE(to_floor, 8);
+  const std::vector<PlaneMoments> expected = momentsOf(fixed.labels);
+  for (std::size_t k = 0; k < expected.size(); ++k) {
+    EXPECT_EQ(fixed.moments[k].n, expected[k].n);
+    EXPECT_NEAR(fixed.moments[k].sz, expected[k].sz, 1e-6 * expected[k].sz);
+    EXPECT_NEAR(fixed.moments[k].szz, expected[k].szz, 1e-6 * expected[k].szz);
+  }
+
+  // The back wall (about 187 000 px) below the plane size: it may not take the strip back.
+  o.min_plane_pixels = 200000;
+  RefinedLabels kept = wrong;
+  kept.labels = wrong.labels.clone();
+  EXPECT_EQ(sweepCreaseBorders(cloud, kept, o), 0);
+  EXPECT_EQ(cv::countNonZero(kept.labels != wrong.labels), 0);
+  o = SegmentOptions{};
+  o.refine_crease_sweep = false;
+  EXPECT_EQ(sweepCreaseBorders(cloud, kept, o), 0);
 }
 
 }  // namespace

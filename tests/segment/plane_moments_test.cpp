@@ -77,8 +77,8 @@ TEST(PlaneMoments, CovarianceOfKnownPoints) {
   EXPECT_EQ(m.normal(0.0), core::Vec3(0, 0, -1));  // the plane z = 1, normal toward the origin
 }
 
-// remove() takes back add() (the crease sweep moves pixels between regions) (exactly, for points
-// whose products are exact in binary), so a moved pixel leaves no trace in the region it left.
+// remove() takes back add(), exactly for points whose products are exact in binary: a pixel the
+// crease sweep moves to another region leaves no trace in the one it left.
 TEST(PlaneMomentsRemove, TakesBackAnAdd) {
   PlaneMoments m, before;
   m.add(0.5, -1.25, 2.0);
